@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.25)
+project(tpg VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(TPG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TPG_BUILD_TESTS "Build the unit tests" ON)
+option(TPG_BUILD_BENCH "Build the benchmarks" ON)
+
+# Determinism (tpg-semantics.md section 8): no FMA contraction, no -march=native.
+add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
+if(TPG_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(TBB REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Code version recorded in champion and checkpoint files.
+execute_process(COMMAND git describe --always --dirty --tags
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE TPG_GIT_DESCRIBE
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT TPG_GIT_DESCRIBE)
+  set(TPG_GIT_DESCRIBE "unknown")
+endif()
+configure_file(src/version.cpp.in ${CMAKE_BINARY_DIR}/generated/version.cpp @ONLY)
+
+file(GLOB_RECURSE TPG_SOURCES CONFIGURE_DEPENDS src/*.cpp)
+add_library(tpg_lib STATIC ${TPG_SOURCES} ${CMAKE_BINARY_DIR}/generated/version.cpp)
+target_include_directories(tpg_lib PUBLIC include)
+target_link_libraries(tpg_lib PUBLIC TBB::tbb fmt::fmt PRIVATE nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
+set_target_properties(tpg_lib PROPERTIES OUTPUT_NAME tpg)
+
+add_executable(tpg apps/main.cpp)
+target_link_libraries(tpg PRIVATE tpg_lib CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+if(TPG_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(TPG_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  endif()
+endif()

@@ -1,0 +1,57 @@
+#pragma once
+// The environment interface. Environments are concrete classes with non-virtual reset/step (so an
+// episode loop templated on the type has no virtual call per step) that also satisfy the `Env`
+// polymorphic interface through `EnvAdapter<T>` for tools, bindings and tests.
+
+#include <concepts>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+
+#include "tpg/envs/spaces.hpp"
+
+namespace tpg {
+
+/// Static facts about an environment instance.
+struct EnvInfo {
+  std::string id;                   ///< Gymnasium id, e.g. "CartPole-v1"
+  ObservationSpace observation;
+  ActionSpace action;
+  std::uint32_t max_episode_steps;  ///< Gymnasium's TimeLimit; step() reports truncated when reached
+};
+
+/// What a concrete environment class provides. reset(seed) re-seeds numpy's
+/// Generator(PCG64(SeedSequence(seed))) exactly like Gymnasium's reset(seed=seed); step() never
+/// allocates. Observations are written into caller-owned buffers of info().observation.dim doubles.
+template <class E>
+concept Environment = requires(E e, const E ce, std::uint64_t seed, const Action& a, std::span<double> obs) {
+  { ce.info() } -> std::same_as<const EnvInfo&>;
+  { e.reset(seed, obs) };
+  { e.step(a, obs) } -> std::same_as<StepResult>;
+};
+
+/// Polymorphic environment, for code outside the hot path.
+class Env {
+ public:
+  virtual ~Env() = default;
+  virtual const EnvInfo& info() const = 0;
+  virtual void reset(std::uint64_t seed, std::span<double> obs) = 0;
+  virtual StepResult step(const Action& action, std::span<double> obs) = 0;
+};
+
+template <Environment E>
+class EnvAdapter final : public Env {
+ public:
+  template <class... Args>
+  explicit EnvAdapter(Args&&... args) : env_(std::forward<Args>(args)...) {}
+  const EnvInfo& info() const override { return env_.info(); }
+  void reset(std::uint64_t seed, std::span<double> obs) override { env_.reset(seed, obs); }
+  StepResult step(const Action& action, std::span<double> obs) override { return env_.step(action, obs); }
+  E& get() { return env_; }
+
+ private:
+  E env_;
+};
+
+}  // namespace tpg

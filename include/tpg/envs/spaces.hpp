@@ -1,0 +1,48 @@
+#pragma once
+// Typed observation and action spaces, in the spirit of Gymnasium's spaces.
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace tpg {
+
+/// Box (real vector with bounds), Discrete (one of n), MultiButton (n buttons pressed independently,
+/// ViZDoom; a task may allow only a subset through a mask).
+enum class SpaceKind : std::uint8_t { kBox, kDiscrete, kMultiButton };
+
+struct ActionSpace {
+  SpaceKind kind = SpaceKind::kDiscrete;
+  std::size_t dim = 1;          ///< Box: vector length; Discrete: 1; MultiButton: number of buttons
+  std::int64_t n = 0;           ///< Discrete: number of actions
+  std::vector<double> low;      ///< Box bounds (size dim)
+  std::vector<double> high;
+
+  static ActionSpace box(std::vector<double> low, std::vector<double> high);
+  static ActionSpace discrete(std::int64_t n);
+  static ActionSpace multi_button(std::size_t buttons);
+  std::string describe() const;  ///< "Box(2)", "Discrete(3)", ...
+};
+
+struct ObservationSpace {
+  std::size_t dim = 0;
+  std::vector<double> low;   ///< may hold +-inf
+  std::vector<double> high;
+};
+
+/// One action as handed to an environment's step. Exactly one member is meaningful, by space kind.
+struct Action {
+  std::int64_t discrete = 0;            ///< Discrete
+  std::span<const double> continuous;   ///< Box, already clipped to the bounds
+  std::uint64_t buttons = 0;            ///< MultiButton, bit i = button i pressed
+};
+
+/// Result of one environment step (Gymnasium's step tuple without info).
+struct StepResult {
+  double reward = 0.0;
+  bool terminated = false;
+  bool truncated = false;
+};
+
+}  // namespace tpg

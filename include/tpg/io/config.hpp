@@ -1,0 +1,103 @@
+#pragma once
+// Run configuration: TOML files whose keys keep the thesis's names (Table 6.1, Table 5.1), plus the
+// profile keys of tpg-semantics.md. Every key is validated on load.
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "tpg/envs/registry.hpp"
+
+namespace tpg {
+
+/// Thrown for any invalid configuration; what() names the file, the key, the value and what is allowed.
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class Algorithm : std::uint8_t { kGp, kSbb, kTpg };
+enum class ActionKind : std::uint8_t { kDiscrete, kProgram };          ///< TPGd atomic actions | TPGr action programs
+enum class PopulationMode : std::uint8_t { kRoots, kTeams };            ///< (profile) section 4
+enum class RegisterMode : std::uint8_t { kEpisode, kDecision };         ///< section 1
+enum class MutationLoop : std::uint8_t { kUntilChanged, kOnce };        ///< (profile) Algorithm 2
+enum class Profile : std::uint8_t { kPytpg, kThesisText };
+
+/// Rampancy (freq, r_min, r_max), thesis 4.4; freq = 0 disables it.
+struct Rampancy {
+  std::uint32_t freq = 0;
+  std::uint32_t r_min = 1;
+  std::uint32_t r_max = 1;
+  bool operator==(const Rampancy&) const = default;
+};
+
+/// The evolutionary parameters, named as in the thesis (Algorithm 1 inputs and "mutateParams").
+struct EvolutionParams {
+  std::uint32_t N = 360;
+  std::uint32_t G = 100;
+  double gap = 0.5;
+  std::uint32_t e = 5;
+  Rampancy rampancy{};
+  std::uint32_t team_min = 2;
+  std::uint32_t team_max = 4;       ///< 0 = no upper bound
+  std::uint32_t team_maxInit = 2;
+  double lrnr_del = 0.3;
+  double lrnr_add = 0.3;
+  double lrnr_mut = 0.7;
+  double prog_mut = 0.5;
+  double act_mut = 0.7;
+  double act_atom = 0.8;            ///< forced to 1 for algorithm = "sbb"
+  std::uint32_t prog_maxInit = 128;
+  std::uint32_t prog_regs = 8;
+  std::uint32_t actProg_maxInit = 128;
+  std::uint32_t actProg_regs = 8;
+  double inst_del = 0.5;
+  double inst_add = 0.5;
+  double inst_swp = 0.5;
+  double inst_mut = 0.5;
+  std::uint32_t prog_max = 0;       ///< safety cap on program length; 0 = off (thesis: no bound)
+  MutationLoop mutation_loop = MutationLoop::kOnce;
+  PopulationMode population = PopulationMode::kRoots;
+  bool reevaluate_survivors = false;
+  std::uint32_t g_hh = 0;           ///< hitchhiker removal every g_hh generations; 0 = off
+  bool operator==(const EvolutionParams&) const = default;
+};
+
+/// Everything a run needs; `tpg train` writes it back resolved (every default filled in).
+struct RunConfig {
+  Profile profile = Profile::kPytpg;
+  Algorithm algorithm = Algorithm::kTpg;
+  ActionKind action = ActionKind::kProgram;
+  EnvSpec env{"CartPole-v1", {}};
+  std::uint32_t frames = 0;                 ///< per-episode step cap; 0 = the environment's time limit
+  std::vector<std::string> ops;             ///< resolved op names (a preset name in the file expands here)
+  RegisterMode registers = RegisterMode::kEpisode;
+  std::uint64_t seed = 0;
+  std::uint32_t checkpoint_every = 10;      ///< generations between checkpoints; 0 = only at the end / on signal
+  EvolutionParams evo{};
+  bool operator==(const RunConfig&) const = default;
+};
+
+/// Parses and validates TOML text. `source` names the file in error messages.
+RunConfig parse_config(const std::string& toml_text, const std::string& source);
+/// Reads and parses a file; errors name the path.
+RunConfig load_config(const std::filesystem::path& path);
+/// The fully resolved config as TOML text (every key written); parse_config(to_toml(c)) == c.
+std::string to_toml(const RunConfig& config);
+
+/// Names used in files and messages.
+const char* to_string(Algorithm a);
+const char* to_string(ActionKind a);
+const char* to_string(PopulationMode p);
+const char* to_string(RegisterMode r);
+const char* to_string(MutationLoop m);
+const char* to_string(Profile p);
+
+/// Op-set presets of tpg-semantics.md section 1 ("pytpg", "thesis-text", "full", "memory").
+/// Throws ConfigError for an unknown preset name.
+std::vector<std::string> op_preset(const std::string& name, Profile profile);
+
+}  // namespace tpg

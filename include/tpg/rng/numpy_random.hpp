@@ -1,0 +1,89 @@
+#pragma once
+// numpy's Generator(PCG64(SeedSequence(seed))), bit for bit (bipedal-walker.md section 7.1).
+// Used for environment seeding, so that reset(seed) equals Gymnasium's, and as the generator behind
+// every random stream of the trainer (tpg/rng/streams.hpp).
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+
+namespace tpg {
+
+__extension__ typedef unsigned __int128 uint128_t;
+
+/// numpy.random.SeedSequence: hashes a list of 32-bit entropy words into a 4-word pool.
+class SeedSequence {
+ public:
+  /// Entropy as numpy builds it from one non-negative integer (little-endian 32-bit words).
+  explicit SeedSequence(std::uint64_t seed);
+  /// Entropy given as explicit 32-bit words (numpy: SeedSequence([w0, w1, ...]) with every w < 2^32).
+  explicit SeedSequence(std::span<const std::uint32_t> entropy);
+
+  /// SeedSequence.generate_state(n_words, uint32).
+  void generate_state(std::span<std::uint32_t> out) const;
+  const std::array<std::uint32_t, 4>& pool() const { return pool_; }
+
+ private:
+  void mix_entropy(std::span<const std::uint32_t> entropy);
+  std::array<std::uint32_t, 4> pool_{};
+};
+
+/// numpy's PCG64 bit generator (XSL-RR 128/64) plus the draw methods of numpy.random.Generator that
+/// the project needs, with numpy's exact algorithms (random, uniform, integers, buffered uint32).
+class NumpyGenerator {
+ public:
+  NumpyGenerator() : NumpyGenerator(SeedSequence(std::uint64_t{0})) {}
+  explicit NumpyGenerator(std::uint64_t seed) : NumpyGenerator(SeedSequence(seed)) {}
+  explicit NumpyGenerator(const SeedSequence& seq);
+
+  std::uint64_t next_uint64() {
+    advance();
+    const std::uint64_t x = static_cast<std::uint64_t>(state_ >> 64) ^ static_cast<std::uint64_t>(state_);
+    const unsigned rot = static_cast<unsigned>(state_ >> 122);
+    return (x >> rot) | (x << ((64 - rot) & 63));
+  }
+  /// Buffered: one 64-bit output serves two calls, low half first (numpy's pcg64_next32).
+  std::uint32_t next_uint32() {
+    if (has_uint32_) {
+      has_uint32_ = false;
+      return uinteger_;
+    }
+    const std::uint64_t next = next_uint64();
+    has_uint32_ = true;
+    uinteger_ = static_cast<std::uint32_t>(next >> 32);
+    return static_cast<std::uint32_t>(next);
+  }
+  /// Generator.random(): (next_uint64 >> 11) * 2^-53.
+  double random() { return static_cast<double>(next_uint64() >> 11) * (1.0 / 9007199254740992.0); }
+  /// Generator.uniform(lo, hi) for scalars: lo + (hi - lo) * random().
+  double uniform(double lo, double hi) { return lo + (hi - lo) * random(); }
+  /// Generator.integers(lo, hi) for int64, endpoint=False (32-bit Lemire when the range fits).
+  std::int64_t integers(std::int64_t lo, std::int64_t hi);
+
+  /// Convenience for the trainer: true with probability p (random() < p).
+  bool flip(double p) { return random() < p; }
+  /// Uniform index in [0, n), n >= 1; same draws as integers(0, n).
+  std::size_t index(std::size_t n) { return static_cast<std::size_t>(integers(0, static_cast<std::int64_t>(n))); }
+
+  /// Full state (PCG state, increment, uint32 buffer) as one hex string, for checkpoints.
+  std::string state_hex() const;
+  /// Restores a state written by state_hex(); throws std::invalid_argument on malformed text.
+  void set_state_hex(const std::string& hex);
+
+  bool operator==(const NumpyGenerator&) const = default;
+
+ private:
+  void advance() { state_ = state_ * multiplier() + inc_; }
+  static uint128_t multiplier() {
+    return (static_cast<uint128_t>(0x2360ED051FC65DA4ULL) << 64) | 0x4385DF649FCCF645ULL;
+  }
+  std::uint64_t bounded_lemire_uint64(std::uint64_t rng);
+
+  uint128_t state_ = 0;
+  uint128_t inc_ = 0;
+  bool has_uint32_ = false;
+  std::uint32_t uinteger_ = 0;
+};
+
+}  // namespace tpg

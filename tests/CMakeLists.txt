@@ -1,0 +1,18 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Unit tests: fast, run under the sanitizer build too.
+file(GLOB TPG_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+add_executable(tpg_unit_tests ${TPG_UNIT_TESTS})
+target_link_libraries(tpg_unit_tests PRIVATE tpg_lib GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(tpg_unit_tests PRIVATE TPG_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  TPG_CONFIGS_DIR="${CMAKE_SOURCE_DIR}/configs" TPG_BINARY="$<TARGET_FILE:tpg>")
+gtest_discover_tests(tpg_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+# Learning tests: fixed-seed trainings of a minute or less each; left out of the sanitizer build.
+file(GLOB TPG_LEARNING_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/learning/*.cpp)
+if(TPG_LEARNING_TESTS AND NOT TPG_SANITIZE)
+  add_executable(tpg_learning_tests ${TPG_LEARNING_TESTS})
+  target_link_libraries(tpg_learning_tests PRIVATE tpg_lib GTest::gtest_main)
+  gtest_discover_tests(tpg_learning_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS learning TIMEOUT 300)
+endif()
