@@ -1,0 +1,253 @@
+#include "tpg/graph/graph.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <fmt/format.h>
+#include <stdexcept>
+
+namespace tpg {
+namespace {
+template <class T>
+std::uint32_t take_slot(std::vector<T>& items, std::vector<bool>& alive, std::set<std::uint32_t>& free) {
+  if (!free.empty()) {
+    const std::uint32_t id = *free.begin();
+    free.erase(free.begin());
+    alive[id] = true;
+    return id;
+  }
+  items.emplace_back();
+  alive.push_back(true);
+  return static_cast<std::uint32_t>(items.size() - 1);
+}
+}  // namespace
+
+std::vector<TeamId> Graph::team_ids() const {
+  std::vector<TeamId> ids;
+  ids.reserve(num_teams_);
+  for (TeamId t = 0; t < teams_.size(); ++t)
+    if (team_alive_[t]) ids.push_back(t);
+  return ids;
+}
+
+std::vector<LearnerId> Graph::learner_ids() const {
+  std::vector<LearnerId> ids;
+  ids.reserve(num_learners_);
+  for (LearnerId l = 0; l < learners_.size(); ++l)
+    if (learner_alive_[l]) ids.push_back(l);
+  return ids;
+}
+
+std::vector<TeamId> Graph::roots() const {
+  std::vector<TeamId> ids;
+  for (TeamId t = 0; t < teams_.size(); ++t)
+    if (is_root(t)) ids.push_back(t);
+  return ids;
+}
+
+LearnerId Graph::add_learner(Learner learner) {
+  const LearnerId id = take_slot(learners_, learner_alive_, free_learners_);
+  learner.ref_count = 0;
+  if (learner.action_type == ActionType::kTeam) {
+    assert(team_alive(learner.team));
+    ++teams_[learner.team].in_refs;
+  }
+  learners_[id] = std::move(learner);
+  ++num_learners_;
+  return id;
+}
+
+TeamId Graph::add_team(Team team) {
+  const TeamId id = take_slot(teams_, team_alive_, free_teams_);
+  team.in_refs = 0;
+  for (LearnerId l : team.learners) ++learners_[l].ref_count;
+  teams_[id] = std::move(team);
+  ++num_teams_;
+  return id;
+}
+
+void Graph::team_push_learner(TeamId t, LearnerId l) {
+  teams_[t].learners.push_back(l);
+  ++learners_[l].ref_count;
+}
+
+void Graph::team_remove_learner_at(TeamId t, std::size_t position) {
+  auto& ls = teams_[t].learners;
+  const LearnerId l = ls[position];
+  ls.erase(ls.begin() + static_cast<std::ptrdiff_t>(position));
+  release_learner(l);
+}
+
+void Graph::team_replace_learner_at(TeamId t, std::size_t position, LearnerId l) {
+  auto& ls = teams_[t].learners;
+  const LearnerId old = ls[position];
+  ls[position] = l;
+  ++learners_[l].ref_count;
+  release_learner(old);
+}
+
+void Graph::set_learner_team(LearnerId l, TeamId target) {
+  Learner& L = learners_[l];
+  clear_learner_team(l);
+  L.action_type = ActionType::kTeam;
+  L.team = target;
+  ++teams_[target].in_refs;
+}
+
+void Graph::clear_learner_team(LearnerId l) {
+  Learner& L = learners_[l];
+  if (L.action_type == ActionType::kTeam) {
+    --teams_[L.team].in_refs;
+    L.team = kNoId;
+  }
+}
+
+void Graph::release_learner(LearnerId l) {
+  Learner& L = learners_[l];
+  assert(L.ref_count > 0);
+  if (--L.ref_count > 0) return;
+  clear_learner_team(l);
+  L = Learner{};
+  learner_alive_[l] = false;
+  free_learners_.insert(l);
+  --num_learners_;
+}
+
+void Graph::remove_team(TeamId t) {
+  assert(team_alive(t));
+  std::vector<LearnerId> ls = std::move(teams_[t].learners);
+  teams_[t] = Team{};
+  team_alive_[t] = false;
+  free_teams_.insert(t);
+  --num_teams_;
+  for (LearnerId l : ls) release_learner(l);
+}
+
+void Graph::place_team(TeamId id, Team team) {
+  if (id >= teams_.size()) {
+    for (TeamId k = static_cast<TeamId>(teams_.size()); k < id; ++k) free_teams_.insert(k);
+    teams_.resize(id + 1);
+    team_alive_.resize(id + 1, false);
+  } else if (team_alive_[id]) {
+    throw std::invalid_argument(fmt::format("team id {} appears twice", id));
+  } else {
+    free_teams_.erase(id);
+  }
+  teams_[id] = std::move(team);
+  team_alive_[id] = true;
+  ++num_teams_;
+}
+
+void Graph::place_learner(LearnerId id, Learner learner) {
+  if (id >= learners_.size()) {
+    for (LearnerId k = static_cast<LearnerId>(learners_.size()); k < id; ++k) free_learners_.insert(k);
+    learners_.resize(id + 1);
+    learner_alive_.resize(id + 1, false);
+  } else if (learner_alive_[id]) {
+    throw std::invalid_argument(fmt::format("learner id {} appears twice", id));
+  } else {
+    free_learners_.erase(id);
+  }
+  learners_[id] = std::move(learner);
+  learner_alive_[id] = true;
+  ++num_learners_;
+}
+
+void Graph::rebuild_counts() {
+  for (TeamId t = 0; t < teams_.size(); ++t) teams_[t].in_refs = 0;
+  for (LearnerId l = 0; l < learners_.size(); ++l) learners_[l].ref_count = 0;
+  for (TeamId t = 0; t < teams_.size(); ++t)
+    if (team_alive_[t])
+      for (LearnerId l : teams_[t].learners) ++learners_[l].ref_count;
+  for (LearnerId l = 0; l < learners_.size(); ++l)
+    if (learner_alive_[l] && learners_[l].action_type == ActionType::kTeam) ++teams_[learners_[l].team].in_refs;
+}
+
+std::string Graph::check_invariants() const {
+  std::vector<std::uint32_t> refs(learners_.size(), 0), in(teams_.size(), 0);
+  for (TeamId t = 0; t < teams_.size(); ++t) {
+    if (!team_alive_[t]) continue;
+    const Team& T = teams_[t];
+    if (T.learners.empty()) return fmt::format("team {} has no learners", t);
+    bool atomic = false;
+    for (std::size_t i = 0; i < T.learners.size(); ++i) {
+      const LearnerId l = T.learners[i];
+      if (!learner_alive(l)) return fmt::format("team {} holds deleted learner {}", t, l);
+      for (std::size_t j = 0; j < i; ++j)
+        if (T.learners[j] == l) return fmt::format("team {} holds learner {} twice", t, l);
+      ++refs[l];
+      const Learner& L = learners_[l];
+      if (L.is_atomic()) atomic = true;
+      if (L.action_type == ActionType::kTeam && L.team == t) return fmt::format("team {} has a learner pointing at itself", t);
+    }
+    if (!atomic) return fmt::format("team {} has no atomic learner", t);
+  }
+  for (LearnerId l = 0; l < learners_.size(); ++l) {
+    if (!learner_alive_[l]) continue;
+    const Learner& L = learners_[l];
+    if (refs[l] == 0) return fmt::format("learner {} is in no team", l);
+    if (refs[l] != L.ref_count) return fmt::format("learner {} ref_count {} but {} teams hold it", l, L.ref_count, refs[l]);
+    if (L.action_type == ActionType::kTeam) {
+      if (!team_alive(L.team)) return fmt::format("learner {} points at deleted team {}", l, L.team);
+      ++in[L.team];
+    }
+    if (L.bid.instructions.empty()) return fmt::format("learner {} has an empty bid program", l);
+    if (L.action_type == ActionType::kProgram && L.action_program.instructions.empty())
+      return fmt::format("learner {} has an empty action program", l);
+  }
+  for (TeamId t = 0; t < teams_.size(); ++t)
+    if (team_alive_[t] && in[t] != teams_[t].in_refs)
+      return fmt::format("team {} in_refs {} but {} learners point at it", t, teams_[t].in_refs, in[t]);
+  // Acyclic: depth-first search with colours over team -> team edges.
+  std::vector<std::uint8_t> colour(teams_.size(), 0);
+  std::vector<std::pair<TeamId, std::size_t>> stack;
+  for (TeamId s = 0; s < teams_.size(); ++s) {
+    if (!team_alive_[s] || colour[s]) continue;
+    stack.push_back({s, 0});
+    colour[s] = 1;
+    while (!stack.empty()) {
+      auto& [t, i] = stack.back();
+      if (i == teams_[t].learners.size()) {
+        colour[t] = 2;
+        stack.pop_back();
+        continue;
+      }
+      const Learner& L = learners_[teams_[t].learners[i++]];
+      if (L.action_type != ActionType::kTeam) continue;
+      if (colour[L.team] == 1) return fmt::format("cycle through team {}", L.team);
+      if (colour[L.team] == 0) {
+        colour[L.team] = 1;
+        stack.push_back({L.team, 0});
+      }
+    }
+  }
+  return "";
+}
+
+void reachable(const Graph& g, TeamId root, std::vector<TeamId>& teams, std::vector<LearnerId>& learners) {
+  teams.clear();
+  learners.clear();
+  std::vector<TeamId> stack{root};
+  std::vector<bool> seen_team(g.team_capacity(), false), seen_learner(g.learner_capacity(), false);
+  seen_team[root] = true;
+  while (!stack.empty()) {
+    const TeamId t = stack.back();
+    stack.pop_back();
+    teams.push_back(t);
+    const auto& ls = g.team(t).learners;
+    for (auto it = ls.rbegin(); it != ls.rend(); ++it) {
+      const LearnerId l = *it;
+      const Learner& L = g.learner(l);
+      if (L.action_type == ActionType::kTeam && !seen_team[L.team]) {
+        seen_team[L.team] = true;
+        stack.push_back(L.team);
+      }
+    }
+    for (LearnerId l : ls)
+      if (!seen_learner[l]) {
+        seen_learner[l] = true;
+        learners.push_back(l);
+      }
+  }
+}
+
+}  // namespace tpg

@@ -1,0 +1,73 @@
+#include "tpg/graph/policy.hpp"
+
+#include <algorithm>
+#include <unordered_map>
+
+namespace tpg {
+
+Policy make_policy(const Graph& g, TeamId root, std::uint32_t bid_registers, std::uint32_t act_registers,
+                   RegisterMode mode) {
+  Policy p;
+  p.bid_registers = bid_registers;
+  p.act_registers = act_registers;
+  p.mode = mode;
+  reachable(g, root, p.team_ids, p.learner_ids);
+  std::unordered_map<TeamId, std::uint32_t> team_local;
+  std::unordered_map<LearnerId, std::uint32_t> learner_local;
+  for (std::uint32_t i = 0; i < p.team_ids.size(); ++i) team_local[p.team_ids[i]] = i;
+  for (std::uint32_t i = 0; i < p.learner_ids.size(); ++i) learner_local[p.learner_ids[i]] = i;
+  for (TeamId t : p.team_ids) {
+    const auto& ls = g.team(t).learners;
+    p.teams.push_back({static_cast<std::uint32_t>(p.team_learners.size()), static_cast<std::uint32_t>(ls.size())});
+    for (LearnerId l : ls) p.team_learners.push_back(learner_local.at(l));
+  }
+  std::uint32_t offset = 0;
+  for (LearnerId l : p.learner_ids) {
+    const Learner& L = g.learner(l);
+    Policy::LearnerNode n{};
+    n.bid = L.bid.effective.data();
+    n.bid_len = static_cast<std::uint32_t>(L.bid.effective.size());
+    n.type = L.action_type;
+    n.target = L.action_type == ActionType::kTeam ? team_local.at(L.team) : kNoId;
+    n.atomic = L.atomic;
+    n.bid_regs = offset;
+    offset += bid_registers;
+    if (L.action_type == ActionType::kProgram) {
+      n.act = L.action_program.effective.data();
+      n.act_len = static_cast<std::uint32_t>(L.action_program.effective.size());
+      n.act_regs = offset;
+      offset += act_registers;
+    }
+    p.learners.push_back(n);
+  }
+  p.register_count = offset;
+  return p;
+}
+
+Policy make_gp_policy(const Program& program, std::uint32_t act_registers, RegisterMode mode) {
+  Policy p;
+  p.gp = true;
+  p.mode = mode;
+  p.act_registers = act_registers;
+  Policy::LearnerNode n{};
+  n.type = ActionType::kProgram;
+  n.act = program.effective.data();
+  n.act_len = static_cast<std::uint32_t>(program.effective.size());
+  n.act_regs = 0;
+  p.learners.push_back(n);
+  p.learner_ids.push_back(0);
+  p.register_count = act_registers;
+  return p;
+}
+
+void ExecutionContext::bind(const Policy& p) {
+  regs_.assign(p.register_count, 0.0);
+  team_visit_.assign(p.teams.size(), 0);
+  bid_stamp_.assign(p.learners.size(), 0);
+  bid_value_.assign(p.learners.size(), 0.0);
+  stamp_ = 0;
+}
+
+void ExecutionContext::reset_registers() { std::fill(regs_.begin(), regs_.end(), 0.0); }
+
+}  // namespace tpg
