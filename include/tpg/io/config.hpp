@@ -100,4 +100,7 @@ const char* to_string(Profile p);
 /// Throws ConfigError for an unknown preset name.
 std::vector<std::string> op_preset(const std::string& name, Profile profile);
 
+/// Every key a config file may contain at the top level, in the order to_toml writes them.
+std::vector<std::string> config_keys();
+
 }  // namespace tpg

@@ -1,0 +1,615 @@
+#include "tpg/io/config.hpp"
+
+// The only translation unit that sees toml++: it is a heavy header, and nothing else needs it.
+#include <toml++/toml.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <fstream>
+#include <initializer_list>
+#include <iterator>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <string_view>
+
+#include "tpg/core/instruction.hpp"
+
+namespace tpg {
+namespace {
+
+constexpr std::int64_t kU32Max = std::numeric_limits<std::uint32_t>::max();
+constexpr std::int64_t kI64Max = std::numeric_limits<std::int64_t>::max();
+
+// Every top-level key, in the order to_toml writes them.
+constexpr std::string_view kKeys[] = {
+    "profile", "algorithm", "action", "env", "frames", "seed", "checkpoint_every",                 //
+    "ops", "registers", "prog_maxInit", "prog_regs", "actProg_maxInit", "actProg_regs", "prog_max",  //
+    "mutation_loop", "inst_del", "inst_add", "inst_swp", "inst_mut",                                 //
+    "N", "G", "gap", "e", "rampancy", "population", "reevaluate_survivors", "g_hh",                  //
+    "team_min", "team_max", "team_maxInit", "lrnr_del", "lrnr_add", "lrnr_mut", "prog_mut",          //
+    "act_mut", "act_atom", "env_params"};
+
+constexpr std::array<std::string_view, 4> kPresetNames{"pytpg", "thesis-text", "full", "memory"};
+
+std::string lower(std::string_view s) {
+  std::string out(s);
+  for (char& c : out)
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+  return out;
+}
+
+// Optimal string alignment distance (Damerau-Levenshtein with adjacent transpositions), which counts
+// the usual typos (a doubled, dropped, wrong or swapped letter) as one edit each.
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  const std::size_t n = a.size(), m = b.size();
+  std::vector<std::vector<std::size_t>> d(n + 1, std::vector<std::size_t>(m + 1));
+  for (std::size_t i = 0; i <= n; ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= m; ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= n; ++i) {
+    for (std::size_t j = 1; j <= m; ++j) {
+      const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  }
+  return d[n][m];
+}
+
+// The closest candidate, if it is close enough to be a plausible typo. Case is ignored, so "n" finds
+// "N"; otherwise a name needs more letters than edits, which keeps one-letter names from "matching"
+// every other one-letter name.
+std::optional<std::string> closest(std::string_view name, const std::vector<std::string>& candidates) {
+  const std::string needle = lower(name);
+  const std::size_t limit = std::min<std::size_t>(3, std::max<std::size_t>(1, needle.size() / 3));
+  std::optional<std::string> best;
+  std::size_t best_d = std::numeric_limits<std::size_t>::max();
+  for (const std::string& c : candidates) {
+    const std::size_t d = edit_distance(needle, lower(c));
+    if (d < best_d && (d == 0 || (d <= limit && d < needle.size()))) {
+      best = c;
+      best_d = d;
+    }
+  }
+  return best;
+}
+
+std::string quote(std::string_view s) {
+  std::string out = "\"";
+  for (const char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    switch (ch) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      case '\r': out += "\\r"; break;
+      default:
+        if (c < 0x20 || c == 0x7f)
+          out += fmt::format("\\u{:04X}", c);
+        else
+          out += ch;
+    }
+  }
+  return out + "\"";
+}
+
+// Shortest text that reads back as the same double (fmt's "{}"), made a TOML float: "1" becomes
+// "1.0" so that the written file says what the value is.
+std::string format_double(double v) {
+  std::string s = fmt::format("{}", v);
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // 'n' covers inf and nan
+  return s;
+}
+
+std::string join_quoted(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + quote(n);
+  return out;
+}
+
+bool is_bare_key(std::string_view k) {
+  return !k.empty() && std::all_of(k.begin(), k.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+  });
+}
+
+std::string toml_key(std::string_view k) { return is_bare_key(k) ? std::string(k) : quote(k); }
+
+// A value as it would appear in the file, for error messages.
+std::string render(const toml::node& n) {
+  if (const auto* s = n.as_string()) return quote(s->get());
+  if (const auto* i = n.as_integer()) return fmt::format("{}", i->get());
+  if (const auto* f = n.as_floating_point()) return format_double(f->get());
+  if (const auto* b = n.as_boolean()) return b->get() ? "true" : "false";
+  if (const auto* a = n.as_array()) {
+    std::string out = "[";
+    for (std::size_t i = 0; i < a->size(); ++i) out += (i ? ", " : "") + render((*a)[i]);
+    return out + "]";
+  }
+  if (const auto* t = n.as_table()) {
+    std::string out = "{";
+    bool first = true;
+    for (auto&& [k, v] : *t) {
+      out += fmt::format("{} {} = {}", first ? "" : ",", toml_key(k.str()), render(v));
+      first = false;
+    }
+    return out + (first ? "}" : " }");
+  }
+  std::ostringstream os;  // dates and times: toml++ prints them in TOML syntax
+  n.visit([&os](auto&& v) { os << v; });
+  return os.str();
+}
+
+std::vector<std::string> pytpg_ops() { return {"add", "sub", "mul", "div", "neg_if_less", "cos"}; }
+std::vector<std::string> thesis_text_ops() { return {"add", "sub", "mul", "div", "neg_if_greater", "cos"}; }
+
+std::vector<std::string> all_op_names() {
+  std::vector<std::string> names;
+  for (std::uint8_t i = 0; i < kOpCount; ++i) names.emplace_back(op_name(static_cast<Op>(i)));
+  return names;
+}
+
+std::vector<std::string> preset_names() { return {kPresetNames.begin(), kPresetNames.end()}; }
+
+std::string unknown_preset_message(const std::string& name) {
+  std::string msg = fmt::format("unknown op preset {}; expected one of {}", quote(name), join_quoted(preset_names()));
+  if (auto s = closest(name, preset_names())) msg += fmt::format("; did you mean {}?", quote(*s));
+  return msg;
+}
+
+bool is_known_preset(const std::string& name) {
+  return std::find(kPresetNames.begin(), kPresetNames.end(), name) != kPresetNames.end();
+}
+
+// Reads one parsed document into a RunConfig. Every failure goes through fail(), so every message
+// starts with the file name and follows one of a few fixed shapes that tests can match.
+class Reader {
+ public:
+  Reader(const toml::table& root, const std::string& source) : root_(root), source_(source) {}
+
+  RunConfig read() {
+    reject_unknown_keys();
+    RunConfig c;
+    // The profile and the algorithm pick the defaults of other keys, so they come first.
+    get_enum("profile", {Profile::kPytpg, Profile::kThesisText}, c.profile);
+    get_enum("algorithm", {Algorithm::kGp, Algorithm::kSbb, Algorithm::kTpg}, c.algorithm);
+    apply_profile(c);
+
+    get_enum("action", {ActionKind::kDiscrete, ActionKind::kProgram}, c.action);
+    if (c.algorithm == Algorithm::kGp && c.action != ActionKind::kProgram)
+      fail(fmt::format("key 'action' = {} is not allowed with algorithm = \"gp\"; expected \"program\" (a GP "
+                       "agent is one action program, tpg-semantics.md section 2)",
+                       quote(to_string(c.action))));
+    read_env(c.env);
+    get_u32("frames", c.frames, 0, "a non-negative integer (0 = the environment's time limit)");
+    read_seed(c.seed);
+    get_u32("checkpoint_every", c.checkpoint_every, 0, "a non-negative integer (0 = only at the end)");
+    read_ops(c.ops, c.profile);
+    get_enum("registers", {RegisterMode::kEpisode, RegisterMode::kDecision}, c.registers);
+
+    EvolutionParams& p = c.evo;
+    get_u32("N", p.N, 2, "an integer >= 2");
+    get_u32("G", p.G, 1, "an integer >= 1");
+    get_double("gap", p.gap, "a number in (0, 1)", [](double v) { return v > 0 && v < 1; });
+    get_u32("e", p.e, 1, "an integer >= 1");
+    read_rampancy(p.rampancy);
+    get_u32("team_min", p.team_min, 2, "an integer >= 2");
+    get_u32("team_maxInit", p.team_maxInit, 0, "an integer >= team_min");
+    get_u32("team_max", p.team_max, 0, "0 (no bound) or an integer >= team_maxInit");
+    get_probability("lrnr_del", p.lrnr_del);
+    get_probability("lrnr_add", p.lrnr_add);
+    get_probability("lrnr_mut", p.lrnr_mut);
+    get_probability("prog_mut", p.prog_mut);
+    get_probability("act_mut", p.act_mut);
+    get_probability("act_atom", p.act_atom);
+    get_u32("prog_maxInit", p.prog_maxInit, 1, "an integer >= 1");
+    get_u32("prog_regs", p.prog_regs, 1, "an integer in [1, 64]", 64);
+    get_u32("actProg_maxInit", p.actProg_maxInit, 1, "an integer >= 1");
+    get_u32("actProg_regs", p.actProg_regs, 1, "an integer in [1, 64]", 64);
+    get_probability("inst_del", p.inst_del);
+    get_probability("inst_add", p.inst_add);
+    get_probability("inst_swp", p.inst_swp);
+    get_probability("inst_mut", p.inst_mut);
+    get_u32("prog_max", p.prog_max, 0, "0 (no cap) or an integer >= prog_maxInit and actProg_maxInit");
+    get_enum("mutation_loop", {MutationLoop::kUntilChanged, MutationLoop::kOnce}, p.mutation_loop);
+    get_enum("population", {PopulationMode::kRoots, PopulationMode::kTeams}, p.population);
+    get_bool("reevaluate_survivors", p.reevaluate_survivors);
+    get_u32("g_hh", p.g_hh, 0, "a non-negative integer (0 = off)");
+
+    check_relations(c);
+    return c;
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& what) const { throw ConfigError(source_ + ": " + what); }
+
+  [[noreturn]] void wrong_type(std::string_view key, const toml::node& n, std::string_view expect) const {
+    fail(fmt::format("key '{}' = {} has the wrong type; expected {}", key, render(n), expect));
+  }
+
+  [[noreturn]] void out_of_range(std::string_view key, const std::string& value, std::string_view expect) const {
+    fail(fmt::format("key '{}' = {} is out of range; expected {}", key, value, expect));
+  }
+
+  // For checks between two keys, where the value at fault may be a default the file never wrote.
+  std::string shown(std::string_view key, std::uint32_t value) const {
+    return root_.contains(key) ? fmt::format("{}", value) : fmt::format("{} (the default)", value);
+  }
+
+  const toml::node* find(std::string_view key) const { return root_.get(key); }
+
+  void reject_unknown_keys() const {
+    // toml::table iterates in key order; report the first unknown key in file order instead.
+    const toml::key* first = nullptr;
+    for (auto&& [k, v] : root_) {
+      if (std::find(std::begin(kKeys), std::end(kKeys), k.str()) != std::end(kKeys)) continue;
+      const auto pos = k.source().begin;
+      if (!first || pos.line < first->source().begin.line ||
+          (pos.line == first->source().begin.line && pos.column < first->source().begin.column))
+        first = &k;
+    }
+    if (!first) return;
+    const std::vector<std::string> known = config_keys();
+    if (auto s = closest(first->str(), known)) fail(fmt::format("unknown key '{}'; did you mean '{}'?", first->str(), *s));
+    std::string list;
+    for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+    fail(fmt::format("unknown key '{}'; the known keys are {}", first->str(), list));
+  }
+
+  // Keys whose defaults differ between the profiles (tpg-semantics.md sections 1, 3, 4 and 9).
+  static void apply_profile(RunConfig& c) {
+    EvolutionParams& p = c.evo;
+    const bool pytpg = c.profile == Profile::kPytpg;
+    c.ops = op_preset(to_string(c.profile), c.profile);
+    p.mutation_loop = pytpg ? MutationLoop::kOnce : MutationLoop::kUntilChanged;
+    p.population = pytpg ? PopulationMode::kRoots : PopulationMode::kTeams;
+    p.lrnr_add = pytpg ? 0.3 : 0.2;
+    p.prog_maxInit = pytpg ? 128 : 64;
+    p.actProg_maxInit = pytpg ? (c.algorithm == Algorithm::kGp ? 512 : 128) : 64;
+    // SBB is TPG without team pointers (thesis 2.5, tpg-semantics.md section 2).
+    if (c.algorithm == Algorithm::kSbb) p.act_atom = 1.0;
+  }
+
+  template <class E>
+  void get_enum(std::string_view key, std::initializer_list<E> values, E& out) const {
+    const toml::node* n = find(key);
+    if (!n) return;
+    std::vector<std::string> names;
+    for (E v : values) names.emplace_back(to_string(v));
+    const std::string expect = "one of " + join_quoted(names);
+    if (!n->is_string()) wrong_type(key, *n, expect);
+    const std::string& s = n->as_string()->get();
+    for (E v : values) {
+      if (s == to_string(v)) {
+        out = v;
+        return;
+      }
+    }
+    std::string msg = fmt::format("key '{}' = {} is not allowed; expected {}", key, quote(s), expect);
+    if (auto guess = closest(s, names)) msg += fmt::format("; did you mean {}?", quote(*guess));
+    fail(msg);
+  }
+
+  void get_u32(std::string_view key, std::uint32_t& out, std::int64_t lo, std::string_view expect,
+               std::int64_t hi = kU32Max) const {
+    const toml::node* n = find(key);
+    if (!n) return;
+    if (!n->is_integer()) wrong_type(key, *n, expect);
+    const std::int64_t v = n->as_integer()->get();
+    if (v > kU32Max) out_of_range(key, render(*n), fmt::format("{} that fits in 32 bits (at most {})", expect, kU32Max));
+    if (v < lo || v > hi) out_of_range(key, render(*n), expect);
+    out = static_cast<std::uint32_t>(v);
+  }
+
+  // TOML writes 1 and 1.0 differently; a probability of 1 is still a number, so integers are taken.
+  template <class Ok>
+  void get_double(std::string_view key, double& out, std::string_view expect, Ok ok) const {
+    const toml::node* n = find(key);
+    if (!n) return;
+    double v = 0;
+    if (const auto* f = n->as_floating_point())
+      v = f->get();
+    else if (const auto* i = n->as_integer())
+      v = static_cast<double>(i->get());
+    else
+      wrong_type(key, *n, expect);
+    if (!ok(v)) out_of_range(key, render(*n), expect);  // NaN fails every range too
+    out = v;
+  }
+
+  void get_probability(std::string_view key, double& out) const {
+    get_double(key, out, "a number in [0, 1]", [](double v) { return v >= 0 && v <= 1; });
+  }
+
+  void get_bool(std::string_view key, bool& out) const {
+    const toml::node* n = find(key);
+    if (!n) return;
+    if (!n->is_boolean()) wrong_type(key, *n, "a boolean (true or false)");
+    out = n->as_boolean()->get();
+  }
+
+  void read_seed(std::uint64_t& out) const {
+    // TOML integers are int64, so the upper bound comes with the format; only the sign is checked.
+    const std::string expect = fmt::format("an integer in [0, {}]", kI64Max);
+    const toml::node* n = find("seed");
+    if (!n) return;
+    if (!n->is_integer()) wrong_type("seed", *n, expect);
+    const std::int64_t v = n->as_integer()->get();
+    if (v < 0) out_of_range("seed", render(*n), expect);
+    out = static_cast<std::uint64_t>(v);
+  }
+
+  void read_env(EnvSpec& env) const {
+    if (const toml::node* n = find("env")) {
+      const std::string_view expect = "a Gymnasium id string such as \"CartPole-v1\"";
+      if (!n->is_string()) wrong_type("env", *n, expect);
+      const std::string& id = n->as_string()->get();
+      if (!is_env_id(id)) {
+        const std::vector<std::string> ids = env_ids();
+        std::string msg = fmt::format("key 'env' = {} is not a known environment; expected one of {}", quote(id),
+                                      join_quoted(ids));
+        if (auto s = closest(id, ids)) msg += fmt::format("; did you mean {}?", quote(*s));
+        fail(msg);
+      }
+      env.id = id;
+    }
+    // Names are the environment's business (make_env checks them); here only the values' types.
+    if (const toml::node* n = find("env_params")) {
+      const auto* t = n->as_table();
+      if (!t) wrong_type("env_params", *n, "a table of numbers, e.g. [env_params] g = 10.0");
+      for (auto&& [k, v] : *t) {
+        const std::string key = "env_params." + std::string(k.str());
+        const std::string_view expect = "a finite number";
+        double x = 0;
+        if (const auto* f = v.as_floating_point())
+          x = f->get();
+        else if (const auto* i = v.as_integer())
+          x = static_cast<double>(i->get());
+        else
+          wrong_type(key, v, expect);
+        if (!std::isfinite(x)) out_of_range(key, render(v), expect);
+        env.params[std::string(k.str())] = x;
+      }
+    }
+  }
+
+  void read_ops(std::vector<std::string>& ops, Profile profile) const {
+    const toml::node* n = find("ops");
+    if (!n) return;
+    const std::string expect = fmt::format("a preset name ({}) or a non-empty array of op names",
+                                           join_quoted(preset_names()));
+    if (const auto* s = n->as_string()) {
+      if (!is_known_preset(s->get())) fail(fmt::format("key 'ops' = {}: {}", render(*n), unknown_preset_message(s->get())));
+      ops = op_preset(s->get(), profile);  // "full" and "memory" extend the profile's preset
+    } else if (const auto* a = n->as_array()) {
+      ops.clear();
+      for (const toml::node& e : *a) {
+        if (!e.is_string()) wrong_type("ops", *n, expect);
+        ops.push_back(e.as_string()->get());
+      }
+      if (ops.empty()) out_of_range("ops", "[]", expect);
+    } else {
+      wrong_type("ops", *n, expect);
+    }
+    const std::vector<std::string> known = all_op_names();
+    for (std::size_t i = 0; i < ops.size(); ++i) {
+      const std::string& op = ops[i];
+      if (!op_from_name(op)) {
+        std::string msg = fmt::format("key 'ops' = {} has the unknown op {}; expected op names from {}", render(*n),
+                                      quote(op), join_quoted(known));
+        if (auto s = closest(op, known)) msg += fmt::format("; did you mean {}?", quote(*s));
+        fail(msg);
+      }
+      if (op == "read" || op == "write")
+        fail(fmt::format("key 'ops' = {} includes {}, which is not available yet: the memory ops arrive with the "
+                         "probabilistic indexed memory (thesis 5.4), which is not implemented yet",
+                         render(*n), quote(op)));
+      if (std::find(ops.begin(), ops.begin() + static_cast<std::ptrdiff_t>(i), op) != ops.begin() + static_cast<std::ptrdiff_t>(i))
+        fail(fmt::format("key 'ops' = {} lists {} twice; expected each op at most once", render(*n), quote(op)));
+    }
+  }
+
+  void read_rampancy(Rampancy& r) const {
+    const toml::node* n = find("rampancy");
+    if (!n) return;
+    const std::string_view expect =
+        "an array [freq, r_min, r_max] of integers with 1 <= r_min <= r_max (freq = 0 turns rampancy off)";
+    const auto* a = n->as_array();
+    if (!a || a->size() != 3 || !a->is_homogeneous(toml::node_type::integer)) wrong_type("rampancy", *n, expect);
+    std::array<std::int64_t, 3> v{};
+    for (std::size_t i = 0; i < 3; ++i) {
+      v[i] = (*a)[i].as_integer()->get();
+      if (v[i] < 0 || v[i] > kU32Max) out_of_range("rampancy", render(*n), expect);
+    }
+    if (v[1] < 1 || v[1] > v[2]) out_of_range("rampancy", render(*n), expect);
+    r = {static_cast<std::uint32_t>(v[0]), static_cast<std::uint32_t>(v[1]), static_cast<std::uint32_t>(v[2])};
+  }
+
+  void check_relations(const RunConfig& c) const {
+    const EvolutionParams& p = c.evo;
+    if (p.team_maxInit < p.team_min)
+      out_of_range("team_maxInit", shown("team_maxInit", p.team_maxInit),
+                   fmt::format("an integer >= team_min ({})", p.team_min));
+    if (p.team_max != 0 && p.team_max < p.team_maxInit)
+      out_of_range("team_max", shown("team_max", p.team_max),
+                   fmt::format("0 (no bound) or an integer >= team_maxInit ({})", p.team_maxInit));
+    if (p.prog_max != 0 && (p.prog_max < p.prog_maxInit || p.prog_max < p.actProg_maxInit))
+      out_of_range("prog_max", shown("prog_max", p.prog_max),
+                   fmt::format("0 (no cap) or an integer >= prog_maxInit ({}) and actProg_maxInit ({})",
+                               p.prog_maxInit, p.actProg_maxInit));
+    if (c.algorithm == Algorithm::kSbb && p.act_atom != 1.0)
+      fail(fmt::format("key 'act_atom' = {} is not allowed with algorithm = \"sbb\"; expected 1.0 (SBB has no team "
+                       "pointers; leave act_atom out and it is set to 1)",
+                       format_double(p.act_atom)));
+    // Both loops below repeat until something changes (thesis 2.5.2, Algorithm 2): with these
+    // probabilities at zero they would never end.
+    if (p.prog_mut == 0 && p.act_mut == 0)
+      fail("keys 'prog_mut' = 0 and 'act_mut' = 0 are both zero; expected at least one > 0 (learner mutation "
+           "repeats until one of them fires)");
+    if (p.mutation_loop == MutationLoop::kUntilChanged && p.inst_add == 0 && p.inst_mut == 0)
+      fail("keys 'inst_add' = 0 and 'inst_mut' = 0 are both zero with mutation_loop = \"until_changed\"; expected "
+           "at least one > 0 (only they always change a program, and the loop repeats until it changes)");
+  }
+
+  const toml::table& root_;
+  const std::string& source_;
+};
+
+}  // namespace
+
+std::vector<std::string> config_keys() { return {std::begin(kKeys), std::end(kKeys)}; }
+
+std::vector<std::string> op_preset(const std::string& name, Profile profile) {
+  std::vector<std::string> base = profile == Profile::kPytpg ? pytpg_ops() : thesis_text_ops();
+  if (name == "pytpg") return pytpg_ops();
+  if (name == "thesis-text") return thesis_text_ops();
+  if (name == "full") {
+    base.insert(base.end(), {"log", "exp"});
+    return base;
+  }
+  if (name == "memory") {
+    base.insert(base.end(), {"read", "write"});
+    return base;
+  }
+  throw ConfigError(unknown_preset_message(name));
+}
+
+RunConfig parse_config(const std::string& toml_text, const std::string& source) {
+  toml::table root;
+  try {
+    root = toml::parse(toml_text, source);
+  } catch (const toml::parse_error& e) {
+    throw ConfigError(fmt::format("{}: TOML syntax error at line {}, column {}: {}", source, e.source().begin.line,
+                                  e.source().begin.column, e.description()));
+  }
+  return Reader(root, source).read();
+}
+
+RunConfig load_config(const std::filesystem::path& path) {
+  const std::string source = path.string();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(source + ": cannot open the config file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw ConfigError(source + ": cannot read the config file");
+  return parse_config(text.str(), source);
+}
+
+std::string to_toml(const RunConfig& c) {
+  const EvolutionParams& p = c.evo;
+  std::string out;
+  auto line = [&out](std::string_view key, const std::string& value) { out += fmt::format("{} = {}\n", key, value); };
+  auto u = [](std::uint64_t v) { return fmt::format("{}", v); };
+  auto s = [](const char* v) { return quote(v); };
+  auto d = [](double v) { return format_double(v); };
+
+  out += "# tpg run configuration, fully resolved: every key is written, so the profile only documents\n"
+         "# where the values came from. Keys keep the thesis's names (Table 6.1).\n\n";
+  out += "# Run\n";
+  line("profile", s(to_string(c.profile)));
+  line("algorithm", s(to_string(c.algorithm)));
+  line("action", s(to_string(c.action)));
+  line("env", quote(c.env.id));
+  line("frames", u(c.frames));
+  line("seed", u(c.seed));
+  line("checkpoint_every", u(c.checkpoint_every));
+
+  out += "\n# Programs (thesis 2.4.1, Algorithm 2)\n";
+  std::string ops = "[";
+  for (std::size_t i = 0; i < c.ops.size(); ++i) ops += (i ? ", " : "") + quote(c.ops[i]);
+  line("ops", ops + "]");
+  line("registers", s(to_string(c.registers)));
+  line("prog_maxInit", u(p.prog_maxInit));
+  line("prog_regs", u(p.prog_regs));
+  line("actProg_maxInit", u(p.actProg_maxInit));
+  line("actProg_regs", u(p.actProg_regs));
+  line("prog_max", u(p.prog_max));
+  line("mutation_loop", s(to_string(p.mutation_loop)));
+  line("inst_del", d(p.inst_del));
+  line("inst_add", d(p.inst_add));
+  line("inst_swp", d(p.inst_swp));
+  line("inst_mut", d(p.inst_mut));
+
+  out += "\n# Generation loop and selection (Algorithm 1); rampancy = [freq, r_min, r_max] (thesis 4.4)\n";
+  line("N", u(p.N));
+  line("G", u(p.G));
+  line("gap", d(p.gap));
+  line("e", u(p.e));
+  line("rampancy", fmt::format("[{}, {}, {}]", p.rampancy.freq, p.rampancy.r_min, p.rampancy.r_max));
+  line("population", s(to_string(p.population)));
+  line("reevaluate_survivors", p.reevaluate_survivors ? "true" : "false");
+  line("g_hh", u(p.g_hh));
+
+  out += "\n# Team mutation (thesis 2.5.2, 2.6.2)\n";
+  line("team_min", u(p.team_min));
+  line("team_max", u(p.team_max));
+  line("team_maxInit", u(p.team_maxInit));
+  line("lrnr_del", d(p.lrnr_del));
+  line("lrnr_add", d(p.lrnr_add));
+  line("lrnr_mut", d(p.lrnr_mut));
+  line("prog_mut", d(p.prog_mut));
+  line("act_mut", d(p.act_mut));
+  line("act_atom", d(p.act_atom));
+
+  // A table header captures every key after it, so the table goes last.
+  out += "\n# Environment parameters (checked by the environment)\n[env_params]\n";
+  for (const auto& [k, v] : c.env.params) line(toml_key(k), d(v));
+  return out;
+}
+
+const char* to_string(Algorithm a) {
+  switch (a) {
+    case Algorithm::kGp: return "gp";
+    case Algorithm::kSbb: return "sbb";
+    case Algorithm::kTpg: return "tpg";
+  }
+  return "?";
+}
+
+const char* to_string(ActionKind a) {
+  switch (a) {
+    case ActionKind::kDiscrete: return "discrete";
+    case ActionKind::kProgram: return "program";
+  }
+  return "?";
+}
+
+const char* to_string(PopulationMode p) {
+  switch (p) {
+    case PopulationMode::kRoots: return "roots";
+    case PopulationMode::kTeams: return "teams";
+  }
+  return "?";
+}
+
+const char* to_string(RegisterMode r) {
+  switch (r) {
+    case RegisterMode::kEpisode: return "episode";
+    case RegisterMode::kDecision: return "decision";
+  }
+  return "?";
+}
+
+const char* to_string(MutationLoop m) {
+  switch (m) {
+    case MutationLoop::kUntilChanged: return "until_changed";
+    case MutationLoop::kOnce: return "once";
+  }
+  return "?";
+}
+
+const char* to_string(Profile p) {
+  switch (p) {
+    case Profile::kPytpg: return "pytpg";
+    case Profile::kThesisText: return "thesis-text";
+  }
+  return "?";
+}
+
+}  // namespace tpg

@@ -1,0 +1,401 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "tpg/io/config.hpp"
+
+namespace {
+
+using tpg::ConfigError;
+using tpg::parse_config;
+using tpg::RunConfig;
+
+using Ops = std::vector<std::string>;
+const Ops kPytpgOps{"add", "sub", "mul", "div", "neg_if_less", "cos"};
+const Ops kThesisOps{"add", "sub", "mul", "div", "neg_if_greater", "cos"};
+
+RunConfig parse(const std::string& text) { return parse_config(text, "configs/x.toml"); }
+
+// The message of the ConfigError that parsing `text` throws, or "" if it does not throw.
+std::string error_of(const std::string& text) {
+  try {
+    parse(text);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+#define EXPECT_ERROR(text, ...)                                                        \
+  do {                                                                                 \
+    const std::string msg_ = error_of(text);                                           \
+    ASSERT_FALSE(msg_.empty()) << "no error for: " << (text);                          \
+    for (const std::string& part_ : std::vector<std::string>{__VA_ARGS__})             \
+      EXPECT_NE(msg_.find(part_), std::string::npos) << "missing '" << part_ << "' in: " << msg_; \
+  } while (0)
+
+TEST(Config, PytpgDefaultsAreTheStructsPlusItsOpSet) {
+  const RunConfig c = parse("");
+  RunConfig expected;
+  expected.ops = kPytpgOps;
+  EXPECT_EQ(c, expected);
+  EXPECT_EQ(c.profile, tpg::Profile::kPytpg);
+  EXPECT_EQ(c.evo.mutation_loop, tpg::MutationLoop::kOnce);
+  EXPECT_EQ(c.evo.population, tpg::PopulationMode::kRoots);
+  EXPECT_EQ(c.evo.lrnr_add, 0.3);
+  EXPECT_EQ(c.evo.prog_maxInit, 128u);
+  EXPECT_EQ(c.evo.actProg_maxInit, 128u);
+  EXPECT_EQ(c.evo.act_atom, 0.8);
+  EXPECT_EQ(c.evo.N, 360u);
+  EXPECT_EQ(c.env.id, "CartPole-v1");
+}
+
+TEST(Config, ThesisTextDefaults) {
+  const RunConfig c = parse("profile = \"thesis-text\"");
+  EXPECT_EQ(c.profile, tpg::Profile::kThesisText);
+  EXPECT_EQ(c.ops, kThesisOps);
+  EXPECT_EQ(c.evo.mutation_loop, tpg::MutationLoop::kUntilChanged);
+  EXPECT_EQ(c.evo.population, tpg::PopulationMode::kTeams);
+  EXPECT_EQ(c.evo.lrnr_add, 0.2);
+  EXPECT_EQ(c.evo.prog_maxInit, 64u);
+  EXPECT_EQ(c.evo.actProg_maxInit, 64u);
+  // Shared defaults (Table 6.1) are untouched.
+  EXPECT_EQ(c.evo.lrnr_del, 0.3);
+  EXPECT_EQ(c.evo.team_max, 4u);
+}
+
+TEST(Config, GpActionProgramLengthDependsOnProfile) {
+  EXPECT_EQ(parse("algorithm = \"gp\"").evo.actProg_maxInit, 512u);
+  EXPECT_EQ(parse("algorithm = \"gp\"\nprofile = \"thesis-text\"").evo.actProg_maxInit, 64u);
+  EXPECT_EQ(parse("algorithm = \"tpg\"").evo.actProg_maxInit, 128u);
+}
+
+TEST(Config, ProfileIsReadFirstWhereverItStands) {
+  const RunConfig c = parse("N = 10\nprofile = \"thesis-text\"\n");
+  EXPECT_EQ(c.evo.N, 10u);
+  EXPECT_EQ(c.evo.lrnr_add, 0.2);
+}
+
+TEST(Config, ExplicitKeysOverrideProfileDefaults) {
+  const RunConfig c = parse(R"(
+profile = "thesis-text"
+lrnr_add = 0.35
+mutation_loop = "once"
+population = "roots"
+prog_maxInit = 100
+ops = ["add", "cos"]
+)");
+  EXPECT_EQ(c.evo.lrnr_add, 0.35);
+  EXPECT_EQ(c.evo.mutation_loop, tpg::MutationLoop::kOnce);
+  EXPECT_EQ(c.evo.population, tpg::PopulationMode::kRoots);
+  EXPECT_EQ(c.evo.prog_maxInit, 100u);
+  EXPECT_EQ(c.ops, (Ops{"add", "cos"}));
+  EXPECT_EQ(c.evo.actProg_maxInit, 64u);  // not overridden: still the profile's
+}
+
+TEST(Config, EveryKeyIsRead) {
+  const RunConfig c = parse(R"(
+profile = "pytpg"
+algorithm = "tpg"
+action = "discrete"
+env = "Pendulum-v1"
+frames = 1600
+seed = 9223372036854775807
+checkpoint_every = 0
+ops = ["add", "neg", "exp"]
+registers = "decision"
+prog_maxInit = 10
+prog_regs = 64
+actProg_maxInit = 11
+actProg_regs = 1
+prog_max = 20
+mutation_loop = "until_changed"
+inst_del = 0.1
+inst_add = 0.2
+inst_swp = 1
+inst_mut = 0
+N = 2
+G = 1
+gap = 0.25
+e = 3
+rampancy = [1, 5, 5]
+population = "teams"
+reevaluate_survivors = true
+g_hh = 100
+team_min = 12
+team_max = 12
+team_maxInit = 12
+lrnr_del = 0.7
+lrnr_add = 0.7
+lrnr_mut = 0.6
+prog_mut = 0.4
+act_mut = 0.2
+act_atom = 0.5
+[env_params]
+g = 9.81
+length = 2
+)");
+  EXPECT_EQ(c.action, tpg::ActionKind::kDiscrete);
+  EXPECT_EQ(c.env.id, "Pendulum-v1");
+  EXPECT_EQ(c.env.params, (std::map<std::string, double>{{"g", 9.81}, {"length", 2.0}}));
+  EXPECT_EQ(c.frames, 1600u);
+  EXPECT_EQ(c.seed, 9223372036854775807ull);
+  EXPECT_EQ(c.checkpoint_every, 0u);
+  EXPECT_EQ(c.ops, (Ops{"add", "neg", "exp"}));
+  EXPECT_EQ(c.registers, tpg::RegisterMode::kDecision);
+  const tpg::EvolutionParams& p = c.evo;
+  EXPECT_EQ(p.prog_maxInit, 10u);
+  EXPECT_EQ(p.prog_regs, 64u);
+  EXPECT_EQ(p.actProg_maxInit, 11u);
+  EXPECT_EQ(p.actProg_regs, 1u);
+  EXPECT_EQ(p.prog_max, 20u);
+  EXPECT_EQ(p.mutation_loop, tpg::MutationLoop::kUntilChanged);
+  EXPECT_EQ(p.inst_del, 0.1);
+  EXPECT_EQ(p.inst_add, 0.2);
+  EXPECT_EQ(p.inst_swp, 1.0);
+  EXPECT_EQ(p.inst_mut, 0.0);
+  EXPECT_EQ(p.N, 2u);
+  EXPECT_EQ(p.G, 1u);
+  EXPECT_EQ(p.gap, 0.25);
+  EXPECT_EQ(p.e, 3u);
+  EXPECT_EQ(p.rampancy, (tpg::Rampancy{1, 5, 5}));
+  EXPECT_EQ(p.population, tpg::PopulationMode::kTeams);
+  EXPECT_TRUE(p.reevaluate_survivors);
+  EXPECT_EQ(p.g_hh, 100u);
+  EXPECT_EQ(p.team_min, 12u);
+  EXPECT_EQ(p.team_max, 12u);
+  EXPECT_EQ(p.team_maxInit, 12u);
+  EXPECT_EQ(p.lrnr_del, 0.7);
+  EXPECT_EQ(p.lrnr_add, 0.7);
+  EXPECT_EQ(p.lrnr_mut, 0.6);
+  EXPECT_EQ(p.prog_mut, 0.4);
+  EXPECT_EQ(p.act_mut, 0.2);
+  EXPECT_EQ(p.act_atom, 0.5);
+}
+
+TEST(Config, OpPresets) {
+  using tpg::Profile;
+  EXPECT_EQ(tpg::op_preset("pytpg", Profile::kThesisText), kPytpgOps);
+  EXPECT_EQ(tpg::op_preset("thesis-text", Profile::kPytpg), kThesisOps);
+  Ops full = kPytpgOps;
+  full.insert(full.end(), {"log", "exp"});
+  EXPECT_EQ(tpg::op_preset("full", Profile::kPytpg), full);
+  Ops memory = kThesisOps;
+  memory.insert(memory.end(), {"read", "write"});
+  EXPECT_EQ(tpg::op_preset("memory", Profile::kThesisText), memory);
+  try {
+    tpg::op_preset("ful", Profile::kPytpg);
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean \"full\"?"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Config, PresetNameInFileFollowsTheProfile) {
+  Ops full = kThesisOps;
+  full.insert(full.end(), {"log", "exp"});
+  EXPECT_EQ(parse("profile = \"thesis-text\"\nops = \"full\"").ops, full);
+  EXPECT_EQ(parse("ops = \"thesis-text\"").ops, kThesisOps);
+}
+
+TEST(Config, SbbForcesActAtom) {
+  EXPECT_EQ(parse("algorithm = \"sbb\"").evo.act_atom, 1.0);
+  EXPECT_EQ(parse("algorithm = \"sbb\"\nact_atom = 1").evo.act_atom, 1.0);
+  EXPECT_ERROR("algorithm = \"sbb\"\nact_atom = 0.8", "configs/x.toml: key 'act_atom' = 0.8", "sbb",
+               "no team pointers");
+}
+
+TEST(Config, GpRequiresActionPrograms) {
+  EXPECT_EQ(parse("algorithm = \"gp\"").action, tpg::ActionKind::kProgram);
+  EXPECT_ERROR("algorithm = \"gp\"\naction = \"discrete\"", "configs/x.toml: key 'action' = \"discrete\"",
+               "expected \"program\"");
+}
+
+TEST(Config, IntegersAreAcceptedForNumbers) {
+  EXPECT_EQ(parse("lrnr_del = 1").evo.lrnr_del, 1.0);
+  EXPECT_EQ(parse("[env_params]\ng = 10").env.params.at("g"), 10.0);
+}
+
+TEST(Config, RangeErrors) {
+  EXPECT_ERROR("gap = 1.5", "configs/x.toml: key 'gap' = 1.5 is out of range; expected a number in (0, 1)");
+  EXPECT_ERROR("gap = 0", "key 'gap' = 0 is out of range");
+  EXPECT_ERROR("lrnr_del = -0.1", "key 'lrnr_del' = -0.1 is out of range; expected a number in [0, 1]");
+  EXPECT_ERROR("inst_mut = nan", "key 'inst_mut' = nan is out of range");
+  EXPECT_ERROR("N = 1", "key 'N' = 1 is out of range; expected an integer >= 2");
+  EXPECT_ERROR("G = 0", "key 'G' = 0 is out of range; expected an integer >= 1");
+  EXPECT_ERROR("e = 0", "key 'e' = 0 is out of range; expected an integer >= 1");
+  EXPECT_ERROR("team_min = 1", "key 'team_min' = 1 is out of range; expected an integer >= 2");
+  EXPECT_ERROR("team_min = 3", "key 'team_maxInit' = 2 (the default) is out of range; expected an integer >= team_min (3)");
+  EXPECT_ERROR("team_maxInit = 5", "key 'team_max' = 4 (the default) is out of range",
+               "expected 0 (no bound) or an integer >= team_maxInit (5)");
+  EXPECT_EQ(parse("team_maxInit = 5\nteam_max = 0").evo.team_max, 0u);
+  EXPECT_ERROR("prog_regs = 65", "key 'prog_regs' = 65 is out of range; expected an integer in [1, 64]");
+  EXPECT_ERROR("actProg_regs = 0", "key 'actProg_regs' = 0 is out of range; expected an integer in [1, 64]");
+  EXPECT_ERROR("prog_maxInit = 0", "key 'prog_maxInit' = 0 is out of range; expected an integer >= 1");
+  EXPECT_ERROR("actProg_maxInit = 0", "key 'actProg_maxInit' = 0 is out of range; expected an integer >= 1");
+  EXPECT_ERROR("prog_max = 100", "key 'prog_max' = 100 is out of range", "prog_maxInit (128)");
+  EXPECT_ERROR("G = 4294967296", "key 'G' = 4294967296 is out of range", "at most 4294967295");
+  EXPECT_EQ(parse("G = 4294967295").evo.G, 4294967295u);
+  EXPECT_ERROR("frames = -1", "key 'frames' = -1 is out of range; expected a non-negative integer");
+  EXPECT_ERROR("seed = -1", "key 'seed' = -1 is out of range; expected an integer in [0, 9223372036854775807]");
+  EXPECT_ERROR("rampancy = [5, 6, 5]", "key 'rampancy' = [5, 6, 5] is out of range", "1 <= r_min <= r_max");
+  EXPECT_ERROR("rampancy = [5, 0, 5]", "key 'rampancy' = [5, 0, 5] is out of range");
+  EXPECT_ERROR("rampancy = [-1, 1, 1]", "key 'rampancy' = [-1, 1, 1] is out of range");
+  EXPECT_ERROR("[env_params]\ng = inf", "key 'env_params.g' = inf is out of range; expected a finite number");
+}
+
+TEST(Config, TypeErrors) {
+  EXPECT_ERROR("N = \"ten\"", "configs/x.toml: key 'N' = \"ten\" has the wrong type; expected an integer >= 2");
+  EXPECT_ERROR("N = 3.5", "key 'N' = 3.5 has the wrong type; expected an integer >= 2");
+  EXPECT_ERROR("N = 3.0", "key 'N' = 3.0 has the wrong type");
+  EXPECT_ERROR("gap = \"0.5\"", "key 'gap' = \"0.5\" has the wrong type; expected a number in (0, 1)");
+  EXPECT_ERROR("reevaluate_survivors = 1", "key 'reevaluate_survivors' = 1 has the wrong type; expected a boolean");
+  EXPECT_ERROR("rampancy = 5", "key 'rampancy' = 5 has the wrong type; expected an array [freq, r_min, r_max]");
+  EXPECT_ERROR("rampancy = [5, 5]", "key 'rampancy' = [5, 5] has the wrong type");
+  EXPECT_ERROR("rampancy = [5, 5.0, 5]", "key 'rampancy' = [5, 5.0, 5] has the wrong type");
+  EXPECT_ERROR("population = 1", "key 'population' = 1 has the wrong type; expected one of \"roots\", \"teams\"");
+  EXPECT_ERROR("env = 3", "key 'env' = 3 has the wrong type; expected a Gymnasium id string");
+  EXPECT_ERROR("env_params = 3", "key 'env_params' = 3 has the wrong type; expected a table of numbers");
+  EXPECT_ERROR("[env_params]\ng = \"x\"", "key 'env_params.g' = \"x\" has the wrong type; expected a finite number");
+  EXPECT_ERROR("ops = 3", "key 'ops' = 3 has the wrong type; expected a preset name");
+  EXPECT_ERROR("ops = [\"add\", 3]", "key 'ops' = [\"add\", 3] has the wrong type");
+  EXPECT_ERROR("seed = 1.0", "key 'seed' = 1.0 has the wrong type");
+}
+
+TEST(Config, ChoiceErrors) {
+  EXPECT_ERROR("population = \"rootz\"",
+               "configs/x.toml: key 'population' = \"rootz\" is not allowed; expected one of \"roots\", \"teams\"; "
+               "did you mean \"roots\"?");
+  EXPECT_ERROR("mutation_loop = \"until-changed\"", "did you mean \"until_changed\"?");
+  EXPECT_ERROR("profile = \"thesis\"", "key 'profile' = \"thesis\" is not allowed",
+               "expected one of \"pytpg\", \"thesis-text\"");
+  EXPECT_ERROR("algorithm = \"neat\"", "key 'algorithm' = \"neat\" is not allowed; expected one of \"gp\", \"sbb\", \"tpg\"");
+  EXPECT_ERROR("action = \"continuous\"", "key 'action' = \"continuous\" is not allowed");
+  EXPECT_ERROR("registers = \"Episode\"", "did you mean \"episode\"?");
+}
+
+TEST(Config, UnknownKeys) {
+  EXPECT_ERROR("lrnr_dell = 0.3", "configs/x.toml: unknown key 'lrnr_dell'; did you mean 'lrnr_del'?");
+  EXPECT_ERROR("team_maxinit = 3", "unknown key 'team_maxinit'; did you mean 'team_maxInit'?");
+  EXPECT_ERROR("n = 3", "unknown key 'n'; did you mean 'N'?");
+  EXPECT_ERROR("rampnacy = [1, 1, 1]", "did you mean 'rampancy'?");
+  const std::string far = error_of("completely_different = 1");
+  EXPECT_NE(far.find("unknown key 'completely_different'; the known keys are profile, algorithm"), std::string::npos)
+      << far;
+  EXPECT_ERROR("[evo]\nN = 3", "unknown key 'evo'");
+  EXPECT_ERROR("[[runs]]\nN = 3", "unknown key 'runs'");
+  // The first unknown key in the file, not in toml++'s (alphabetical) order.
+  EXPECT_ERROR("zz = 1\naa = 2", "unknown key 'zz'");
+}
+
+TEST(Config, OpErrors) {
+  EXPECT_ERROR("ops = []", "configs/x.toml: key 'ops' = [] is out of range; expected a preset name");
+  EXPECT_ERROR("ops = [\"add\", \"sub\", \"add\"]", "key 'ops' = [\"add\", \"sub\", \"add\"] lists \"add\" twice");
+  EXPECT_ERROR("ops = [\"add\", \"neg_if_lss\"]", "has the unknown op \"neg_if_lss\"", "expected op names from \"add\"",
+               "did you mean \"neg_if_less\"?");
+  EXPECT_ERROR("ops = \"ful\"", "key 'ops' = \"ful\"", "unknown op preset \"ful\"", "did you mean \"full\"?");
+  EXPECT_ERROR("ops = [\"add\", \"read\"]", "includes \"read\", which is not available yet",
+               "probabilistic indexed memory");
+  EXPECT_ERROR("ops = \"memory\"", "key 'ops' = \"memory\" includes \"read\"", "not implemented yet");
+}
+
+TEST(Config, EnvErrors) {
+  EXPECT_ERROR("env = \"CartPol-v1\"", "configs/x.toml: key 'env' = \"CartPol-v1\" is not a known environment",
+               "\"CartPole-v1\"", "did you mean \"CartPole-v1\"?");
+  EXPECT_EQ(parse("env = \"Pendulum-v1\"").env.id, "Pendulum-v1");
+}
+
+TEST(Config, MutationLoopsThatCouldNeverEnd) {
+  EXPECT_ERROR("prog_mut = 0\nact_mut = 0", "keys 'prog_mut' = 0 and 'act_mut' = 0 are both zero");
+  EXPECT_ERROR("profile = \"thesis-text\"\ninst_add = 0\ninst_mut = 0", "keys 'inst_add' = 0 and 'inst_mut' = 0");
+  EXPECT_NO_THROW(parse("inst_add = 0\ninst_mut = 0"));  // mutation_loop = "once" ends anyway
+}
+
+TEST(Config, SyntaxErrorsGiveLineAndColumn) {
+  const std::string msg = error_of("N = 10\nG = \n");
+  EXPECT_NE(msg.find("configs/x.toml: TOML syntax error at line 2, column"), std::string::npos) << msg;
+  EXPECT_NE(error_of("N = 1\nN = 2").find("TOML syntax error at line 2"), std::string::npos);
+}
+
+TEST(Config, LoadConfigNamesThePath) {
+  try {
+    tpg::load_config("/nonexistent/run.toml");
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/run.toml: cannot open"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Config, ToTomlWritesEveryKeyOnce) {
+  RunConfig c = parse("");
+  c.env.params["g"] = 10.0;
+  const std::string text = tpg::to_toml(c);
+  for (const std::string& key : tpg::config_keys()) {
+    const std::string pattern = key == "env_params" ? "\n[env_params]\n" : "\n" + key + " = ";
+    const auto first = text.find(pattern);
+    ASSERT_NE(first, std::string::npos) << key << " missing in:\n" << text;
+    EXPECT_EQ(text.find(pattern, first + 1), std::string::npos) << key << " written twice";
+  }
+  EXPECT_NE(text.find("\nops = [\"add\", \"sub\", \"mul\", \"div\", \"neg_if_less\", \"cos\"]\n"), std::string::npos);
+  EXPECT_NE(text.find("\nrampancy = [0, 1, 1]\n"), std::string::npos);
+  EXPECT_NE(text.find("\ngap = 0.5\n"), std::string::npos);
+  EXPECT_NE(text.find("\n[env_params]\ng = 10.0\n"), std::string::npos);
+}
+
+TEST(Config, RoundTrip) {
+  std::vector<RunConfig> configs;
+  configs.push_back(parse(""));
+  configs.push_back(parse("profile = \"thesis-text\"\nalgorithm = \"sbb\""));
+  configs.push_back(parse("algorithm = \"gp\"\nops = \"full\"\nregisters = \"decision\"\nseed = 9223372036854775807"));
+  RunConfig odd = parse(R"(
+profile = "thesis-text"
+action = "discrete"
+env = "MountainCarContinuous-v0"
+ops = ["cos", "neg"]
+gap = 0.1
+lrnr_del = 0.30000000000000004
+inst_swp = 1e-300
+act_atom = 0.123456789012345678
+rampancy = [4294967295, 1, 4294967295]
+team_max = 0
+prog_max = 4294967295
+reevaluate_survivors = true
+)");
+  odd.env.params = {{"g", 9.80665}, {"tiny", 5e-324}, {"big", 1.7976931348623157e308}, {"neg", -0.0},
+                    {"odd key", 1.0 / 3.0}, {"x.y", 1e16}};
+  configs.push_back(odd);
+  for (const RunConfig& c : configs) {
+    const std::string text = tpg::to_toml(c);
+    EXPECT_EQ(parse_config(text, "round-trip.toml"), c) << text;
+    EXPECT_EQ(tpg::to_toml(parse_config(text, "round-trip.toml")), text);
+  }
+}
+
+TEST(Config, ShippedConfigsParse) {
+  std::size_t count = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(TPG_CONFIGS_DIR)) {
+    if (!entry.is_regular_file() || entry.path().extension() != ".toml") continue;
+    ++count;
+    SCOPED_TRACE(entry.path().string());
+    RunConfig c;
+    EXPECT_NO_THROW(c = tpg::load_config(entry.path()));
+    EXPECT_EQ(parse_config(tpg::to_toml(c), entry.path().string()), c);
+  }
+  EXPECT_GE(count, 3u);
+}
+
+TEST(Config, ShippedStartingPoints) {
+  const std::filesystem::path dir = TPG_CONFIGS_DIR;
+  const RunConfig cartpole = tpg::load_config(dir / "cartpole_tpgd.toml");
+  EXPECT_EQ(cartpole.env.id, "CartPole-v1");
+  EXPECT_EQ(cartpole.action, tpg::ActionKind::kDiscrete);
+  EXPECT_EQ(tpg::load_config(dir / "mountaincar_tpgr.toml").env.id, "MountainCarContinuous-v0");
+  const RunConfig pendulum = tpg::load_config(dir / "pendulum_tpgr.toml");
+  EXPECT_EQ(pendulum.env.id, "Pendulum-v1");
+  EXPECT_EQ(pendulum.action, tpg::ActionKind::kProgram);
+}
+
+}  // namespace
