@@ -1,1 +1,265 @@
-int main() { return 0; }
+// The `tpg` command: train, eval, play, inspect.
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <fmt/format.h>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
+#include "tpg/eval/episode.hpp"
+#include "tpg/eval/summary.hpp"
+#include "tpg/evolve/trainer.hpp"
+#include "tpg/graph/complexity.hpp"
+#include "tpg/io/files.hpp"
+#include "tpg/version.hpp"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) {
+  if (g_stop.exchange(true)) std::_Exit(130);  // a second signal exits at once
+}
+
+std::string hms(double s) {
+  const long t = static_cast<long>(s + 0.5);
+  return fmt::format("{}:{:02}:{:02}", t / 3600, (t / 60) % 60, t % 60);
+}
+
+int cmd_train(const std::string& config_path, const std::string& resume_dir, std::string out, int threads,
+              std::optional<std::uint64_t> seed, std::optional<std::uint32_t> generations) {
+  std::unique_ptr<tpg::Trainer> trainer;
+  if (!resume_dir.empty()) {
+    trainer = tpg::Trainer::resume(resume_dir, threads);
+    // Extending a resumed run changes only the stopping point, never the results so far.
+    if (generations) trainer->set_total_generations(*generations);
+  } else {
+    tpg::RunConfig cfg = tpg::load_config(config_path);
+    if (seed) cfg.seed = *seed;
+    if (generations) cfg.evo.G = *generations;
+    if (out.empty()) out = "runs/" + std::filesystem::path(config_path).stem().string() + "-s" + std::to_string(cfg.seed);
+    trainer = std::make_unique<tpg::Trainer>(cfg, out, threads);
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  const bool tty = ::isatty(fileno(stderr));
+  const auto start = std::chrono::steady_clock::now();
+  const std::uint32_t first = trainer->generation(), total = trainer->config().evo.G;
+  fmt::print(stderr, "tpg {}: training {} ({} {}) on {} into {}, generations {}..{}\n", tpg::code_version(),
+             tpg::to_string(trainer->config().algorithm), tpg::to_string(trainer->config().action),
+             tpg::to_string(trainer->config().profile), trainer->config().env.id, trainer->out_dir().string(), first, total);
+  trainer->run(&g_stop, [&](const tpg::GenerationStats& s) {
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double done = s.generation + 1 - first;
+    const double eta = el / done * (total - s.generation - 1);
+    const std::string line = fmt::format("gen {:>5}/{}  best {:>10.3f}  mean {:>10.3f}  champ {:>9.3f}  roots {:>4}  teams {:>5}  {:.2f}s/gen  ETA {}",
+                                         s.generation + 1, total, s.best_ever, s.fit_mean, s.champ_mean, s.roots, s.teams,
+                                         s.wall_s, hms(eta));
+    if (tty) {
+      const int width = 30;
+      const int filled = static_cast<int>(width * (s.generation + 1) / static_cast<double>(total));
+      fmt::print(stderr, "\r[{}{}] {}", std::string(filled, '#'), std::string(width - filled, '.'), line);
+    } else {
+      fmt::print(stderr, "{}\n", line);
+    }
+  });
+  if (tty) fmt::print(stderr, "\n");
+  if (g_stop) fmt::print(stderr, "stopped by signal; checkpoint written, resume with: tpg train --resume {}\n", trainer->out_dir().string());
+  fmt::print(stderr, "champion: {}\n", (trainer->out_dir() / "champion.json").string());
+  return g_stop ? 130 : 0;
+}
+
+void print_summary(const std::vector<double>& returns, const std::vector<std::uint32_t>& lengths, bool json) {
+  const tpg::ReturnSummary s = tpg::summarize(returns);
+  if (json) {
+    nlohmann::json j = {{"returns", returns}, {"lengths", lengths}, {"mean", s.mean}, {"std", s.std},
+                        {"median", s.median}, {"min", s.min}, {"max", s.max}};
+    std::cout << j.dump() << "\n";
+    return;
+  }
+  fmt::print("episodes {}\nmean     {:.4f}\nmedian   {:.4f}\nsd       {:.4f}\nmin      {:.4f}\nmax      {:.4f}\n",
+             returns.size(), s.mean, s.median, s.std, s.min, s.max);
+}
+
+int play_agent(const tpg::AgentFile& f, std::uint32_t episodes, std::uint64_t seed, bool json) {
+  const tpg::Policy p = tpg::agent_policy(f.graph, f.root, f.config);
+  auto runner = tpg::make_runner(f.config.env);
+  std::vector<double> returns;
+  std::vector<std::uint32_t> lengths;
+  for (std::uint32_t k = 0; k < episodes; ++k) {
+    tpg::EvalJob job;
+    job.env = f.config.env;
+    job.seed = seed + k;
+    job.max_steps = f.config.frames;
+    const tpg::EvalResult r = runner->run(p, job);
+    returns.push_back(r.episode_return);
+    lengths.push_back(r.length);
+  }
+  print_summary(returns, lengths, json);
+  return 0;
+}
+
+int play_random(const std::string& env_id, std::uint32_t episodes, std::uint64_t seed, bool json) {
+  auto env = tpg::make_env(tpg::EnvSpec{env_id, {}});
+  const tpg::EnvInfo& info = env->info();
+  std::vector<double> obs(info.observation.dim), act(info.action.dim);
+  std::vector<double> returns;
+  std::vector<std::uint32_t> lengths;
+  for (std::uint32_t k = 0; k < episodes; ++k) {
+    tpg::Rng rng = tpg::make_stream(seed + k, tpg::Purpose::kEnvAction, 0, 0);
+    env->reset(seed + k, obs);
+    double ret = 0;
+    std::uint32_t len = 0;
+    for (;;) {
+      tpg::Action a;
+      switch (info.action.kind) {
+        case tpg::SpaceKind::kBox:
+          for (std::size_t i = 0; i < info.action.dim; ++i) act[i] = rng.uniform(info.action.low[i], info.action.high[i]);
+          a.continuous = act;
+          break;
+        case tpg::SpaceKind::kDiscrete: a.discrete = rng.integers(0, info.action.n); break;
+        case tpg::SpaceKind::kMultiButton: a.buttons = rng.next_uint64() & ((1ull << info.action.dim) - 1); break;
+      }
+      const tpg::StepResult s = env->step(a, obs);
+      ret += s.reward;
+      ++len;
+      if (s.terminated || s.truncated) break;
+    }
+    returns.push_back(ret);
+    lengths.push_back(len);
+  }
+  print_summary(returns, lengths, json);
+  return 0;
+}
+
+int cmd_inspect(const std::string& path, const std::string& dot, std::uint64_t seed) {
+  const tpg::AgentFile f = tpg::read_agent_file(path);
+  const tpg::Policy p = tpg::agent_policy(f.graph, f.root, f.config);
+  tpg::RecordingTracer tr;
+  tpg::EvalJob job;
+  job.env = f.config.env;
+  job.seed = seed;
+  job.max_steps = f.config.frames;
+  const tpg::EvalResult r = tpg::make_runner(f.config.env)->run_traced(p, job, tr);
+  const tpg::Complexity c = tpg::complexity(f.graph, p, tr);
+  fmt::print("agent       {} ({} {}), env {}, generation {}, code {}\n", path, tpg::to_string(f.config.algorithm),
+             tpg::to_string(f.config.action), f.config.env.id, f.generation, f.code_version);
+  const tpg::Team& root = f.graph.team(f.root);
+  if (root.fitness) fmt::print("training    fitness {:.4f} over {} episodes\n", *root.fitness, root.episodes.size());
+  fmt::print("traced      seed {}: return {:.4f}, {} steps, {} decisions\n", seed, r.episode_return, r.length, tr.decisions());
+  fmt::print("teams       {}\nlearners    reachable {}, bidding {}, winning {}\n", c.teams, c.learners, c.learners_bidding,
+             c.learners_winning);
+  fmt::print("instructions          all   effective\n  reachable    {:>9} {:>11}\n  executed     {:>9} {:>11}\n",
+             c.inst_reach_all, c.inst_reach_eff, c.inst_exec_all, c.inst_exec_eff);
+  fmt::print("  bid / action (reachable, all): {} / {}\n", c.bid_inst_all, c.act_inst_all);
+  if (!dot.empty()) {
+    std::vector<bool> won(p.learner_ids.size(), false);
+    for (const auto& w : tr.wins) won[w.learner] = true;
+    std::string s = "digraph tpg {\n  rankdir=TB;\n  node [fontname=\"Helvetica\"];\n";
+    for (std::size_t i = 0; i < p.team_ids.size(); ++i)
+      s += fmt::format("  T{} [shape=triangle,style=filled,fillcolor=\"{}\",label=\"T{}\"];\n", p.team_ids[i],
+                       i == 0 ? "#e05050" : "#f0a0a0", p.team_ids[i]);
+    for (std::size_t i = 0; i < p.learner_ids.size(); ++i) {
+      const tpg::LearnerId l = p.learner_ids[i];
+      const tpg::Learner& L = f.graph.learner(l);
+      s += fmt::format("  L{} [shape=box,style=filled,fillcolor=\"{}\",label=\"L{}\\n{} bid inst\"];\n", l,
+                       won[i] ? "#6090e0" : "#c0d0f0", l, L.bid.instructions.size());
+      if (L.action_type == tpg::ActionType::kTeam) {
+        s += fmt::format("  L{} -> T{};\n", l, L.team);
+      } else {
+        const std::string label = L.action_type == tpg::ActionType::kAtomic
+                                      ? fmt::format("a={}", L.atomic)
+                                      : fmt::format("prog {}", L.action_program.instructions.size());
+        s += fmt::format("  A{} [shape=ellipse,style=filled,fillcolor=\"#f0e060\",label=\"{}\"];\n  L{} -> A{};\n", l, label, l, l);
+      }
+    }
+    for (std::size_t i = 0; i < p.team_ids.size(); ++i)
+      for (tpg::LearnerId l : f.graph.team(p.team_ids[i]).learners) s += fmt::format("  T{} -> L{};\n", p.team_ids[i], l);
+    s += "}\n";
+    tpg::write_file_atomic(dot, s);
+    fmt::print("dot         {}\n", dot);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"tpg: Tangled Program Graphs with real-valued action programs (TPGd, TPGr, SBBr, GP)"};
+  app.set_version_flag("--version", tpg::code_version());
+  app.require_subcommand(1);
+
+  auto* train = app.add_subcommand("train", "Evolve agents from a TOML config, or resume a run");
+  std::string config_path, resume_dir, out;
+  int threads = 0;
+  std::optional<std::uint64_t> seed;
+  std::optional<std::uint32_t> generations;
+  train->add_option("config", config_path, "TOML run configuration")->check(CLI::ExistingFile);
+  train->add_option("--resume", resume_dir, "Resume the run in this folder from its checkpoint")->check(CLI::ExistingDirectory);
+  train->add_option("--out", out, "Output folder (default runs/<config>-s<seed>)");
+  train->add_option("--threads", threads, "Evaluation threads (0 = all cores); results do not depend on it")->check(CLI::NonNegativeNumber);
+  train->add_option("--seed", seed, "Override the config's seed");
+  train->add_option("--generations", generations, "Override G (with --resume: run until this generation)")->check(CLI::PositiveNumber);
+  train->callback([&] {
+    if (config_path.empty() == resume_dir.empty()) throw CLI::ValidationError("train", "give either CONFIG or --resume DIR");
+  });
+
+  auto* eval = app.add_subcommand("eval", "Play a champion file on seeds S..S+N-1");
+  std::string champion;
+  std::uint32_t episodes = 100;
+  std::uint64_t eval_seed = 0;
+  bool json = false;
+  eval->add_option("champion", champion, "champion.json (self-describing)")->required()->check(CLI::ExistingFile);
+  eval->add_option("--episodes", episodes, "Number of episodes")->check(CLI::PositiveNumber);
+  eval->add_option("--seed", eval_seed, "First Gymnasium seed");
+  eval->add_flag("--json", json, "One JSON object: returns, lengths, mean, std, median, min, max");
+
+  auto* play = app.add_subcommand("play", "Play an environment with a built-in policy or a champion");
+  std::string env_id, policy = "random";
+  std::uint32_t play_episodes = 10;
+  std::uint64_t play_seed = 0;
+  bool play_json = false;
+  play->add_option("env", env_id, "Gymnasium id, e.g. CartPole-v1")->required();
+  play->add_option("--policy", policy, "random | CHAMPION file");
+  play->add_option("--episodes", play_episodes, "Number of episodes")->check(CLI::PositiveNumber);
+  play->add_option("--seed", play_seed, "First Gymnasium seed");
+  play->add_flag("--json", play_json, "JSON output");
+
+  auto* inspect = app.add_subcommand("inspect", "Complexity of a champion and a Graphviz drawing");
+  std::string inspect_path, dot;
+  std::uint64_t inspect_seed = 0;
+  inspect->add_option("champion", inspect_path, "champion.json")->required()->check(CLI::ExistingFile);
+  inspect->add_option("--dot", dot, "Write a Graphviz DOT file");
+  inspect->add_option("--seed", inspect_seed, "Seed of the traced episode");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    if (*train) return cmd_train(config_path, resume_dir, out, threads, seed, generations);
+    if (*eval) {
+      const tpg::AgentFile f = tpg::read_agent_file(champion);
+      return play_agent(f, episodes, eval_seed, json);
+    }
+    if (*play) {
+      if (policy == "random") {
+        if (!tpg::is_env_id(env_id)) tpg::make_env(tpg::EnvSpec{env_id, {}});  // throws with the known ids
+        return play_random(env_id, play_episodes, play_seed, play_json);
+      }
+      const tpg::AgentFile f = tpg::read_agent_file(policy);
+      if (f.config.env.id != env_id)
+        throw std::invalid_argument(fmt::format("{} was trained on {}, not {}", policy, f.config.env.id, env_id));
+      return play_agent(f, play_episodes, play_seed, play_json);
+    }
+    if (*inspect) return cmd_inspect(inspect_path, dot, inspect_seed);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "tpg: error: {}\n", e.what());
+    return 2;
+  }
+  return 0;
+}

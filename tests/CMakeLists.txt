@@ -14,5 +14,6 @@ file(GLOB TPG_LEARNING_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/learn
 if(TPG_LEARNING_TESTS AND NOT TPG_SANITIZE)
   add_executable(tpg_learning_tests ${TPG_LEARNING_TESTS})
   target_link_libraries(tpg_learning_tests PRIVATE tpg_lib GTest::gtest_main)
+  target_compile_definitions(tpg_learning_tests PRIVATE TPG_CONFIGS_DIR="${CMAKE_SOURCE_DIR}/configs")
   gtest_discover_tests(tpg_learning_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS learning TIMEOUT 300)
 endif()

@@ -190,7 +190,9 @@ std::string Graph::check_invariants() const {
       if (!team_alive(L.team)) return fmt::format("learner {} points at deleted team {}", l, L.team);
       ++in[L.team];
     }
-    if (L.bid.instructions.empty()) return fmt::format("learner {} has an empty bid program", l);
+    if (gp_ && (L.action_type != ActionType::kProgram || !L.bid.instructions.empty()))
+      return fmt::format("GP learner {} must hold only an action program", l);
+    if (!gp_ && L.bid.instructions.empty()) return fmt::format("learner {} has an empty bid program", l);
     if (L.action_type == ActionType::kProgram && L.action_program.instructions.empty())
       return fmt::format("learner {} has an empty action program", l);
   }

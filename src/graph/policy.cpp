@@ -60,6 +60,14 @@ Policy make_gp_policy(const Program& program, std::uint32_t act_registers, Regis
   return p;
 }
 
+Policy make_gp_policy(const Graph& g, TeamId agent, std::uint32_t act_registers, RegisterMode mode) {
+  const LearnerId l = g.team(agent).learners.front();
+  Policy p = make_gp_policy(g.learner(l).action_program, act_registers, mode);
+  p.learner_ids[0] = l;
+  p.team_ids.push_back(agent);
+  return p;
+}
+
 void ExecutionContext::bind(const Policy& p) {
   regs_.assign(p.register_count, 0.0);
   team_visit_.assign(p.teams.size(), 0);

@@ -48,6 +48,10 @@ class Graph {
   /// lose their last incoming pointer become roots again (thesis 2.6.1).
   void remove_team(TeamId t);
 
+  /// GP populations store each agent as a one-learner team with no bid program (invariants adapt).
+  void set_gp(bool gp) { gp_ = gp; }
+  bool gp() const { return gp_; }
+
   std::uint64_t next_uid() { return ++uid_counter_; }
   std::uint64_t uid_counter() const { return uid_counter_; }
   void set_uid_counter(std::uint64_t c) { uid_counter_ = c; }
@@ -75,6 +79,7 @@ class Graph {
   std::size_t num_teams_ = 0;
   std::size_t num_learners_ = 0;
   std::uint64_t uid_counter_ = 0;
+  bool gp_ = false;
 };
 
 /// Teams reachable from `root` (root first, then depth-first in learner order), and their learners.

@@ -47,6 +47,9 @@ Policy make_policy(const Graph& g, TeamId root, std::uint32_t bid_registers, std
                    RegisterMode mode);
 /// A GP agent: one action program.
 Policy make_gp_policy(const Program& program, std::uint32_t act_registers, RegisterMode mode);
+/// A GP agent stored in the graph as a one-learner team whose learner holds only the action program
+/// (no bid program, no team semantics); learner_ids[0] is that learner's graph id.
+Policy make_gp_policy(const Graph& g, TeamId agent, std::uint32_t act_registers, RegisterMode mode);
 
 /// The result of one decision: the winning leaf learner (local index) and, for action programs, the
 /// registers holding the action vector.

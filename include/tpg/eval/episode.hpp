@@ -1,0 +1,88 @@
+#pragma once
+// Playing one episode: the loop is a template over the environment type, so neither the env step nor
+// the agent's decision goes through a virtual call; only the per-episode entry point is virtual.
+
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "tpg/envs/env.hpp"
+#include "tpg/eval/job.hpp"
+#include "tpg/eval/output_mapping.hpp"
+#include "tpg/graph/policy.hpp"
+#include "tpg/graph/tracer.hpp"
+
+namespace tpg {
+
+/// Builds an Action from `dim` stored values (the encoding of EvalJob::prefix_actions).
+inline Action action_from_values(const ActionSpace& space, const double* v) {
+  Action a;
+  switch (space.kind) {
+    case SpaceKind::kBox: a.continuous = std::span<const double>(v, space.dim); break;
+    case SpaceKind::kDiscrete: a.discrete = static_cast<std::int64_t>(v[0]); break;
+    case SpaceKind::kMultiButton: a.buttons = static_cast<std::uint64_t>(v[0]); break;
+  }
+  return a;
+}
+/// Number of stored values per action in prefixes and recordings.
+inline std::size_t action_values(const ActionSpace& space) { return space.kind == SpaceKind::kBox ? space.dim : 1; }
+
+template <Environment E, class Tracer>
+EvalResult run_episode(E& env, const Policy& policy, ExecutionContext& ctx, std::span<double> obs, const EvalJob& job,
+                       Tracer& tracer) {
+  const EnvInfo& info = env.info();
+  const std::size_t nv = action_values(info.action);
+  OutputMapping mapping(info.action, job.action_mask);
+  EvalResult res;
+  res.job_id = job.job_id;
+  env.reset(job.seed, obs);
+  ctx.bind(policy);
+  const std::uint32_t cap = job.max_steps ? job.max_steps : info.max_episode_steps;
+  StepResult s;
+  // Replay the recorded prefix (tpg-semantics.md section 5: a state is reached only by replay).
+  for (std::uint32_t t = 0; t < job.handover_step && res.length < cap; ++t) {
+    const Action a = action_from_values(info.action, job.prefix_actions.data() + t * nv);
+    s = env.step(a, obs);
+    ++res.length;
+    if (job.record_actions) res.actions.insert(res.actions.end(), job.prefix_actions.data() + t * nv, job.prefix_actions.data() + (t + 1) * nv);
+    if (s.terminated || s.truncated) {
+      res.terminated = s.terminated;
+      res.truncated = s.truncated;
+      return res;
+    }
+  }
+  while (res.length < cap) {
+    const Decision d = ctx.decide(policy, obs.data(), tracer);
+    const Action a = mapping.map(d);
+    if (job.record_actions) {
+      switch (info.action.kind) {
+        case SpaceKind::kBox: res.actions.insert(res.actions.end(), a.continuous.begin(), a.continuous.end()); break;
+        case SpaceKind::kDiscrete: res.actions.push_back(static_cast<double>(a.discrete)); break;
+        case SpaceKind::kMultiButton: res.actions.push_back(static_cast<double>(a.buttons)); break;
+      }
+    }
+    s = env.step(a, obs);
+    res.episode_return += s.reward;
+    ++res.length;
+    if (s.terminated || s.truncated) break;
+  }
+  res.terminated = s.terminated;
+  res.truncated = s.truncated || (!s.terminated && res.length >= cap);
+  res.decisions = ctx.decision_count();
+  return res;
+}
+
+/// Plays episodes on one environment instance it owns. Not thread-safe: one per thread.
+class EpisodeRunner {
+ public:
+  virtual ~EpisodeRunner() = default;
+  virtual const EnvInfo& info() const = 0;
+  virtual const EnvSpec& spec() const = 0;
+  virtual EvalResult run(const Policy& policy, const EvalJob& job) = 0;
+  virtual EvalResult run_traced(const Policy& policy, const EvalJob& job, RecordingTracer& tracer) = 0;
+};
+
+/// A runner for the environment named by `spec` (throws std::invalid_argument for an unknown id).
+std::unique_ptr<EpisodeRunner> make_runner(const EnvSpec& spec);
+
+}  // namespace tpg

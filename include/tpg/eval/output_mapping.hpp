@@ -1,0 +1,65 @@
+#pragma once
+// From a winning leaf to an environment action (tpg-semantics.md section 2, "TPGr output").
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "tpg/envs/spaces.hpp"
+#include "tpg/graph/policy.hpp"
+
+namespace tpg {
+
+/// Maps decisions to actions for one action space; owns the buffer a Box action is clipped into.
+class OutputMapping {
+ public:
+  explicit OutputMapping(const ActionSpace& space, std::uint64_t button_mask = ~std::uint64_t{0})
+      : space_(space), mask_(button_mask), buffer_(space.kind == SpaceKind::kBox ? space.dim : 0) {}
+
+  /// A single discrete action from a program register: non-finite -> 0, else
+  /// floor clamped to int64, then the mathematical modulo ((a mod n) + n) mod n.
+  static std::int64_t discrete_from_register(double r, std::int64_t n) {
+    if (!std::isfinite(r)) return 0;
+    const double f = std::floor(r);
+    std::int64_t a;
+    if (f >= 9.2233720368547758e18) a = std::numeric_limits<std::int64_t>::max();
+    else if (f <= -9.2233720368547758e18) a = std::numeric_limits<std::int64_t>::min();
+    else a = static_cast<std::int64_t>(f);
+    return ((a % n) + n) % n;
+  }
+
+  Action map(const Decision& d) {
+    Action a;
+    switch (space_.kind) {
+      case SpaceKind::kBox:
+        for (std::size_t i = 0; i < space_.dim; ++i)
+          buffer_[i] = std::clamp(d.action_registers[i], space_.low[i], space_.high[i]);
+        a.continuous = buffer_;
+        break;
+      case SpaceKind::kDiscrete:
+        a.discrete = d.action_registers ? discrete_from_register(d.action_registers[0], space_.n) : d.atomic;
+        break;
+      case SpaceKind::kMultiButton: {
+        std::uint64_t b = 0;
+        if (d.action_registers) {
+          for (std::size_t i = 0; i < space_.dim; ++i)
+            if (d.action_registers[i] > 0.0) b |= std::uint64_t{1} << i;
+        } else {
+          b = static_cast<std::uint64_t>(d.atomic);
+        }
+        a.buttons = b & mask_;
+        break;
+      }
+    }
+    return a;
+  }
+
+ private:
+  ActionSpace space_;
+  std::uint64_t mask_;
+  std::vector<double> buffer_;
+};
+
+}  // namespace tpg

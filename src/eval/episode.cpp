@@ -1,0 +1,42 @@
+#include "tpg/eval/episode.hpp"
+
+#include <stdexcept>
+
+#include "tpg/envs/all_envs.hpp"
+
+namespace tpg {
+namespace {
+
+template <Environment E>
+class RunnerImpl final : public EpisodeRunner {
+ public:
+  explicit RunnerImpl(const EnvSpec& spec) : spec_(spec), env_(spec.params), obs_(env_.info().observation.dim) {}
+  const EnvInfo& info() const override { return env_.info(); }
+  const EnvSpec& spec() const override { return spec_; }
+  EvalResult run(const Policy& policy, const EvalJob& job) override {
+    NullTracer t;
+    return run_episode(env_, policy, ctx_, obs_, job, t);
+  }
+  EvalResult run_traced(const Policy& policy, const EvalJob& job, RecordingTracer& tracer) override {
+    return run_episode(env_, policy, ctx_, obs_, job, tracer);
+  }
+
+ private:
+  EnvSpec spec_;
+  E env_;
+  std::vector<double> obs_;
+  ExecutionContext ctx_;
+};
+
+}  // namespace
+
+std::unique_ptr<EpisodeRunner> make_runner(const EnvSpec& spec) {
+#define TPG_RUNNER_CASE(T) \
+  if (spec.id == T::kId) return std::make_unique<RunnerImpl<T>>(spec);
+  TPG_FOR_EACH_ENV(TPG_RUNNER_CASE)
+#undef TPG_RUNNER_CASE
+  make_env(spec);  // throws the registry's message (known ids, did-you-mean)
+  throw std::invalid_argument("unknown environment '" + spec.id + "'");
+}
+
+}  // namespace tpg

@@ -1,0 +1,328 @@
+// The only translation unit (with apps/main.cpp) that includes nlohmann/json: keep it that way.
+#include "tpg/io/files.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fmt/format.h>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <unistd.h>
+
+#include "tpg/core/mutation.hpp"
+
+namespace tpg {
+namespace {
+
+using nlohmann::json;
+
+// JSON has no infinities: non-finite values are written as the strings "inf", "-inf", "nan".
+json number(double v) {
+  if (std::isfinite(v)) return v;
+  if (std::isnan(v)) return "nan";
+  return v > 0 ? "inf" : "-inf";
+}
+
+double to_number(const json& j, const std::string& what) {
+  if (j.is_number()) return j.get<double>();
+  if (j.is_string()) {
+    const std::string s = j.get<std::string>();
+    if (s == "inf") return std::numeric_limits<double>::infinity();
+    if (s == "-inf") return -std::numeric_limits<double>::infinity();
+    if (s == "nan") return std::numeric_limits<double>::quiet_NaN();
+  }
+  throw FileError(fmt::format("{}: expected a number or \"inf\"/\"-inf\"/\"nan\", got {}", what, j.dump()));
+}
+
+json program_json(const Program& p) {
+  json a = json::array();
+  for (const Instruction& i : p.instructions)
+    a.push_back({static_cast<int>(i.mode), static_cast<int>(i.op), static_cast<int>(i.dest), i.src});
+  return a;
+}
+
+Program program_from(const json& a, const std::string& what) {
+  if (!a.is_array() || a.empty()) throw FileError(what + ": expected a non-empty array of [mode, op, dest, src]");
+  Program p;
+  for (const json& i : a) {
+    if (!i.is_array() || i.size() != 4) throw FileError(what + ": each instruction must be [mode, op, dest, src], got " + i.dump());
+    const int mode = i[0].get<int>(), op = i[1].get<int>(), dest = i[2].get<int>();
+    const std::uint64_t src = i[3].get<std::uint64_t>();
+    if (mode < 0 || mode > 1 || op < 0 || op >= kOpCount || dest < 0 || dest > 255 || src > 0xFFFFFFFFull)
+      throw FileError(what + ": instruction out of range: " + i.dump());
+    p.instructions.push_back(Instruction{static_cast<std::uint32_t>(src), static_cast<std::uint8_t>(dest),
+                                         static_cast<Op>(op), static_cast<Mode>(mode), 0});
+  }
+  return p;
+}
+
+json meta_json(const GenomeMeta& m) {
+  return {m.uid, m.created_gen, m.parent_uid, m.provenance.origin, m.provenance.phase};
+}
+
+GenomeMeta meta_from(const json& a, const std::string& what) {
+  if (!a.is_array() || a.size() != 5) throw FileError(what + ": meta must be [uid, created_gen, parent_uid, origin, phase]");
+  GenomeMeta m;
+  m.uid = a[0].get<std::uint64_t>();
+  m.created_gen = a[1].get<std::uint32_t>();
+  m.parent_uid = a[2].get<std::uint64_t>();
+  m.provenance.origin = a[3].get<std::uint8_t>();
+  m.provenance.phase = a[4].get<std::uint32_t>();
+  return m;
+}
+
+json teams_json(const Graph& g) {
+  json teams = json::array();
+  for (TeamId t : g.team_ids()) {
+    const Team& T = g.team(t);
+    json eps = json::array();
+    for (const auto& e : T.episodes) eps.push_back({e.task, e.seed, number(e.episode_return), e.length});
+    teams.push_back({{"id", t},
+                     {"learners", T.learners},
+                     {"meta", meta_json(T.meta)},
+                     {"fitness", T.fitness ? number(*T.fitness) : json(nullptr)},
+                     {"episodes", eps},
+                     {"external", T.external}});
+  }
+  return teams;
+}
+
+json learners_json(const Graph& g) {
+  json learners = json::array();
+  for (LearnerId l : g.learner_ids()) {
+    const Learner& L = g.learner(l);
+    json action;
+    switch (L.action_type) {
+      case ActionType::kAtomic: action = {{"atomic", L.atomic}}; break;
+      case ActionType::kTeam: action = {{"team", L.team}}; break;
+      case ActionType::kProgram: action = {{"program", program_json(L.action_program)}}; break;
+    }
+    json j = {{"id", l}, {"meta", meta_json(L.meta)}, {"action", action}};
+    j["bid"] = L.bid.instructions.empty() ? json::array() : program_json(L.bid);
+    learners.push_back(j);
+  }
+  return learners;
+}
+
+void graph_from(const json& doc, Graph& g, bool gp, const std::string& file) {
+  g.set_gp(gp);
+  for (const json& j : doc.at("learners")) {
+    const std::uint32_t id = j.at("id").get<std::uint32_t>();
+    const std::string what = fmt::format("{}: learner {}", file, id);
+    Learner L;
+    L.meta = meta_from(j.at("meta"), what);
+    if (!j.at("bid").empty()) L.bid = program_from(j.at("bid"), what + " bid");
+    const json& a = j.at("action");
+    if (a.contains("atomic")) {
+      L.action_type = ActionType::kAtomic;
+      L.atomic = a["atomic"].get<std::int64_t>();
+    } else if (a.contains("team")) {
+      L.action_type = ActionType::kTeam;
+      L.team = a["team"].get<std::uint32_t>();
+    } else if (a.contains("program")) {
+      L.action_type = ActionType::kProgram;
+      L.action_program = program_from(a["program"], what + " action program");
+    } else {
+      throw FileError(what + ": action must hold \"atomic\", \"team\" or \"program\"");
+    }
+    g.place_learner(id, std::move(L));
+  }
+  for (const json& j : doc.at("teams")) {
+    const std::uint32_t id = j.at("id").get<std::uint32_t>();
+    const std::string what = fmt::format("{}: team {}", file, id);
+    Team T;
+    T.learners = j.at("learners").get<std::vector<LearnerId>>();
+    for (LearnerId l : T.learners)
+      if (!g.learner_alive(l)) throw FileError(fmt::format("{} holds unknown learner {}", what, l));
+    T.meta = meta_from(j.at("meta"), what);
+    if (!j.at("fitness").is_null()) T.fitness = to_number(j["fitness"], what + " fitness");
+    for (const json& e : j.at("episodes")) {
+      if (!e.is_array() || e.size() != 4) throw FileError(what + ": episodes must be [task, seed, return, length]");
+      T.episodes.push_back(EpisodeRecord{e[0].get<std::uint32_t>(), e[1].get<std::uint64_t>(), to_number(e[2], what + " return"),
+                                         e[3].get<std::uint32_t>()});
+    }
+    T.external = j.at("external").get<bool>();
+    g.place_team(id, std::move(T));
+  }
+  for (LearnerId l : g.learner_ids()) {
+    const Learner& L = g.learner(l);
+    if (L.action_type == ActionType::kTeam && !g.team_alive(L.team))
+      throw FileError(fmt::format("{}: learner {} points at unknown team {}", file, l, L.team));
+  }
+  g.rebuild_counts();
+  const std::string bad = g.check_invariants();
+  if (!bad.empty()) throw FileError(file + ": inconsistent graph: " + bad);
+}
+
+json parse_json(const std::filesystem::path& path, const char* format, int version) {
+  const std::string text = read_file(path);
+  json doc;
+  try {
+    doc = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw FileError(fmt::format("{}: not valid JSON (truncated or corrupt?): {}", path.string(), e.what()));
+  }
+  if (!doc.is_object() || !doc.contains("format") || doc["format"] != format)
+    throw FileError(fmt::format("{}: not a {} file (field \"format\" must be \"{}\")", path.string(), format, format));
+  if (doc.value("version", 0) != version)
+    throw FileError(fmt::format("{}: {} version {} is not supported (this build reads version {})", path.string(), format,
+                                doc.value("version", 0), version));
+  return doc;
+}
+
+json action_space_json(const ActionSpace& a) {
+  switch (a.kind) {
+    case SpaceKind::kBox: return {{"kind", "box"}, {"dim", a.dim}, {"low", a.low}, {"high", a.high}};
+    case SpaceKind::kDiscrete: return {{"kind", "discrete"}, {"n", a.n}};
+    case SpaceKind::kMultiButton: return {{"kind", "multi_button"}, {"buttons", a.dim}};
+  }
+  return {};
+}
+
+}  // namespace
+
+void write_file_atomic(const std::filesystem::path& path, const std::string& text) {
+  const std::filesystem::path tmp = path.string() + ".tmp";
+  {
+    std::FILE* f = std::fopen(tmp.c_str(), "wb");
+    if (!f) throw FileError("cannot write " + tmp.string());
+    const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size() && std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
+    std::fclose(f);
+    if (!ok) throw FileError("failed writing " + tmp.string());
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+std::string read_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw FileError("cannot read " + path.string() + " (missing or unreadable)");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+Graph extract_agent(const Graph& g, TeamId root) {
+  std::vector<TeamId> teams;
+  std::vector<LearnerId> learners;
+  reachable(g, root, teams, learners);
+  Graph out;
+  out.set_gp(g.gp());
+  for (LearnerId l : learners) out.place_learner(l, g.learner(l));
+  for (TeamId t : teams) out.place_team(t, g.team(t));
+  out.rebuild_counts();
+  out.set_uid_counter(g.uid_counter());
+  return out;
+}
+
+void compile_all(Graph& g, const RunConfig& config, const EnvInfo& env) {
+  const std::uint32_t inputs = static_cast<std::uint32_t>(env.observation.dim);
+  const std::uint32_t outputs = static_cast<std::uint32_t>(env.action.kind == SpaceKind::kDiscrete ? 1 : env.action.dim);
+  const ProgramShape bid{inputs, config.evo.prog_regs, 1, config.registers};
+  const ProgramShape act{inputs, config.evo.actProg_regs, outputs, config.registers};
+  for (LearnerId l : g.learner_ids()) {
+    Learner& L = g.learner(l);
+    if (!L.bid.instructions.empty()) compile(L.bid, bid);
+    if (L.action_type == ActionType::kProgram) compile(L.action_program, act);
+  }
+}
+
+std::string agent_file_json(const AgentFile& f, const EnvInfo& env) {
+  json doc;
+  doc["format"] = "tpg-agent";
+  doc["version"] = kChampionFormatVersion;
+  doc["code_version"] = f.code_version;
+  doc["generation"] = f.generation;
+  doc["env"] = {{"id", f.config.env.id},
+                {"params", f.config.env.params},
+                {"observation_dim", env.observation.dim},
+                {"observation_wrappers", json::array()},
+                {"action_space", action_space_json(env.action)},
+                {"max_episode_steps", env.max_episode_steps},
+                {"frames", f.config.frames}};
+  doc["algorithm"] = to_string(f.config.algorithm);
+  doc["action"] = to_string(f.config.action);
+  doc["ops"] = f.config.ops;
+  doc["registers"] = to_string(f.config.registers);
+  doc["prog_regs"] = f.config.evo.prog_regs;
+  doc["actProg_regs"] = f.config.evo.actProg_regs;
+  doc["memory"] = nullptr;
+  doc["config_toml"] = to_toml(f.config);
+  doc["root"] = f.root;
+  doc["teams"] = teams_json(f.graph);
+  doc["learners"] = learners_json(f.graph);
+  return doc.dump(1) + "\n";
+}
+
+AgentFile read_agent_file(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  const json doc = parse_json(path, "tpg-agent", kChampionFormatVersion);
+  AgentFile f;
+  try {
+    try {
+      f.config = parse_config(doc.at("config_toml").get<std::string>(), file + " (config_toml)");
+    } catch (const ConfigError& e) {
+      throw FileError(e.what());
+    }
+    f.code_version = doc.at("code_version").get<std::string>();
+    f.generation = doc.at("generation").get<std::uint32_t>();
+    f.root = doc.at("root").get<std::uint32_t>();
+    if (doc.at("env").at("id").get<std::string>() != f.config.env.id)
+      throw FileError(file + ": env.id disagrees with config_toml");
+    graph_from(doc, f.graph, f.config.algorithm == Algorithm::kGp, file);
+  } catch (const json::exception& e) {
+    throw FileError(fmt::format("{}: malformed agent file: {}", file, e.what()));
+  }
+  if (!f.graph.is_root(f.root)) throw FileError(fmt::format("{}: root {} is not a root team of the file", file, f.root));
+  const EnvInfo env = env_info(f.config.env);
+  if (doc["env"].value("observation_dim", std::size_t{0}) != env.observation.dim)
+    throw FileError(fmt::format("{}: observation_dim {} does not match {} ({})", file, doc["env"].value("observation_dim", 0),
+                                f.config.env.id, env.observation.dim));
+  compile_all(f.graph, f.config, env);
+  return f;
+}
+
+std::string checkpoint_json(const CheckpointData& c) {
+  json doc;
+  doc["format"] = "tpg-checkpoint";
+  doc["version"] = kCheckpointFormatVersion;
+  doc["code_version"] = c.code_version;
+  doc["config_toml"] = to_toml(c.config);
+  doc["generation"] = c.generation;
+  doc["best_ever"] = number(c.best_ever);
+  doc["stall"] = c.stall;
+  doc["hitchhikers_removed"] = c.hitchhikers_removed;
+  doc["uid_counter"] = c.graph.uid_counter();
+  // Every random draw comes from a stream keyed by (seed, purpose, generation, index), so the only
+  // RNG state a run carries between generations is its seed; recorded here for the reader.
+  doc["rng"] = {{"scheme", "numpy-pcg64-seedsequence-keyed-v1"}, {"run_seed", c.config.seed}};
+  doc["teams"] = teams_json(c.graph);
+  doc["learners"] = learners_json(c.graph);
+  return doc.dump(1) + "\n";
+}
+
+CheckpointData read_checkpoint(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  const json doc = parse_json(path, "tpg-checkpoint", kCheckpointFormatVersion);
+  CheckpointData c;
+  try {
+    try {
+      c.config = parse_config(doc.at("config_toml").get<std::string>(), file + " (config_toml)");
+    } catch (const ConfigError& e) {
+      throw FileError(e.what());
+    }
+    c.code_version = doc.at("code_version").get<std::string>();
+    c.generation = doc.at("generation").get<std::uint32_t>();
+    c.best_ever = to_number(doc.at("best_ever"), file + ": best_ever");
+    c.stall = doc.at("stall").get<std::uint32_t>();
+    c.hitchhikers_removed = doc.at("hitchhikers_removed").get<std::uint64_t>();
+    graph_from(doc, c.graph, c.config.algorithm == Algorithm::kGp, file);
+    c.graph.set_uid_counter(doc.at("uid_counter").get<std::uint64_t>());
+  } catch (const json::exception& e) {
+    throw FileError(fmt::format("{}: malformed checkpoint: {}", file, e.what()));
+  }
+  compile_all(c.graph, c.config, env_info(c.config.env));
+  return c;
+}
+
+}  // namespace tpg

@@ -1,0 +1,275 @@
+// Trainer: mutation invariants over many generations, determinism across thread counts and across
+// checkpoint/resume, and the files it writes.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "tpg/evolve/selection.hpp"
+#include "tpg/evolve/trainer.hpp"
+#include "tpg/io/files.hpp"
+#include "tpg/version.hpp"
+
+namespace fs = std::filesystem;
+using namespace tpg;
+
+namespace {
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("tpg_test_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+RunConfig small_config(const std::string& text) { return parse_config(text, "test.toml"); }
+
+const char* kCartPoleTpgd = R"(
+algorithm = "tpg"
+action = "discrete"
+env = "CartPole-v1"
+frames = 60
+seed = 7
+N = 24
+G = 6
+e = 2
+rampancy = [3, 1, 3]
+team_max = 5
+prog_maxInit = 16
+checkpoint_every = 1
+)";
+
+const char* kPendulumTpgr = R"(
+algorithm = "tpg"
+action = "program"
+env = "Pendulum-v1"
+frames = 40
+seed = 3
+N = 20
+G = 6
+e = 2
+rampancy = [2, 1, 2]
+prog_maxInit = 12
+actProg_maxInit = 12
+checkpoint_every = 2
+g_hh = 2
+)";
+
+// log.csv without the timing columns (wall_s, cpu_s: columns 1 and 2).
+std::string log_without_timing(const fs::path& p) {
+  std::ifstream in(p);
+  std::string line, out;
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::string cell;
+    int col = 0;
+    while (std::getline(ss, cell, ',')) {
+      if (col != 1 && col != 2) out += cell + ",";
+      ++col;
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+void run_to_end(const RunConfig& cfg, const fs::path& dir, int threads) {
+  Trainer t(cfg, dir, threads);
+  t.run();
+}
+
+}  // namespace
+
+TEST(Trainer, InvariantsHoldOver200GenerationsTpgd) {
+  RunConfig cfg = small_config(kCartPoleTpgd);
+  cfg.evo.G = 200;
+  cfg.frames = 15;
+  cfg.evo.e = 1;
+  cfg.checkpoint_every = 0;
+  const fs::path dir = fresh_dir("inv_tpgd");
+  Trainer t(cfg, dir, 1);
+  std::size_t max_roots = 0;
+  for (int g = 0; g < 200; ++g) {
+    const GenerationStats st = t.run_generation();
+    const std::string bad = t.graph().check_invariants();
+    ASSERT_EQ(bad, "") << "generation " << g;
+    EXPECT_GE(st.roots, cfg.evo.N);
+    max_roots = std::max<std::size_t>(max_roots, st.roots);
+    for (TeamId r : t.graph().roots()) ASSERT_FALSE(t.graph().team(r).external);
+  }
+  // Graphs form: some learner points at a team.
+  std::size_t pointers = 0;
+  for (LearnerId l : t.graph().learner_ids()) pointers += t.graph().learner(l).action_type == ActionType::kTeam;
+  EXPECT_GT(pointers, 0u);
+  fs::remove_all(dir);
+}
+
+TEST(Trainer, InvariantsHoldOver200GenerationsTpgrTeamsMode) {
+  RunConfig cfg = small_config(kPendulumTpgr);
+  cfg.evo.G = 200;
+  cfg.frames = 10;
+  cfg.evo.e = 1;
+  cfg.evo.population = PopulationMode::kTeams;
+  cfg.checkpoint_every = 0;
+  const fs::path dir = fresh_dir("inv_tpgr");
+  Trainer t(cfg, dir, 1);
+  for (int g = 0; g < 200; ++g) {
+    t.run_generation();
+    ASSERT_EQ(t.graph().check_invariants(), "") << "generation " << g;
+    EXPECT_GE(t.graph().num_teams(), cfg.evo.N);
+  }
+  fs::remove_all(dir);
+}
+
+TEST(Trainer, SameResultsWithOneAndTwoThreads) {
+  for (const char* text : {kCartPoleTpgd, kPendulumTpgr}) {
+    const RunConfig cfg = small_config(text);
+    const fs::path a = fresh_dir("thr1"), b = fresh_dir("thr2");
+    run_to_end(cfg, a, 1);
+    run_to_end(cfg, b, 2);
+    EXPECT_EQ(read_file(a / "champion.json"), read_file(b / "champion.json"));
+    EXPECT_EQ(read_file(a / "checkpoint.json"), read_file(b / "checkpoint.json"));
+    EXPECT_EQ(log_without_timing(a / "log.csv"), log_without_timing(b / "log.csv"));
+    EXPECT_EQ(read_file(a / "config.toml"), read_file(b / "config.toml"));
+    fs::remove_all(a);
+    fs::remove_all(b);
+  }
+}
+
+TEST(Trainer, ResumeContinuesByteIdentically) {
+  for (const char* text : {kCartPoleTpgd, kPendulumTpgr}) {
+    RunConfig cfg = small_config(text);
+    const fs::path whole = fresh_dir("whole"), part = fresh_dir("part");
+    run_to_end(cfg, whole, 2);
+    cfg.evo.G = 4;  // stop early (like an interrupted run), then resume to G = 6
+    run_to_end(cfg, part, 1);
+    {
+      auto t = Trainer::resume(part, 2);
+      EXPECT_EQ(t->generation(), 4u);
+      t->set_total_generations(6);
+      t->run();
+    }
+    EXPECT_EQ(read_file(whole / "champion.json"), read_file(part / "champion.json"));
+    EXPECT_EQ(read_file(whole / "checkpoint.json"), read_file(part / "checkpoint.json"));
+    EXPECT_EQ(log_without_timing(whole / "log.csv"), log_without_timing(part / "log.csv"));
+    fs::remove_all(whole);
+    fs::remove_all(part);
+  }
+}
+
+TEST(Trainer, ResumeDropsLogRowsWrittenAfterTheCheckpoint) {
+  RunConfig cfg = small_config(kPendulumTpgr);  // checkpoint every 2 generations
+  cfg.evo.G = 3;
+  const fs::path dir = fresh_dir("droplog");
+  {
+    Trainer t(cfg, dir, 1);
+    for (int g = 0; g < 3; ++g) t.run_generation();  // checkpoint at 2, log rows 0..2, no final checkpoint
+  }
+  auto t = Trainer::resume(dir, 1);
+  EXPECT_EQ(t->generation(), 2u);
+  const std::string log = log_without_timing(dir / "log.csv");
+  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 2 + 2);  // comment, header, rows 0 and 1
+  fs::remove_all(dir);
+}
+
+TEST(Trainer, ChampionFileIsSelfDescribingAndReloads) {
+  const RunConfig cfg = small_config(kPendulumTpgr);
+  const fs::path dir = fresh_dir("champ");
+  Trainer t(cfg, dir, 1);
+  t.run();
+  const AgentFile f = read_agent_file(dir / "champion.json");
+  EXPECT_EQ(f.config, cfg);
+  EXPECT_TRUE(f.graph.is_root(f.root));
+  EXPECT_EQ(f.graph.check_invariants(), "");
+  EXPECT_EQ(f.code_version, code_version());
+  const std::string text = read_file(dir / "champion.json");
+  for (const char* key : {"\"env\"", "\"action_space\"", "\"ops\"", "\"registers\"", "\"config_toml\"", "\"code_version\"", "\"memory\""})
+    EXPECT_NE(text.find(key), std::string::npos) << key;
+  fs::remove_all(dir);
+}
+
+TEST(Trainer, CorruptFilesAreRejectedWithClearErrors) {
+  const RunConfig cfg = small_config(kCartPoleTpgd);
+  const fs::path dir = fresh_dir("corrupt");
+  run_to_end(cfg, dir, 1);
+  const std::string good = read_file(dir / "checkpoint.json");
+  auto expect_error = [&](const std::string& text, const std::string& fragment) {
+    write_file_atomic(dir / "bad.json", text);
+    try {
+      read_checkpoint(dir / "bad.json");
+      ADD_FAILURE() << "accepted: " << fragment;
+    } catch (const FileError& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("bad.json"), std::string::npos) << e.what();
+    }
+  };
+  expect_error(good.substr(0, good.size() / 2), "not valid JSON");
+  expect_error("{}", "not a tpg-checkpoint file");
+  std::string v = good;
+  v.replace(v.find("\"version\": 1"), 12, "\"version\": 99");
+  expect_error(v, "version 99");
+  std::string bad_learner = good;
+  const auto pos = bad_learner.find("\"learners\": [", bad_learner.find("\"teams\": ["));
+  ASSERT_NE(pos, std::string::npos);
+  bad_learner.replace(pos, 13, "\"learners\": [999999,");
+  expect_error(bad_learner, "unknown learner");
+  EXPECT_THROW(read_agent_file(dir / "missing.json"), FileError);
+  EXPECT_THROW(read_agent_file(dir / "checkpoint.json"), FileError);  // a checkpoint is not an agent file
+  fs::remove_all(dir);
+}
+
+TEST(Selection, TruncationDeletesTheWorstAndBreaksTiesByAge) {
+  Graph g;
+  std::vector<TeamId> ids;
+  const double fit[] = {1.0, 5.0, 3.0, 5.0, 0.0};
+  for (double f : fit) {
+    Learner L;
+    L.bid.instructions = {Instruction{}};
+    L.meta.uid = g.next_uid();
+    const LearnerId l = g.add_learner(L);
+    Team t;
+    t.learners = {l};
+    t.meta.uid = g.next_uid();
+    t.fitness = f;
+    ids.push_back(g.add_team(t));
+  }
+  const auto ranked = rank_roots(g);
+  EXPECT_EQ(ranked, (std::vector<TeamId>{ids[1], ids[3], ids[2], ids[0], ids[4]}));
+  EXPECT_EQ(truncate_roots(g, 0.5), 2u);  // floor(5 * 0.5)
+  EXPECT_EQ(g.roots(), (std::vector<TeamId>{ids[1], ids[2], ids[3]}));
+}
+
+TEST(Selection, OrphanedSubTeamsBecomeRootsAndKeepFitness) {
+  Graph g;
+  auto atomic_learner = [&] {
+    Learner L;
+    L.bid.instructions = {Instruction{}};
+    L.meta.uid = g.next_uid();
+    return g.add_learner(L);
+  };
+  Team sub;
+  sub.learners = {atomic_learner()};
+  sub.fitness = 2.0;
+  sub.meta.uid = g.next_uid();
+  const TeamId s = g.add_team(sub);
+  Learner p;
+  p.bid.instructions = {Instruction{}};
+  p.action_type = ActionType::kTeam;
+  p.team = s;
+  const LearnerId pl = g.add_learner(p);
+  Team top;
+  top.learners = {atomic_learner(), pl};
+  top.fitness = -1.0;
+  top.meta.uid = g.next_uid();
+  const TeamId t = g.add_team(top);
+  Team best;
+  best.learners = {atomic_learner()};
+  best.fitness = 10.0;
+  best.meta.uid = g.next_uid();
+  const TeamId b = g.add_team(best);
+  EXPECT_EQ(g.roots(), (std::vector<TeamId>{t, b}));
+  truncate_roots(g, 0.5);
+  EXPECT_FALSE(g.team_alive(t));
+  EXPECT_TRUE(g.is_root(s));
+  EXPECT_EQ(*g.team(s).fitness, 2.0);
+  EXPECT_EQ(g.check_invariants(), "");
+}
