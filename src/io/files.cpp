@@ -202,6 +202,64 @@ std::string read_file(const std::filesystem::path& path) {
   return ss.str();
 }
 
+std::string eval_job_json(const EvalJob& j) {
+  json prefix = json::array();
+  for (double v : j.prefix_actions) prefix.push_back(number(v));
+  const json doc = {{"job_id", j.job_id}, {"agent", j.agent.index}, {"env", {{"id", j.env.id}, {"params", j.env.params}}},
+                    {"seed", j.seed}, {"max_steps", j.max_steps}, {"prefix_actions", prefix},
+                    {"handover_step", j.handover_step}, {"task", j.task}, {"action_mask", j.action_mask},
+                    {"memory_chain", j.memory_chain}, {"record_actions", j.record_actions}};
+  return doc.dump();
+}
+
+EvalJob eval_job_from_json(const std::string& text) {
+  try {
+    const json d = json::parse(text);
+    EvalJob j;
+    j.job_id = d.at("job_id").get<std::uint64_t>();
+    j.agent.index = d.at("agent").get<std::uint32_t>();
+    j.env.id = d.at("env").at("id").get<std::string>();
+    j.env.params = d.at("env").at("params").get<std::map<std::string, double>>();
+    j.seed = d.at("seed").get<std::uint64_t>();
+    j.max_steps = d.at("max_steps").get<std::uint32_t>();
+    for (const json& v : d.at("prefix_actions")) j.prefix_actions.push_back(to_number(v, "eval job prefix_actions"));
+    j.handover_step = d.at("handover_step").get<std::uint32_t>();
+    j.task = d.at("task").get<std::uint32_t>();
+    j.action_mask = d.at("action_mask").get<std::uint64_t>();
+    j.memory_chain = d.at("memory_chain").get<std::int32_t>();
+    j.record_actions = d.at("record_actions").get<bool>();
+    return j;
+  } catch (const json::exception& e) {
+    throw FileError(std::string("malformed evaluation job: ") + e.what());
+  }
+}
+
+std::string eval_result_json(const EvalResult& r) {
+  json actions = json::array();
+  for (double v : r.actions) actions.push_back(number(v));
+  const json doc = {{"job_id", r.job_id}, {"return", number(r.episode_return)}, {"length", r.length},
+                    {"terminated", r.terminated}, {"truncated", r.truncated}, {"decisions", r.decisions},
+                    {"actions", actions}};
+  return doc.dump();
+}
+
+EvalResult eval_result_from_json(const std::string& text) {
+  try {
+    const json d = json::parse(text);
+    EvalResult r;
+    r.job_id = d.at("job_id").get<std::uint64_t>();
+    r.episode_return = to_number(d.at("return"), "eval result return");
+    r.length = d.at("length").get<std::uint32_t>();
+    r.terminated = d.at("terminated").get<bool>();
+    r.truncated = d.at("truncated").get<bool>();
+    r.decisions = d.at("decisions").get<std::uint64_t>();
+    for (const json& v : d.at("actions")) r.actions.push_back(to_number(v, "eval result actions"));
+    return r;
+  } catch (const json::exception& e) {
+    throw FileError(std::string("malformed evaluation result: ") + e.what());
+  }
+}
+
 Graph extract_agent(const Graph& g, TeamId root) {
   std::vector<TeamId> teams;
   std::vector<LearnerId> learners;

@@ -52,6 +52,10 @@ class Trainer {
   const EnvInfo& env() const { return env_; }
   const VariationContext& variation() const { return variation_; }
 
+  /// Hitchhiker removal over every root's trace on the current generation's first training seed
+  /// (run automatically every g_hh generations); returns the number of (team, learner) removals.
+  std::uint32_t remove_hitchhikers();
+
   void save_checkpoint() const;
   void write_champion() const;
   CheckpointData checkpoint_data() const;
@@ -62,7 +66,6 @@ class Trainer {
   void init_common(int threads);
   Policy policy_for(TeamId root) const;
   void evaluate(std::vector<TeamId> agents, GenerationStats& st);
-  std::uint32_t remove_hitchhikers();
   void refill(GenerationStats& st);
   void append_log(const GenerationStats& st) const;
 
