@@ -7,6 +7,7 @@ add_executable(tpg_unit_tests ${TPG_UNIT_TESTS})
 target_link_libraries(tpg_unit_tests PRIVATE tpg_lib GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(tpg_unit_tests PRIVATE TPG_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   TPG_CONFIGS_DIR="${CMAKE_SOURCE_DIR}/configs" TPG_BINARY="$<TARGET_FILE:tpg>")
+add_dependencies(tpg_unit_tests tpg)
 gtest_discover_tests(tpg_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # Learning tests: fixed-seed trainings of a minute or less each; left out of the sanitizer build.
