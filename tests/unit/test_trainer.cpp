@@ -273,3 +273,50 @@ TEST(Selection, OrphanedSubTeamsBecomeRootsAndKeepFitness) {
   EXPECT_EQ(*g.team(s).fitness, 2.0);
   EXPECT_EQ(g.check_invariants(), "");
 }
+
+TEST(Trainer, SbbNeverCreatesTeamPointers) {
+  std::string text = kPendulumTpgr;
+  text.replace(text.find("algorithm = \"tpg\""), 17, "algorithm = \"sbb\"");
+  RunConfig cfg = small_config(text);
+  cfg.evo.G = 60;
+  cfg.frames = 10;
+  cfg.checkpoint_every = 0;
+  const fs::path dir = fresh_dir("sbb");
+  Trainer t(cfg, dir, 1);
+  for (int g = 0; g < 60; ++g) {
+    t.run_generation();
+    for (LearnerId l : t.graph().learner_ids()) ASSERT_NE(t.graph().learner(l).action_type, ActionType::kTeam);
+    ASSERT_EQ(t.graph().roots().size(), t.graph().num_teams());  // every team is an agent
+  }
+  fs::remove_all(dir);
+}
+
+TEST(Trainer, GpAgentsAreSingleProgramsOnTheSameLoop) {
+  RunConfig cfg = small_config(R"(
+algorithm = "gp"
+action = "program"
+env = "MountainCarContinuous-v0"
+frames = 30
+seed = 5
+N = 20
+G = 40
+e = 1
+rampancy = [4, 2, 3]
+actProg_maxInit = 20
+checkpoint_every = 0
+)");
+  EXPECT_EQ(cfg.evo.actProg_maxInit, 20u);
+  const fs::path dir = fresh_dir("gp");
+  Trainer t(cfg, dir, 2);
+  for (int g = 0; g < 40; ++g) {
+    t.run_generation();
+    ASSERT_EQ(t.graph().check_invariants(), "");
+    ASSERT_EQ(t.graph().num_teams(), 20u);
+    for (TeamId a : t.graph().team_ids()) ASSERT_EQ(t.graph().team(a).learners.size(), 1u);
+  }
+  t.write_champion();
+  const AgentFile f = read_agent_file(dir / "champion.json");
+  EXPECT_EQ(f.config.algorithm, Algorithm::kGp);
+  EXPECT_EQ(f.graph.num_learners(), 1u);
+  fs::remove_all(dir);
+}
