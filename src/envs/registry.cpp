@@ -1,0 +1,86 @@
+// Environment registry: every type listed in TPG_FOR_EACH_ENV (tpg/envs/all_envs.hpp), by its kId.
+
+#include "tpg/envs/registry.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <stdexcept>
+
+#include "tpg/envs/all_envs.hpp"
+
+namespace tpg {
+namespace {
+
+struct Entry {
+  const char* id;
+  std::unique_ptr<Env> (*make)(const std::map<std::string, double>& params);
+};
+
+template <Environment E>
+std::unique_ptr<Env> make_adapter(const std::map<std::string, double>& params) {
+  return std::make_unique<EnvAdapter<E>>(params);
+}
+
+#define TPG_REGISTRY_ENTRY(Type) Entry{Type::kId, &make_adapter<Type>},
+constexpr std::array kEntries{TPG_FOR_EACH_ENV(TPG_REGISTRY_ENTRY)};
+#undef TPG_REGISTRY_ENTRY
+
+/// Case-insensitive Levenshtein distance (ids are short, so the quadratic table is fine).
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
+                        std::tolower(static_cast<unsigned char>(b[j - 1]));
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (same ? 0 : 1)});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+const Entry& find_entry(const std::string& id) {
+  for (const Entry& e : kEntries)
+    if (id == e.id) return e;
+
+  std::string message = "unknown environment '" + id + "'; known: ";
+  const std::vector<std::string> ids = env_ids();
+  for (std::size_t i = 0; i < ids.size(); ++i) message += (i ? ", " : "") + ids[i];
+  // Did-you-mean: the closest id, when it is within a third of its length (at least 3 edits), e.g.
+  // "CartPole-v0", "cartpole", "Pendulum".
+  const std::string* best = nullptr;
+  std::size_t best_distance = 0;
+  for (const std::string& known : ids) {
+    const std::size_t d = edit_distance(id, known);
+    if (best == nullptr || d < best_distance) {
+      best = &known;
+      best_distance = d;
+    }
+  }
+  if (best != nullptr && best_distance <= std::max<std::size_t>(3, best->size() / 3))
+    message += "; did you mean '" + *best + "'?";
+  throw std::invalid_argument(message);
+}
+
+}  // namespace
+
+std::vector<std::string> env_ids() {
+  std::vector<std::string> ids;
+  ids.reserve(kEntries.size());
+  for (const Entry& e : kEntries) ids.emplace_back(e.id);
+  std::sort(ids.begin(), ids.end());
+  return ids;
+}
+
+bool is_env_id(const std::string& id) {
+  return std::any_of(kEntries.begin(), kEntries.end(), [&](const Entry& e) { return id == e.id; });
+}
+
+std::unique_ptr<Env> make_env(const EnvSpec& spec) { return find_entry(spec.id).make(spec.params); }
+
+EnvInfo env_info(const EnvSpec& spec) { return make_env(spec)->info(); }
+
+}  // namespace tpg
