@@ -92,10 +92,13 @@ TEST(Variation, MutateTeamRespectsSizeBoundsPoolsAndAtomicLearners) {
       }
     }
     // Children never point at each other within a generation.
-    for (TeamId c : children)
-      for (LearnerId l : g.team(c).learners)
-        if (g.learner(l).action_type == ActionType::kTeam)
+    for (TeamId c : children) {
+      for (LearnerId l : g.team(c).learners) {
+        if (g.learner(l).action_type == ActionType::kTeam) {
           ASSERT_EQ(std::count(children.begin(), children.end(), g.learner(l).team), 0);
+        }
+      }
+    }
     ASSERT_EQ(g.check_invariants(), "");
   }
 }
