@@ -8,6 +8,7 @@ namespace {
 std::uint64_t reg_bit(std::uint32_t r) { return std::uint64_t{1} << r; }
 
 ExecInstruction lower(const Instruction& ins, const ProgramShape& shape) {
+  assert(shape.num_registers > 0 && (ins.mode == Mode::kRegister || shape.num_inputs > 0));
   const std::uint32_t range = ins.mode == Mode::kInput ? shape.num_inputs : shape.num_registers;
   return ExecInstruction{ins.src % range, static_cast<std::uint8_t>(ins.dest % shape.num_registers),
                          static_cast<std::uint8_t>(2u * static_cast<unsigned>(ins.op) + static_cast<unsigned>(ins.mode))};

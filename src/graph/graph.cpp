@@ -123,6 +123,7 @@ void Graph::remove_team(TeamId t) {
 }
 
 void Graph::place_team(TeamId id, Team team) {
+  if (id >= kMaxFileId) throw std::invalid_argument(fmt::format("team id {} is out of range (max {})", id, kMaxFileId - 1));
   if (id >= teams_.size()) {
     for (TeamId k = static_cast<TeamId>(teams_.size()); k < id; ++k) free_teams_.insert(k);
     teams_.resize(id + 1);
@@ -138,6 +139,7 @@ void Graph::place_team(TeamId id, Team team) {
 }
 
 void Graph::place_learner(LearnerId id, Learner learner) {
+  if (id >= kMaxFileId) throw std::invalid_argument(fmt::format("learner id {} is out of range (max {})", id, kMaxFileId - 1));
   if (id >= learners_.size()) {
     for (LearnerId k = static_cast<LearnerId>(learners_.size()); k < id; ++k) free_learners_.insert(k);
     learners_.resize(id + 1);

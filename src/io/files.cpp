@@ -126,7 +126,11 @@ void graph_from(const json& doc, Graph& g, bool gp, const std::string& file) {
     } else {
       throw FileError(what + ": action must hold \"atomic\", \"team\" or \"program\"");
     }
-    g.place_learner(id, std::move(L));
+    try {
+      g.place_learner(id, std::move(L));
+    } catch (const std::invalid_argument& e) {
+      throw FileError(file + ": " + e.what());
+    }
   }
   for (const json& j : doc.at("teams")) {
     const std::uint32_t id = j.at("id").get<std::uint32_t>();
@@ -143,7 +147,11 @@ void graph_from(const json& doc, Graph& g, bool gp, const std::string& file) {
                                          e[3].get<std::uint32_t>()});
     }
     T.external = j.at("external").get<bool>();
-    g.place_team(id, std::move(T));
+    try {
+      g.place_team(id, std::move(T));
+    } catch (const std::invalid_argument& e) {
+      throw FileError(file + ": " + e.what());
+    }
   }
   for (LearnerId l : g.learner_ids()) {
     const Learner& L = g.learner(l);

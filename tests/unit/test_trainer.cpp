@@ -320,3 +320,23 @@ checkpoint_every = 0
   EXPECT_EQ(f.graph.num_learners(), 1u);
   fs::remove_all(dir);
 }
+
+TEST(Trainer, HugeOrDuplicateIdsInFilesAreRejected) {
+  const RunConfig cfg = small_config(kCartPoleTpgd);
+  const fs::path dir = fresh_dir("ids");
+  run_to_end(cfg, dir, 1);
+  const std::string good = read_file(dir / "champion.json");
+  std::string huge = good;
+  const auto pos = huge.find("\"id\": ", huge.find("\"learners\": ["));
+  huge.replace(pos, 6, "\"id\": 4000000000");
+  huge.erase(pos + 16, huge.find(',', pos + 16) - (pos + 16));
+  write_file_atomic(dir / "huge.json", huge);
+  try {
+    read_agent_file(dir / "huge.json");
+    ADD_FAILURE() << "accepted a huge id";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("huge.json"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("out of range"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
+}

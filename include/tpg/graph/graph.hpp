@@ -10,6 +10,8 @@
 
 namespace tpg {
 
+inline constexpr std::uint32_t kMaxFileId = 1u << 26;
+
 class Graph {
  public:
   // --- access
@@ -63,7 +65,8 @@ class Graph {
   /// Rebuilds ref_count / in_refs from scratch (after loading a file).
   void rebuild_counts();
 
-  /// Places a team / learner at a given id (file loading); the slot must be free.
+  /// Places a team / learner at a given id (file loading); the slot must be free and the id below
+  /// kMaxFileId (a corrupt file must not trigger a huge allocation).
   void place_team(TeamId id, Team team);
   void place_learner(LearnerId id, Learner learner);
 
@@ -82,7 +85,8 @@ class Graph {
   bool gp_ = false;
 };
 
-/// Teams reachable from `root` (root first, then depth-first in learner order), and their learners.
+/// Teams reachable from `root` and their learners, each listed once: root first, then in the order a
+/// depth-first search discovers them (a team is listed when first found as a pointer target).
 void reachable(const Graph& g, TeamId root, std::vector<TeamId>& teams, std::vector<LearnerId>& learners);
 
 }  // namespace tpg
