@@ -68,7 +68,7 @@ std::uint32_t refill(Graph& g, const RunConfig& config, const VariationContext& 
   const std::vector<TeamId> parents = g.roots();
   const Rampancy& ramp = config.evo.rampancy;
   std::uint32_t child = 0;
-  while (g.roots().size() < config.evo.N) {
+  while (g.num_roots() < config.evo.N) {
     Rng rng = make_stream(config.seed, Purpose::kMutation, generation, child);
     const TeamId parent = parents[rng.index(parents.size())];
     const std::uint32_t rounds =

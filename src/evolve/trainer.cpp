@@ -207,13 +207,11 @@ void Trainer::refill(GenerationStats& st) {
   const Rampancy& ramp = config_.evo.rampancy;
   const bool rampant = ramp.freq > 0 && generation_ > 0 && generation_ % ramp.freq == 0;
   const bool gp = config_.algorithm == Algorithm::kGp;
+  std::size_t external = 0;
+  for (TeamId t : pools.teams) external += graph_.team(t).external;
   auto target_reached = [&] {
-    if (config_.evo.population == PopulationMode::kTeams || gp) {
-      std::size_t teams = 0;
-      for (TeamId t : graph_.team_ids()) teams += !graph_.team(t).external;
-      return teams >= config_.evo.N;
-    }
-    return graph_.roots().size() >= config_.evo.N;
+    if (config_.evo.population == PopulationMode::kTeams || gp) return graph_.num_teams() - external >= config_.evo.N;
+    return graph_.num_roots() >= config_.evo.N;
   };
   const std::size_t limit = 100 * static_cast<std::size_t>(config_.evo.N);
   std::uint32_t child = 0;

@@ -49,7 +49,7 @@ LearnerId Graph::add_learner(Learner learner) {
   learner.ref_count = 0;
   if (learner.action_type == ActionType::kTeam) {
     assert(team_alive(learner.team));
-    ++teams_[learner.team].in_refs;
+    add_in_ref(learner.team);
   }
   learners_[id] = std::move(learner);
   ++num_learners_;
@@ -60,6 +60,7 @@ TeamId Graph::add_team(Team team) {
   const TeamId id = take_slot(teams_, team_alive_, free_teams_);
   team.in_refs = 0;
   for (LearnerId l : team.learners) ++learners_[l].ref_count;
+  num_roots_ += !team.external;
   teams_[id] = std::move(team);
   ++num_teams_;
   return id;
@@ -90,13 +91,13 @@ void Graph::set_learner_team(LearnerId l, TeamId target) {
   clear_learner_team(l);
   L.action_type = ActionType::kTeam;
   L.team = target;
-  ++teams_[target].in_refs;
+  add_in_ref(target);
 }
 
 void Graph::clear_learner_team(LearnerId l) {
   Learner& L = learners_[l];
   if (L.action_type == ActionType::kTeam) {
-    --teams_[L.team].in_refs;
+    drop_in_ref(L.team);
     L.team = kNoId;
   }
 }
@@ -112,8 +113,23 @@ void Graph::release_learner(LearnerId l) {
   --num_learners_;
 }
 
+void Graph::add_in_ref(TeamId t) {
+  if (teams_[t].in_refs++ == 0 && !teams_[t].external) --num_roots_;
+}
+
+void Graph::drop_in_ref(TeamId t) {
+  if (--teams_[t].in_refs == 0 && !teams_[t].external) ++num_roots_;  // an orphan becomes a root again
+}
+
+void Graph::set_external(TeamId t, bool external) {
+  if (teams_[t].external == external) return;
+  if (teams_[t].in_refs == 0) num_roots_ += external ? -1 : 1;
+  teams_[t].external = external;
+}
+
 void Graph::remove_team(TeamId t) {
   assert(team_alive(t));
+  num_roots_ -= is_root(t);
   std::vector<LearnerId> ls = std::move(teams_[t].learners);
   teams_[t] = Team{};
   team_alive_[t] = false;
@@ -162,6 +178,8 @@ void Graph::rebuild_counts() {
       for (LearnerId l : teams_[t].learners) ++learners_[l].ref_count;
   for (LearnerId l = 0; l < learners_.size(); ++l)
     if (learner_alive_[l] && learners_[l].action_type == ActionType::kTeam) ++teams_[learners_[l].team].in_refs;
+  num_roots_ = 0;
+  for (TeamId t = 0; t < teams_.size(); ++t) num_roots_ += is_root(t);
 }
 
 std::string Graph::check_invariants() const {
@@ -201,6 +219,9 @@ std::string Graph::check_invariants() const {
   for (TeamId t = 0; t < teams_.size(); ++t)
     if (team_alive_[t] && in[t] != teams_[t].in_refs)
       return fmt::format("team {} in_refs {} but {} learners point at it", t, teams_[t].in_refs, in[t]);
+  std::size_t roots = 0;
+  for (TeamId t = 0; t < teams_.size(); ++t) roots += is_root(t);
+  if (roots != num_roots_) return fmt::format("root count {} but {} teams are roots", num_roots_, roots);
   // Acyclic: depth-first search with colours over team -> team edges.
   std::vector<std::uint8_t> colour(teams_.size(), 0);
   std::vector<std::pair<TeamId, std::size_t>> stack;

@@ -12,34 +12,47 @@
 namespace tpg {
 
 /// NaN becomes 0 and +-inf becomes +-max double after every instruction (PyTPG), so bids and
-/// actions are always finite.
+/// actions are always finite. Branch-free (a NaN select and a clamp): saturated registers make
+/// non-finite results common, and a branch here is mispredicted often.
 inline double sanitize(double v) {
-  if (std::isfinite(v)) [[likely]]
-    return v;
-  if (std::isnan(v)) return 0.0;
-  return v > 0 ? std::numeric_limits<double>::max() : -std::numeric_limits<double>::max();
+  constexpr double kMax = std::numeric_limits<double>::max();
+  v = v != v ? 0.0 : v;
+  v = v > kMax ? kMax : v;
+  return v < -kMax ? -kMax : v;
 }
 
-/// Runs `n` executable instructions on `reg` with inputs `in`.
+/// Runs `n` executable instructions on `reg` with inputs `in`. The switch is on the fused code
+/// 2 * op + mode, so the source mode costs no branch of its own: one indirect jump per instruction.
 inline void execute(const ExecInstruction* code, std::size_t n, double* reg, const double* in) {
   for (std::size_t i = 0; i < n; ++i) {
     const ExecInstruction ins = code[i];
     double& x = reg[ins.dest];
-    const double y = (ins.code & 1u) ? in[ins.src] : reg[ins.src];
     double r;
-    switch (static_cast<Op>(ins.code >> 1)) {
-      case Op::kAdd: r = x + y; break;
-      case Op::kSub: r = x - y; break;
-      case Op::kMul: r = x * y; break;
-      case Op::kDiv: r = y != 0.0 ? x / y : x; break;
-      case Op::kNegIfGreater: r = x > y ? -x : x; break;
-      case Op::kNegIfLess: r = x < y ? -x : x; break;
-      case Op::kNeg: r = -x; break;
-      case Op::kCos: r = std::cos(y); break;
-      case Op::kLog: r = y > 0.0 ? std::log(y) : x; break;
-      case Op::kExp: r = std::exp(y); break;
+#define TPG_OP(OP, EXPR)                                   \
+  case 2 * static_cast<unsigned>(OP): {                    \
+    const double y = reg[ins.src];                         \
+    r = (EXPR);                                            \
+    break;                                                 \
+  }                                                        \
+  case 2 * static_cast<unsigned>(OP) + 1: {                \
+    const double y = in[ins.src];                          \
+    r = (EXPR);                                            \
+    break;                                                 \
+  }
+    switch (ins.code) {
+      TPG_OP(Op::kAdd, x + y)
+      TPG_OP(Op::kSub, x - y)
+      TPG_OP(Op::kMul, x * y)
+      TPG_OP(Op::kDiv, y != 0.0 ? x / y : x)
+      TPG_OP(Op::kNegIfGreater, x > y ? -x : x)
+      TPG_OP(Op::kNegIfLess, x < y ? -x : x)
+      TPG_OP(Op::kNeg, ((void)y, -x))
+      TPG_OP(Op::kCos, std::cos(y))
+      TPG_OP(Op::kLog, y > 0.0 ? std::log(y) : x)
+      TPG_OP(Op::kExp, std::exp(y))
       default: r = x; break;  // READ/WRITE are rejected when an op set is built
     }
+#undef TPG_OP
     x = sanitize(r);
   }
 }

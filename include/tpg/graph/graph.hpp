@@ -31,12 +31,17 @@ class Graph {
   std::vector<TeamId> roots() const;
   bool is_root(TeamId t) const { return team_alive(t) && teams_[t].in_refs == 0 && !teams_[t].external; }
   std::size_t num_teams() const { return num_teams_; }
+  /// Number of root teams, kept up to date by every operation (O(1)).
+  std::size_t num_roots() const { return num_roots_; }
+  /// Marks a team as an injected external target (not a root) or back.
+  void set_external(TeamId t, bool external);
   std::size_t num_learners() const { return num_learners_; }
 
   // --- construction (keep reference counts consistent)
   /// Adds a learner that is not yet in any team; a team pointer counts toward the target's in_refs.
   LearnerId add_learner(Learner learner);
-  /// Adds a team; its learners' ref_count are incremented.
+  /// Adds a team; its learners' ref_count are incremented. Set `external` before adding, or use
+  /// set_external() afterwards (the root count depends on it).
   TeamId add_team(Team team);
   /// Appends / inserts / removes a learner in a team, updating ref counts. Removing the last
   /// reference to a learner deletes it (and releases its team pointer).
@@ -72,6 +77,8 @@ class Graph {
 
  private:
   void release_learner(LearnerId l);
+  void add_in_ref(TeamId t);
+  void drop_in_ref(TeamId t);
 
   std::vector<Team> teams_;
   std::vector<bool> team_alive_;
@@ -81,6 +88,7 @@ class Graph {
   std::set<LearnerId> free_learners_;
   std::size_t num_teams_ = 0;
   std::size_t num_learners_ = 0;
+  std::size_t num_roots_ = 0;
   std::uint64_t uid_counter_ = 0;
   bool gp_ = false;
 };
