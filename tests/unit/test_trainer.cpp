@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "tpg/evolve/selection.hpp"
@@ -337,6 +338,36 @@ TEST(Trainer, HugeOrDuplicateIdsInFilesAreRejected) {
   } catch (const FileError& e) {
     EXPECT_NE(std::string(e.what()).find("huge.json"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("out of range"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
+}
+
+TEST(Trainer, CommonRandomNumbersWithinAGenerationAndFreshSeedsAcrossGenerations) {
+  RunConfig cfg = small_config(kCartPoleTpgd);
+  cfg.checkpoint_every = 0;
+  const fs::path dir = fresh_dir("crn");
+  Trainer t(cfg, dir, 2);
+  std::set<std::uint64_t> all_seeds;
+  for (std::uint32_t g = 0; g < 4; ++g) {
+    std::vector<TeamId> fresh;
+    for (TeamId r : t.graph().roots())
+      if (!t.graph().team(r).fitness) fresh.push_back(r);
+    t.run_generation();
+    std::vector<std::uint64_t> expected;
+    for (std::uint32_t k = 0; k < cfg.evo.e; ++k) {
+      expected.push_back(training_episode_seed(cfg.seed, g, k));
+      EXPECT_GE(expected.back(), kTrainSeedBase);  // disjoint from held-out seeds 0..2^31-1
+      EXPECT_TRUE(all_seeds.insert(expected.back()).second) << "seed reused";
+    }
+    std::size_t checked = 0;
+    for (TeamId r : fresh) {
+      if (!t.graph().team_alive(r)) continue;  // deleted by selection after evaluation
+      std::vector<std::uint64_t> seeds;
+      for (const EpisodeRecord& e : t.graph().team(r).episodes) seeds.push_back(e.seed);
+      EXPECT_EQ(seeds, expected) << "generation " << g;
+      ++checked;
+    }
+    EXPECT_GT(checked, 0u);
   }
   fs::remove_all(dir);
 }
