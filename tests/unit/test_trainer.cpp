@@ -349,9 +349,9 @@ TEST(Trainer, CommonRandomNumbersWithinAGenerationAndFreshSeedsAcrossGenerations
   Trainer t(cfg, dir, 2);
   std::set<std::uint64_t> all_seeds;
   for (std::uint32_t g = 0; g < 4; ++g) {
-    std::vector<TeamId> fresh;
+    std::vector<std::pair<TeamId, std::uint64_t>> fresh;  // (id, uid): ids of deleted teams are reused
     for (TeamId r : t.graph().roots())
-      if (!t.graph().team(r).fitness) fresh.push_back(r);
+      if (!t.graph().team(r).fitness) fresh.push_back({r, t.graph().team(r).meta.uid});
     t.run_generation();
     std::vector<std::uint64_t> expected;
     for (std::uint32_t k = 0; k < cfg.evo.e; ++k) {
@@ -360,8 +360,8 @@ TEST(Trainer, CommonRandomNumbersWithinAGenerationAndFreshSeedsAcrossGenerations
       EXPECT_TRUE(all_seeds.insert(expected.back()).second) << "seed reused";
     }
     std::size_t checked = 0;
-    for (TeamId r : fresh) {
-      if (!t.graph().team_alive(r)) continue;  // deleted by selection after evaluation
+    for (const auto& [r, uid] : fresh) {
+      if (!t.graph().team_alive(r) || t.graph().team(r).meta.uid != uid) continue;  // deleted by selection
       std::vector<std::uint64_t> seeds;
       for (const EpisodeRecord& e : t.graph().team(r).episodes) seeds.push_back(e.seed);
       EXPECT_EQ(seeds, expected) << "generation " << g;
