@@ -1,14 +1,14 @@
 // The `tpg` command: train, eval, play, inspect.
+#include <fmt/format.h>
+#include <unistd.h>
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
-#include <fmt/format.h>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <unistd.h>
 
 #include "tpg/eval/episode.hpp"
 #include "tpg/eval/summary.hpp"
@@ -40,7 +40,8 @@ int cmd_train(const std::string& config_path, const std::string& resume_dir, std
     tpg::RunConfig cfg = tpg::load_config(config_path);
     if (seed) cfg.seed = *seed;
     if (generations) cfg.evo.G = *generations;
-    if (out.empty()) out = "runs/" + std::filesystem::path(config_path).stem().string() + "-s" + std::to_string(cfg.seed);
+    if (out.empty())
+      out = "runs/" + std::filesystem::path(config_path).stem().string() + "-s" + std::to_string(cfg.seed);
     trainer = std::make_unique<tpg::Trainer>(cfg, out, threads);
   }
   std::signal(SIGINT, on_signal);
@@ -50,14 +51,15 @@ int cmd_train(const std::string& config_path, const std::string& resume_dir, std
   const std::uint32_t first = trainer->generation(), total = trainer->config().evo.G;
   fmt::print(stderr, "tpg {}: training {} ({} {}) on {} into {}, generations {}..{}\n", tpg::code_version(),
              tpg::to_string(trainer->config().algorithm), tpg::to_string(trainer->config().action),
-             tpg::to_string(trainer->config().profile), trainer->config().env.id, trainer->out_dir().string(), first, total);
+             tpg::to_string(trainer->config().profile), trainer->config().env.id, trainer->out_dir().string(), first,
+             total);
   trainer->run(&g_stop, [&](const tpg::GenerationStats& s) {
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double done = s.generation + 1 - first;
     const double eta = el / done * (total - s.generation - 1);
-    const std::string line = fmt::format("gen {:>5}/{}  best {:>10.3f}  mean {:>10.3f}  champ {:>9.3f}  roots {:>4}  teams {:>5}  {:.2f}s/gen  ETA {}",
-                                         s.generation + 1, total, s.best_ever, s.fit_mean, s.champ_mean, s.roots, s.teams,
-                                         s.wall_s, hms(eta));
+    const std::string line = fmt::format(
+        "gen {:>5}/{}  best {:>10.3f}  mean {:>10.3f}  champ {:>9.3f}  roots {:>4}  teams {:>5}  {:.2f}s/gen  ETA {}",
+        s.generation + 1, total, s.best_ever, s.fit_mean, s.champ_mean, s.roots, s.teams, s.wall_s, hms(eta));
     if (tty) {
       const int width = 30;
       const int filled = static_cast<int>(width * (s.generation + 1) / static_cast<double>(total));
@@ -67,7 +69,9 @@ int cmd_train(const std::string& config_path, const std::string& resume_dir, std
     }
   });
   if (tty) fmt::print(stderr, "\n");
-  if (g_stop) fmt::print(stderr, "stopped by signal; checkpoint written, resume with: tpg train --resume {}\n", trainer->out_dir().string());
+  if (g_stop)
+    fmt::print(stderr, "stopped by signal; checkpoint written, resume with: tpg train --resume {}\n",
+               trainer->out_dir().string());
   fmt::print(stderr, "champion: {}\n", (trainer->out_dir() / "champion.json").string());
   return g_stop ? 130 : 0;
 }
@@ -76,7 +80,7 @@ void print_summary(const std::vector<double>& returns, const std::vector<std::ui
   const tpg::ReturnSummary s = tpg::summarize(returns);
   if (json) {
     nlohmann::json j = {{"returns", returns}, {"lengths", lengths}, {"mean", s.mean}, {"std", s.std},
-                        {"median", s.median}, {"min", s.min}, {"max", s.max}};
+                        {"median", s.median}, {"min", s.min},       {"max", s.max}};
     std::cout << j.dump() << "\n";
     return;
   }
@@ -117,11 +121,16 @@ int play_random(const std::string& env_id, std::uint32_t episodes, std::uint64_t
       tpg::Action a;
       switch (info.action.kind) {
         case tpg::SpaceKind::kBox:
-          for (std::size_t i = 0; i < info.action.dim; ++i) act[i] = rng.uniform(info.action.low[i], info.action.high[i]);
+          for (std::size_t i = 0; i < info.action.dim; ++i)
+            act[i] = rng.uniform(info.action.low[i], info.action.high[i]);
           a.continuous = act;
           break;
-        case tpg::SpaceKind::kDiscrete: a.discrete = rng.integers(0, info.action.n); break;
-        case tpg::SpaceKind::kMultiButton: a.buttons = rng.next_uint64() & ((1ull << info.action.dim) - 1); break;
+        case tpg::SpaceKind::kDiscrete:
+          a.discrete = rng.integers(0, info.action.n);
+          break;
+        case tpg::SpaceKind::kMultiButton:
+          a.buttons = rng.next_uint64() & ((1ull << info.action.dim) - 1);
+          break;
       }
       const tpg::StepResult s = env->step(a, obs);
       ret += s.reward;
@@ -149,9 +158,10 @@ int cmd_inspect(const std::string& path, const std::string& dot, std::uint64_t s
              tpg::to_string(f.config.action), f.config.env.id, f.generation, f.code_version);
   const tpg::Team& root = f.graph.team(f.root);
   if (root.fitness) fmt::print("training    fitness {:.4f} over {} episodes\n", *root.fitness, root.episodes.size());
-  fmt::print("traced      seed {}: return {:.4f}, {} steps, {} decisions\n", seed, r.episode_return, r.length, tr.decisions());
-  fmt::print("teams       {}\nlearners    reachable {}, bidding {}, winning {}\n", c.teams, c.learners, c.learners_bidding,
-             c.learners_winning);
+  fmt::print("traced      seed {}: return {:.4f}, {} steps, {} decisions\n", seed, r.episode_return, r.length,
+             tr.decisions());
+  fmt::print("teams       {}\nlearners    reachable {}, bidding {}, winning {}\n", c.teams, c.learners,
+             c.learners_bidding, c.learners_winning);
   fmt::print("instructions          all   effective\n  reachable    {:>9} {:>11}\n  executed     {:>9} {:>11}\n",
              c.inst_reach_all, c.inst_reach_eff, c.inst_exec_all, c.inst_exec_eff);
   fmt::print("  bid / action (reachable, all): {} / {}\n", c.bid_inst_all, c.act_inst_all);
@@ -173,11 +183,13 @@ int cmd_inspect(const std::string& path, const std::string& dot, std::uint64_t s
         const std::string label = L.action_type == tpg::ActionType::kAtomic
                                       ? fmt::format("a={}", L.atomic)
                                       : fmt::format("prog {}", L.action_program.instructions.size());
-        s += fmt::format("  A{} [shape=ellipse,style=filled,fillcolor=\"#f0e060\",label=\"{}\"];\n  L{} -> A{};\n", l, label, l, l);
+        s += fmt::format("  A{} [shape=ellipse,style=filled,fillcolor=\"#f0e060\",label=\"{}\"];\n  L{} -> A{};\n", l,
+                         label, l, l);
       }
     }
     for (std::size_t i = 0; i < p.team_ids.size(); ++i)
-      for (tpg::LearnerId l : f.graph.team(p.team_ids[i]).learners) s += fmt::format("  T{} -> L{};\n", p.team_ids[i], l);
+      for (tpg::LearnerId l : f.graph.team(p.team_ids[i]).learners)
+        s += fmt::format("  T{} -> L{};\n", p.team_ids[i], l);
     s += "}\n";
     tpg::write_file_atomic(dot, s);
     fmt::print("dot         {}\n", dot);
@@ -198,13 +210,17 @@ int main(int argc, char** argv) {
   std::optional<std::uint64_t> seed;
   std::optional<std::uint32_t> generations;
   train->add_option("config", config_path, "TOML run configuration")->check(CLI::ExistingFile);
-  train->add_option("--resume", resume_dir, "Resume the run in this folder from its checkpoint")->check(CLI::ExistingDirectory);
+  train->add_option("--resume", resume_dir, "Resume the run in this folder from its checkpoint")
+      ->check(CLI::ExistingDirectory);
   train->add_option("--out", out, "Output folder (default runs/<config>-s<seed>)");
-  train->add_option("--threads", threads, "Evaluation threads (0 = all cores); results do not depend on it")->check(CLI::NonNegativeNumber);
+  train->add_option("--threads", threads, "Evaluation threads (0 = all cores); results do not depend on it")
+      ->check(CLI::NonNegativeNumber);
   train->add_option("--seed", seed, "Override the config's seed");
-  train->add_option("--generations", generations, "Override G (with --resume: run until this generation)")->check(CLI::PositiveNumber);
+  train->add_option("--generations", generations, "Override G (with --resume: run until this generation)")
+      ->check(CLI::PositiveNumber);
   train->callback([&] {
-    if (config_path.empty() == resume_dir.empty()) throw CLI::ValidationError("train", "give either CONFIG or --resume DIR");
+    if (config_path.empty() == resume_dir.empty())
+      throw CLI::ValidationError("train", "give either CONFIG or --resume DIR");
   });
 
   auto* eval = app.add_subcommand("eval", "Play a champion file on seeds S..S+N-1");

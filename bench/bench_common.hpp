@@ -20,9 +20,9 @@
 namespace tpg::bench {
 
 inline constexpr std::uint64_t kSeed = 20240601;
-inline constexpr std::uint32_t kInputs = 30;     // BipedalWalker's 24 values + 6 periodic inputs
-inline constexpr std::uint32_t kRegisters = 8;   // prog_regs = actProg_regs = 8
-inline constexpr std::uint32_t kActions = 4;     // BipedalWalker's Box(4)
+inline constexpr std::uint32_t kInputs = 30;    // BipedalWalker's 24 values + 6 periodic inputs
+inline constexpr std::uint32_t kRegisters = 8;  // prog_regs = actProg_regs = 8
+inline constexpr std::uint32_t kActions = 4;    // BipedalWalker's Box(4)
 
 inline std::vector<Op> ops_of(const std::vector<std::string>& names) { return resolve_ops(names); }
 inline std::vector<Op> arithmetic_ops() { return ops_of({"add", "sub", "mul", "div"}); }
@@ -124,7 +124,9 @@ inline Agent make_agent() {
 class PlainContext {
  public:
   explicit PlainContext(const Policy& p)
-      : regs_(p.register_count, 0.0), team_visit_(p.teams.size(), 0), bid_stamp_(p.learners.size(), 0),
+      : regs_(p.register_count, 0.0),
+        team_visit_(p.teams.size(), 0),
+        bid_stamp_(p.learners.size(), 0),
         bid_value_(p.learners.size(), 0.0) {}
   void reset_registers() { std::fill(regs_.begin(), regs_.end(), 0.0); }
 

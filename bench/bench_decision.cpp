@@ -13,7 +13,7 @@
 namespace tpg::bench {
 namespace {
 
-constexpr std::size_t kEpisode = 200;       // decisions between register resets (Pendulum's episode)
+constexpr std::size_t kEpisode = 200;  // decisions between register resets (Pendulum's episode)
 constexpr std::size_t kInputVectors = 1024;
 
 struct Fixture {
@@ -66,8 +66,8 @@ void report(benchmark::State& state, const Fixture& f) {
   state.counters["inst_per_decision"] = f.instructions_per_decision;
   state.counters["max_inst_per_decision"] = f.max_instructions;
   state.counters["teams_per_decision"] = f.teams_per_decision;
-  state.counters["ns_per_inst"] = benchmark::Counter(f.instructions_per_decision,
-                                                     benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_inst"] = benchmark::Counter(
+      f.instructions_per_decision, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 void BM_Decide_NullTracer(benchmark::State& state) {

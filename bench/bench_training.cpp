@@ -8,9 +8,9 @@
 
 #include <benchmark/benchmark.h>
 
+#include <unistd.h>
 #include <filesystem>
 #include <string>
-#include <unistd.h>
 
 #include "tpg/evolve/trainer.hpp"
 
@@ -49,8 +49,9 @@ g = 10.0
 void BM_Training(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
   const RunConfig config = parse_config(kConfig, "bench_training");
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("tpg_bench_training_" + std::to_string(::getpid()) + "_" + std::to_string(threads));
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() /
+      ("tpg_bench_training_" + std::to_string(::getpid()) + "_" + std::to_string(threads));
   std::filesystem::remove_all(dir);
   double steps = 0;
   std::uint32_t evaluated = 0;
@@ -69,8 +70,8 @@ void BM_Training(benchmark::State& state) {
   }
   std::filesystem::remove_all(dir);
   state.counters["env_steps_per_s"] = benchmark::Counter(steps, benchmark::Counter::kIsRate);
-  state.counters["s_per_gen"] =
-      benchmark::Counter(kGenerationsPerIteration, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["s_per_gen"] = benchmark::Counter(
+      kGenerationsPerIteration, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["agents_per_gen"] = static_cast<double>(evaluated) / (kIterations * kGenerationsPerIteration);
 }
 

@@ -16,7 +16,8 @@ constexpr std::size_t kDecisions = 10000;
 constexpr std::size_t kEpisode = 200;
 constexpr std::size_t kInputVectors = 1024;
 
-[[gnu::noinline]] double phase_interpreter(const std::vector<ExecInstruction>& code, const std::vector<double>& inputs) {
+[[gnu::noinline]] double phase_interpreter(const std::vector<ExecInstruction>& code,
+                                           const std::vector<double>& inputs) {
   double reg[kRegisters] = {};
   for (std::size_t r = 0; r < kRuns; ++r) {
     if (r % kEpisode == 0) std::fill(reg, reg + kRegisters, 0.0);
@@ -46,7 +47,8 @@ double decisions(const Policy& p, const std::vector<double>& inputs, Tracer& tra
   NullTracer tracer;
   return decisions(p, inputs, tracer);
 }
-[[gnu::noinline]] double phase_decide_recording(const Policy& p, const std::vector<double>& inputs, RecordingTracer& tr) {
+[[gnu::noinline]] double phase_decide_recording(const Policy& p, const std::vector<double>& inputs,
+                                                RecordingTracer& tr) {
   return decisions(p, inputs, tr);
 }
 [[gnu::noinline]] double phase_decide_no_tracer(const Policy& p, const std::vector<double>& inputs) {

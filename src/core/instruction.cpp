@@ -4,8 +4,8 @@
 
 namespace tpg {
 namespace {
-constexpr std::array<std::string_view, kOpCount> kOpNames{
-    "add", "sub", "mul", "div", "neg_if_greater", "neg_if_less", "neg", "cos", "log", "exp", "read", "write"};
+constexpr std::array<std::string_view, kOpCount> kOpNames{"add", "sub", "mul", "div", "neg_if_greater", "neg_if_less",
+                                                          "neg", "cos", "log", "exp", "read",           "write"};
 }
 
 std::string_view op_name(Op op) {

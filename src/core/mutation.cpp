@@ -56,15 +56,21 @@ void mutate_instruction(Instruction& ins, const ProgramVariation& v, Rng& rng) {
   if (v.num_registers > 1) fields[n++] = kDest;
   if (v.src_range > 1) fields[n++] = kSrc;
   switch (fields[rng.index(n)]) {
-    case kMode: ins.mode = ins.mode == Mode::kRegister ? Mode::kInput : Mode::kRegister; break;
+    case kMode:
+      ins.mode = ins.mode == Mode::kRegister ? Mode::kInput : Mode::kRegister;
+      break;
     case kOp: {
       std::uint32_t cur = 0;
       while (v.ops[cur] != ins.op && cur + 1 < v.ops.size()) ++cur;
       ins.op = v.ops[different(cur, static_cast<std::uint32_t>(v.ops.size()), rng)];
       break;
     }
-    case kDest: ins.dest = static_cast<std::uint8_t>(different(ins.dest % v.num_registers, v.num_registers, rng)); break;
-    case kSrc: ins.src = different(ins.src % v.src_range, v.src_range, rng); break;
+    case kDest:
+      ins.dest = static_cast<std::uint8_t>(different(ins.dest % v.num_registers, v.num_registers, rng));
+      break;
+    case kSrc:
+      ins.src = different(ins.src % v.src_range, v.src_range, rng);
+      break;
   }
 }
 
@@ -76,7 +82,8 @@ bool mutate_program(std::vector<Instruction>& code, const ProgramVariation& v, R
                           (code.size() > 1 && (v.inst_del > 0 || v.inst_swp > 0));
   int passes = 0;
   do {
-    if (code.size() > 1 && rng.flip(v.inst_del)) code.erase(code.begin() + static_cast<std::ptrdiff_t>(rng.index(code.size())));
+    if (code.size() > 1 && rng.flip(v.inst_del))
+      code.erase(code.begin() + static_cast<std::ptrdiff_t>(rng.index(code.size())));
     if (rng.flip(v.inst_mut)) mutate_instruction(code[rng.index(code.size())], v, rng);
     if (code.size() > 1 && rng.flip(v.inst_swp)) {
       const std::size_t a = rng.index(code.size());

@@ -10,8 +10,9 @@ std::uint64_t reg_bit(std::uint32_t r) { return std::uint64_t{1} << r; }
 ExecInstruction lower(const Instruction& ins, const ProgramShape& shape) {
   assert(shape.num_registers > 0 && (ins.mode == Mode::kRegister || shape.num_inputs > 0));
   const std::uint32_t range = ins.mode == Mode::kInput ? shape.num_inputs : shape.num_registers;
-  return ExecInstruction{ins.src % range, static_cast<std::uint8_t>(ins.dest % shape.num_registers),
-                         static_cast<std::uint8_t>(2u * static_cast<unsigned>(ins.op) + static_cast<unsigned>(ins.mode))};
+  return ExecInstruction{
+      ins.src % range, static_cast<std::uint8_t>(ins.dest % shape.num_registers),
+      static_cast<std::uint8_t>(2u * static_cast<unsigned>(ins.op) + static_cast<unsigned>(ins.mode))};
 }
 
 // One backward pass: marks effective instructions for a given live-out set, returns the live-in set.
@@ -37,8 +38,7 @@ std::uint64_t backward(const std::vector<Instruction>& code, const ProgramShape&
 
 std::vector<bool> effective_mask(const std::vector<Instruction>& code, const ProgramShape& shape) {
   assert(shape.num_registers >= 1 && shape.num_registers <= 64 && shape.num_outputs <= shape.num_registers);
-  const std::uint64_t outputs =
-      shape.num_outputs >= 64 ? ~std::uint64_t{0} : (reg_bit(shape.num_outputs) - 1);
+  const std::uint64_t outputs = shape.num_outputs >= 64 ? ~std::uint64_t{0} : (reg_bit(shape.num_outputs) - 1);
   std::vector<bool> mark(code.size(), false);
   std::uint64_t live_out = outputs;
   for (;;) {

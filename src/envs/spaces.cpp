@@ -30,9 +30,12 @@ ActionSpace ActionSpace::multi_button(std::size_t buttons) {
 
 std::string ActionSpace::describe() const {
   switch (kind) {
-    case SpaceKind::kBox: return fmt::format("Box({})", dim);
-    case SpaceKind::kDiscrete: return fmt::format("Discrete({})", n);
-    case SpaceKind::kMultiButton: return fmt::format("MultiButton({})", dim);
+    case SpaceKind::kBox:
+      return fmt::format("Box({})", dim);
+    case SpaceKind::kDiscrete:
+      return fmt::format("Discrete({})", n);
+    case SpaceKind::kMultiButton:
+      return fmt::format("MultiButton({})", dim);
   }
   return "?";
 }

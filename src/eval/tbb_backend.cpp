@@ -16,14 +16,15 @@ class TbbBackend final : public EvaluationBackend {
 
   void evaluate(std::span<const Policy> policies, std::span<const EvalJob> jobs, std::span<EvalResult> out) override {
     arena_.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, jobs.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
-        std::unique_ptr<EpisodeRunner>& runner = runners_.local();
-        for (std::size_t i = r.begin(); i != r.end(); ++i) {
-          const EvalJob& job = jobs[i];
-          if (!runner || !(runner->spec() == job.env)) runner = make_runner(job.env);
-          out[i] = runner->run(policies[job.agent.index], job);
-        }
-      });
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, jobs.size(), 1),
+                        [&](const tbb::blocked_range<std::size_t>& r) {
+                          std::unique_ptr<EpisodeRunner>& runner = runners_.local();
+                          for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                            const EvalJob& job = jobs[i];
+                            if (!runner || !(runner->spec() == job.env)) runner = make_runner(job.env);
+                            out[i] = runner->run(policies[job.agent.index], job);
+                          }
+                        });
     });
   }
   int threads() const override { return threads_; }

@@ -1,10 +1,10 @@
 #include "tpg/evolve/trainer.hpp"
 
-#include <algorithm>
-#include <cmath>
-#include <chrono>
-#include <ctime>
 #include <fmt/format.h>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -46,8 +46,9 @@ Trainer::Trainer(RunConfig config, std::filesystem::path out_dir, int threads)
   init_common(threads);
   graph_.set_gp(config_.algorithm == Algorithm::kGp);
   if (std::filesystem::exists(checkpoint_path(out_dir_)))
-    throw std::runtime_error(fmt::format("{} already holds a run (checkpoint.json); resume it with `tpg train --resume {}` or choose another --out",
-                                         out_dir_.string(), out_dir_.string()));
+    throw std::runtime_error(fmt::format(
+        "{} already holds a run (checkpoint.json); resume it with `tpg train --resume {}` or choose another --out",
+        out_dir_.string(), out_dir_.string()));
   std::filesystem::create_directories(out_dir_);
   if (config_.algorithm == Algorithm::kGp) {
     // GP (thesis 2.4): each agent is one action program; stored as a one-learner team.
@@ -72,8 +73,12 @@ Trainer::Trainer(RunConfig config, std::filesystem::path out_dir, int threads)
 }
 
 Trainer::Trainer(CheckpointData data, std::filesystem::path out_dir, int threads)
-    : config_(std::move(data.config)), out_dir_(std::move(out_dir)), graph_(std::move(data.graph)),
-      generation_(data.generation), best_ever_(data.best_ever), stall_(data.stall),
+    : config_(std::move(data.config)),
+      out_dir_(std::move(out_dir)),
+      graph_(std::move(data.graph)),
+      generation_(data.generation),
+      best_ever_(data.best_ever),
+      stall_(data.stall),
       hitchhikers_removed_(data.hitchhikers_removed) {
   init_common(threads);
   // Drop log rows written after the checkpoint, so the resumed log equals an uninterrupted one.
@@ -217,7 +222,8 @@ void Trainer::refill(GenerationStats& st) {
   std::uint32_t child = 0;
   while (!target_reached()) {
     if (child >= limit)
-      throw std::runtime_error(fmt::format("refill made {} children at generation {} without reaching the population target", child, generation_));
+      throw std::runtime_error(fmt::format(
+          "refill made {} children at generation {} without reaching the population target", child, generation_));
     Rng rng = make_stream(config_.seed, Purpose::kMutation, generation_, child);
     const TeamId parent = parents[rng.index(parents.size())];
     const std::uint32_t rounds =
@@ -227,7 +233,8 @@ void Trainer::refill(GenerationStats& st) {
       // GP: clone the program and mutate it (Algorithm 2); rampancy at the program level (thesis 4.4).
       Learner copy = graph_.learner(graph_.team(c).learners[0]);
       copy.meta = GenomeMeta{graph_.next_uid(), generation_, copy.meta.uid, copy.meta.provenance};
-      for (std::uint32_t r = 0; r < rounds; ++r) mutate_program(copy.action_program.instructions, variation_.act_variation, rng);
+      for (std::uint32_t r = 0; r < rounds; ++r)
+        mutate_program(copy.action_program.instructions, variation_.act_variation, rng);
       compile(copy.action_program, variation_.act_shape);
       graph_.team_replace_learner_at(c, 0, graph_.add_learner(std::move(copy)));
     } else {
@@ -322,7 +329,9 @@ CheckpointData Trainer::checkpoint_data() const {
   return c;
 }
 
-void Trainer::save_checkpoint() const { write_file_atomic(checkpoint_path(out_dir_), checkpoint_json(checkpoint_data())); }
+void Trainer::save_checkpoint() const {
+  write_file_atomic(checkpoint_path(out_dir_), checkpoint_json(checkpoint_data()));
+}
 
 void Trainer::write_champion() const {
   const TeamId c = champion();

@@ -1,8 +1,8 @@
 #include "tpg/evolve/variation.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cassert>
-#include <fmt/format.h>
 
 namespace tpg {
 
@@ -18,14 +18,18 @@ VariationContext make_variation_context(const RunConfig& config, const EnvInfo& 
 
   if (v.action == ActionKind::kDiscrete) {
     if (env.action.kind != SpaceKind::kDiscrete)
-      throw ConfigError(fmt::format("action = \"discrete\" (TPGd atomic actions) needs a Discrete action space, but {} has {}; use action = \"program\"",
-                                    env.id, env.action.describe()));
+      throw ConfigError(
+          fmt::format("action = \"discrete\" (TPGd atomic actions) needs a Discrete action space, but {} has {}; use "
+                      "action = \"program\"",
+                      env.id, env.action.describe()));
     v.num_atomic = env.action.n;
   }
-  const std::uint32_t outputs = static_cast<std::uint32_t>(env.action.kind == SpaceKind::kDiscrete ? 1 : env.action.dim);
+  const std::uint32_t outputs =
+      static_cast<std::uint32_t>(env.action.kind == SpaceKind::kDiscrete ? 1 : env.action.dim);
   if (v.action == ActionKind::kProgram && config.evo.actProg_regs < outputs)
-    throw ConfigError(fmt::format("actProg_regs = {} is smaller than the action size of {} ({}); the thesis requires actProg_regs >= |A|",
-                                  config.evo.actProg_regs, env.id, outputs));
+    throw ConfigError(fmt::format(
+        "actProg_regs = {} is smaller than the action size of {} ({}); the thesis requires actProg_regs >= |A|",
+        config.evo.actProg_regs, env.id, outputs));
 
   v.bid_shape = ProgramShape{v.num_inputs, config.evo.prog_regs, 1, config.registers};
   v.act_shape = ProgramShape{v.num_inputs, config.evo.actProg_regs, outputs, config.registers};

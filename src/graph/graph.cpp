@@ -1,8 +1,8 @@
 #include "tpg/graph/graph.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cassert>
-#include <fmt/format.h>
 #include <stdexcept>
 
 namespace tpg {
@@ -139,7 +139,8 @@ void Graph::remove_team(TeamId t) {
 }
 
 void Graph::place_team(TeamId id, Team team) {
-  if (id >= kMaxFileId) throw std::invalid_argument(fmt::format("team id {} is out of range (max {})", id, kMaxFileId - 1));
+  if (id >= kMaxFileId)
+    throw std::invalid_argument(fmt::format("team id {} is out of range (max {})", id, kMaxFileId - 1));
   if (id >= teams_.size()) {
     for (TeamId k = static_cast<TeamId>(teams_.size()); k < id; ++k) free_teams_.insert(k);
     teams_.resize(id + 1);
@@ -155,7 +156,8 @@ void Graph::place_team(TeamId id, Team team) {
 }
 
 void Graph::place_learner(LearnerId id, Learner learner) {
-  if (id >= kMaxFileId) throw std::invalid_argument(fmt::format("learner id {} is out of range (max {})", id, kMaxFileId - 1));
+  if (id >= kMaxFileId)
+    throw std::invalid_argument(fmt::format("learner id {} is out of range (max {})", id, kMaxFileId - 1));
   if (id >= learners_.size()) {
     for (LearnerId k = static_cast<LearnerId>(learners_.size()); k < id; ++k) free_learners_.insert(k);
     learners_.resize(id + 1);
@@ -197,7 +199,8 @@ std::string Graph::check_invariants() const {
       ++refs[l];
       const Learner& L = learners_[l];
       if (L.is_atomic()) atomic = true;
-      if (L.action_type == ActionType::kTeam && L.team == t) return fmt::format("team {} has a learner pointing at itself", t);
+      if (L.action_type == ActionType::kTeam && L.team == t)
+        return fmt::format("team {} has a learner pointing at itself", t);
     }
     if (!atomic) return fmt::format("team {} has no atomic learner", t);
   }
@@ -205,7 +208,8 @@ std::string Graph::check_invariants() const {
     if (!learner_alive_[l]) continue;
     const Learner& L = learners_[l];
     if (refs[l] == 0) return fmt::format("learner {} is in no team", l);
-    if (refs[l] != L.ref_count) return fmt::format("learner {} ref_count {} but {} teams hold it", l, L.ref_count, refs[l]);
+    if (refs[l] != L.ref_count)
+      return fmt::format("learner {} ref_count {} but {} teams hold it", l, L.ref_count, refs[l]);
     if (L.action_type == ActionType::kTeam) {
       if (!team_alive(L.team)) return fmt::format("learner {} points at deleted team {}", l, L.team);
       ++in[L.team];

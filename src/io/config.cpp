@@ -26,13 +26,43 @@ constexpr std::int64_t kU32Max = std::numeric_limits<std::uint32_t>::max();
 constexpr std::int64_t kI64Max = std::numeric_limits<std::int64_t>::max();
 
 // Every top-level key, in the order to_toml writes them.
-constexpr std::string_view kKeys[] = {
-    "profile", "algorithm", "action", "env", "frames", "seed", "checkpoint_every",                 //
-    "ops", "registers", "prog_maxInit", "prog_regs", "actProg_maxInit", "actProg_regs", "prog_max",  //
-    "mutation_loop", "inst_del", "inst_add", "inst_swp", "inst_mut",                                 //
-    "N", "G", "gap", "e", "rampancy", "population", "reevaluate_survivors", "g_hh",                  //
-    "team_min", "team_max", "team_maxInit", "lrnr_del", "lrnr_add", "lrnr_mut", "prog_mut",          //
-    "act_mut", "act_atom", "env_params"};
+constexpr std::string_view kKeys[] = {"profile",
+                                      "algorithm",
+                                      "action",
+                                      "env",
+                                      "frames",
+                                      "seed",
+                                      "checkpoint_every",  //
+                                      "ops",
+                                      "registers",
+                                      "prog_maxInit",
+                                      "prog_regs",
+                                      "actProg_maxInit",
+                                      "actProg_regs",
+                                      "prog_max",  //
+                                      "mutation_loop",
+                                      "inst_del",
+                                      "inst_add",
+                                      "inst_swp",
+                                      "inst_mut",  //
+                                      "N",
+                                      "G",
+                                      "gap",
+                                      "e",
+                                      "rampancy",
+                                      "population",
+                                      "reevaluate_survivors",
+                                      "g_hh",  //
+                                      "team_min",
+                                      "team_max",
+                                      "team_maxInit",
+                                      "lrnr_del",
+                                      "lrnr_add",
+                                      "lrnr_mut",
+                                      "prog_mut",  //
+                                      "act_mut",
+                                      "act_atom",
+                                      "env_params"};
 
 constexpr std::array<std::string_view, 4> kPresetNames{"pytpg", "thesis-text", "full", "memory"};
 
@@ -84,11 +114,21 @@ std::string quote(std::string_view s) {
   for (const char ch : s) {
     const auto c = static_cast<unsigned char>(ch);
     switch (ch) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
       default:
         if (c < 0x20 || c == 0x7f)
           out += fmt::format("\\u{:04X}", c);
@@ -183,9 +223,10 @@ class Reader {
 
     get_enum("action", {ActionKind::kDiscrete, ActionKind::kProgram}, c.action);
     if (c.algorithm == Algorithm::kGp && c.action != ActionKind::kProgram)
-      fail(fmt::format("key 'action' = {} is not allowed with algorithm = \"gp\"; expected \"program\" (a GP "
-                       "agent is one action program, tpg-semantics.md section 2)",
-                       quote(to_string(c.action))));
+      fail(
+          fmt::format("key 'action' = {} is not allowed with algorithm = \"gp\"; expected \"program\" (a GP "
+                      "agent is one action program, tpg-semantics.md section 2)",
+                      quote(to_string(c.action))));
     read_env(c.env);
     get_u32("frames", c.frames, 0, "a non-negative integer (0 = the environment's time limit)");
     read_seed(c.seed);
@@ -256,7 +297,8 @@ class Reader {
     }
     if (!first) return;
     const std::vector<std::string> known = config_keys();
-    if (auto s = closest(first->str(), known)) fail(fmt::format("unknown key '{}'; did you mean '{}'?", first->str(), *s));
+    if (auto s = closest(first->str(), known))
+      fail(fmt::format("unknown key '{}'; did you mean '{}'?", first->str(), *s));
     std::string list;
     for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
     fail(fmt::format("unknown key '{}'; the known keys are {}", first->str(), list));
@@ -302,7 +344,8 @@ class Reader {
     if (!n) return;
     if (!n->is_integer()) wrong_type(key, *n, expect);
     const std::int64_t v = n->as_integer()->get();
-    if (v > kU32Max) out_of_range(key, render(*n), fmt::format("{} that fits in 32 bits (at most {})", expect, kU32Max));
+    if (v > kU32Max)
+      out_of_range(key, render(*n), fmt::format("{} that fits in 32 bits (at most {})", expect, kU32Max));
     if (v < lo || v > hi) out_of_range(key, render(*n), expect);
     out = static_cast<std::uint32_t>(v);
   }
@@ -352,8 +395,8 @@ class Reader {
       const std::string& id = n->as_string()->get();
       if (!is_env_id(id)) {
         const std::vector<std::string> ids = env_ids();
-        std::string msg = fmt::format("key 'env' = {} is not a known environment; expected one of {}", quote(id),
-                                      join_quoted(ids));
+        std::string msg =
+            fmt::format("key 'env' = {} is not a known environment; expected one of {}", quote(id), join_quoted(ids));
         if (auto s = closest(id, ids)) msg += fmt::format("; did you mean {}?", quote(*s));
         fail(msg);
       }
@@ -382,10 +425,11 @@ class Reader {
   void read_ops(std::vector<std::string>& ops, Profile profile) const {
     const toml::node* n = find("ops");
     if (!n) return;
-    const std::string expect = fmt::format("a preset name ({}) or a non-empty array of op names",
-                                           join_quoted(preset_names()));
+    const std::string expect =
+        fmt::format("a preset name ({}) or a non-empty array of op names", join_quoted(preset_names()));
     if (const auto* s = n->as_string()) {
-      if (!is_known_preset(s->get())) fail(fmt::format("key 'ops' = {}: {}", render(*n), unknown_preset_message(s->get())));
+      if (!is_known_preset(s->get()))
+        fail(fmt::format("key 'ops' = {}: {}", render(*n), unknown_preset_message(s->get())));
       ops = op_preset(s->get(), profile);  // "full" and "memory" extend the profile's preset
     } else if (const auto* a = n->as_array()) {
       ops.clear();
@@ -407,10 +451,12 @@ class Reader {
         fail(msg);
       }
       if (op == "read" || op == "write")
-        fail(fmt::format("key 'ops' = {} includes {}, which is not available yet: the memory ops arrive with the "
-                         "probabilistic indexed memory (thesis 5.4), which is not implemented yet",
-                         render(*n), quote(op)));
-      if (std::find(ops.begin(), ops.begin() + static_cast<std::ptrdiff_t>(i), op) != ops.begin() + static_cast<std::ptrdiff_t>(i))
+        fail(
+            fmt::format("key 'ops' = {} includes {}, which is not available yet: the memory ops arrive with the "
+                        "probabilistic indexed memory (thesis 5.4), which is not implemented yet",
+                        render(*n), quote(op)));
+      if (std::find(ops.begin(), ops.begin() + static_cast<std::ptrdiff_t>(i), op) !=
+          ops.begin() + static_cast<std::ptrdiff_t>(i))
         fail(fmt::format("key 'ops' = {} lists {} twice; expected each op at most once", render(*n), quote(op)));
     }
   }
@@ -441,20 +487,23 @@ class Reader {
                    fmt::format("0 (no bound) or an integer >= team_maxInit ({})", p.team_maxInit));
     if (p.prog_max != 0 && (p.prog_max < p.prog_maxInit || p.prog_max < p.actProg_maxInit))
       out_of_range("prog_max", shown("prog_max", p.prog_max),
-                   fmt::format("0 (no cap) or an integer >= prog_maxInit ({}) and actProg_maxInit ({})",
-                               p.prog_maxInit, p.actProg_maxInit));
+                   fmt::format("0 (no cap) or an integer >= prog_maxInit ({}) and actProg_maxInit ({})", p.prog_maxInit,
+                               p.actProg_maxInit));
     if (c.algorithm == Algorithm::kSbb && p.act_atom != 1.0)
-      fail(fmt::format("key 'act_atom' = {} is not allowed with algorithm = \"sbb\"; expected 1.0 (SBB has no team "
-                       "pointers; leave act_atom out and it is set to 1)",
-                       format_double(p.act_atom)));
+      fail(
+          fmt::format("key 'act_atom' = {} is not allowed with algorithm = \"sbb\"; expected 1.0 (SBB has no team "
+                      "pointers; leave act_atom out and it is set to 1)",
+                      format_double(p.act_atom)));
     // Both loops below repeat until something changes (thesis 2.5.2, Algorithm 2): with these
     // probabilities at zero they would never end.
     if (p.prog_mut == 0 && p.act_mut == 0)
-      fail("keys 'prog_mut' = 0 and 'act_mut' = 0 are both zero; expected at least one > 0 (learner mutation "
-           "repeats until one of them fires)");
+      fail(
+          "keys 'prog_mut' = 0 and 'act_mut' = 0 are both zero; expected at least one > 0 (learner mutation "
+          "repeats until one of them fires)");
     if (p.mutation_loop == MutationLoop::kUntilChanged && p.inst_add == 0 && p.inst_mut == 0)
-      fail("keys 'inst_add' = 0 and 'inst_mut' = 0 are both zero with mutation_loop = \"until_changed\"; expected "
-           "at least one > 0 (only they always change a program, and the loop repeats until it changes)");
+      fail(
+          "keys 'inst_add' = 0 and 'inst_mut' = 0 are both zero with mutation_loop = \"until_changed\"; expected "
+          "at least one > 0 (only they always change a program, and the loop repeats until it changes)");
   }
 
   const toml::table& root_;
@@ -509,8 +558,9 @@ std::string to_toml(const RunConfig& c) {
   auto s = [](const char* v) { return quote(v); };
   auto d = [](double v) { return format_double(v); };
 
-  out += "# tpg run configuration, fully resolved: every key is written, so the profile only documents\n"
-         "# where the values came from. Keys keep the thesis's names (Table 6.1).\n\n";
+  out +=
+      "# tpg run configuration, fully resolved: every key is written, so the profile only documents\n"
+      "# where the values came from. Keys keep the thesis's names (Table 6.1).\n\n";
   out += "# Run\n";
   line("profile", s(to_string(c.profile)));
   line("algorithm", s(to_string(c.algorithm)));
@@ -565,49 +615,62 @@ std::string to_toml(const RunConfig& c) {
 
 const char* to_string(Algorithm a) {
   switch (a) {
-    case Algorithm::kGp: return "gp";
-    case Algorithm::kSbb: return "sbb";
-    case Algorithm::kTpg: return "tpg";
+    case Algorithm::kGp:
+      return "gp";
+    case Algorithm::kSbb:
+      return "sbb";
+    case Algorithm::kTpg:
+      return "tpg";
   }
   return "?";
 }
 
 const char* to_string(ActionKind a) {
   switch (a) {
-    case ActionKind::kDiscrete: return "discrete";
-    case ActionKind::kProgram: return "program";
+    case ActionKind::kDiscrete:
+      return "discrete";
+    case ActionKind::kProgram:
+      return "program";
   }
   return "?";
 }
 
 const char* to_string(PopulationMode p) {
   switch (p) {
-    case PopulationMode::kRoots: return "roots";
-    case PopulationMode::kTeams: return "teams";
+    case PopulationMode::kRoots:
+      return "roots";
+    case PopulationMode::kTeams:
+      return "teams";
   }
   return "?";
 }
 
 const char* to_string(RegisterMode r) {
   switch (r) {
-    case RegisterMode::kEpisode: return "episode";
-    case RegisterMode::kDecision: return "decision";
+    case RegisterMode::kEpisode:
+      return "episode";
+    case RegisterMode::kDecision:
+      return "decision";
   }
   return "?";
 }
 
 const char* to_string(MutationLoop m) {
   switch (m) {
-    case MutationLoop::kUntilChanged: return "until_changed";
-    case MutationLoop::kOnce: return "once";
+    case MutationLoop::kUntilChanged:
+      return "until_changed";
+    case MutationLoop::kOnce:
+      return "once";
   }
   return "?";
 }
 
 const char* to_string(Profile p) {
   switch (p) {
-    case Profile::kPytpg: return "pytpg";
-    case Profile::kThesisText: return "thesis-text";
+    case Profile::kPytpg:
+      return "pytpg";
+    case Profile::kThesisText:
+      return "thesis-text";
   }
   return "?";
 }

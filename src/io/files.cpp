@@ -1,14 +1,14 @@
 // The only translation unit (with apps/main.cpp) that includes nlohmann/json: keep it that way.
 #include "tpg/io/files.hpp"
 
+#include <fmt/format.h>
+#include <unistd.h>
 #include <cmath>
 #include <cstdio>
-#include <fmt/format.h>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <unistd.h>
 
 #include "tpg/core/mutation.hpp"
 
@@ -46,7 +46,8 @@ Program program_from(const json& a, const std::string& what) {
   if (!a.is_array() || a.empty()) throw FileError(what + ": expected a non-empty array of [mode, op, dest, src]");
   Program p;
   for (const json& i : a) {
-    if (!i.is_array() || i.size() != 4) throw FileError(what + ": each instruction must be [mode, op, dest, src], got " + i.dump());
+    if (!i.is_array() || i.size() != 4)
+      throw FileError(what + ": each instruction must be [mode, op, dest, src], got " + i.dump());
     const int mode = i[0].get<int>(), op = i[1].get<int>(), dest = i[2].get<int>();
     const std::uint64_t src = i[3].get<std::uint64_t>();
     if (mode < 0 || mode > 1 || op < 0 || op >= kOpCount || dest < 0 || dest > 255 || src > 0xFFFFFFFFull)
@@ -62,7 +63,8 @@ json meta_json(const GenomeMeta& m) {
 }
 
 GenomeMeta meta_from(const json& a, const std::string& what) {
-  if (!a.is_array() || a.size() != 5) throw FileError(what + ": meta must be [uid, created_gen, parent_uid, origin, phase]");
+  if (!a.is_array() || a.size() != 5)
+    throw FileError(what + ": meta must be [uid, created_gen, parent_uid, origin, phase]");
   GenomeMeta m;
   m.uid = a[0].get<std::uint64_t>();
   m.created_gen = a[1].get<std::uint32_t>();
@@ -94,9 +96,15 @@ json learners_json(const Graph& g) {
     const Learner& L = g.learner(l);
     json action;
     switch (L.action_type) {
-      case ActionType::kAtomic: action = {{"atomic", L.atomic}}; break;
-      case ActionType::kTeam: action = {{"team", L.team}}; break;
-      case ActionType::kProgram: action = {{"program", program_json(L.action_program)}}; break;
+      case ActionType::kAtomic:
+        action = {{"atomic", L.atomic}};
+        break;
+      case ActionType::kTeam:
+        action = {{"team", L.team}};
+        break;
+      case ActionType::kProgram:
+        action = {{"program", program_json(L.action_program)}};
+        break;
     }
     json j = {{"id", l}, {"meta", meta_json(L.meta)}, {"action", action}};
     j["bid"] = L.bid.instructions.empty() ? json::array() : program_json(L.bid);
@@ -143,8 +151,8 @@ void graph_from(const json& doc, Graph& g, bool gp, const std::string& file) {
     if (!j.at("fitness").is_null()) T.fitness = to_number(j["fitness"], what + " fitness");
     for (const json& e : j.at("episodes")) {
       if (!e.is_array() || e.size() != 4) throw FileError(what + ": episodes must be [task, seed, return, length]");
-      T.episodes.push_back(EpisodeRecord{e[0].get<std::uint32_t>(), e[1].get<std::uint64_t>(), to_number(e[2], what + " return"),
-                                         e[3].get<std::uint32_t>()});
+      T.episodes.push_back(EpisodeRecord{e[0].get<std::uint32_t>(), e[1].get<std::uint64_t>(),
+                                         to_number(e[2], what + " return"), e[3].get<std::uint32_t>()});
     }
     T.external = j.at("external").get<bool>();
     try {
@@ -174,16 +182,19 @@ json parse_json(const std::filesystem::path& path, const char* format, int versi
   if (!doc.is_object() || !doc.contains("format") || doc["format"] != format)
     throw FileError(fmt::format("{}: not a {} file (field \"format\" must be \"{}\")", path.string(), format, format));
   if (doc.value("version", 0) != version)
-    throw FileError(fmt::format("{}: {} version {} is not supported (this build reads version {})", path.string(), format,
-                                doc.value("version", 0), version));
+    throw FileError(fmt::format("{}: {} version {} is not supported (this build reads version {})", path.string(),
+                                format, doc.value("version", 0), version));
   return doc;
 }
 
 json action_space_json(const ActionSpace& a) {
   switch (a.kind) {
-    case SpaceKind::kBox: return {{"kind", "box"}, {"dim", a.dim}, {"low", a.low}, {"high", a.high}};
-    case SpaceKind::kDiscrete: return {{"kind", "discrete"}, {"n", a.n}};
-    case SpaceKind::kMultiButton: return {{"kind", "multi_button"}, {"buttons", a.dim}};
+    case SpaceKind::kBox:
+      return {{"kind", "box"}, {"dim", a.dim}, {"low", a.low}, {"high", a.high}};
+    case SpaceKind::kDiscrete:
+      return {{"kind", "discrete"}, {"n", a.n}};
+    case SpaceKind::kMultiButton:
+      return {{"kind", "multi_button"}, {"buttons", a.dim}};
   }
   return {};
 }
@@ -195,7 +206,8 @@ void write_file_atomic(const std::filesystem::path& path, const std::string& tex
   {
     std::FILE* f = std::fopen(tmp.c_str(), "wb");
     if (!f) throw FileError("cannot write " + tmp.string());
-    const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size() && std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
+    const bool ok =
+        std::fwrite(text.data(), 1, text.size(), f) == text.size() && std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
     std::fclose(f);
     if (!ok) throw FileError("failed writing " + tmp.string());
   }
@@ -213,10 +225,17 @@ std::string read_file(const std::filesystem::path& path) {
 std::string eval_job_json(const EvalJob& j) {
   json prefix = json::array();
   for (double v : j.prefix_actions) prefix.push_back(number(v));
-  const json doc = {{"job_id", j.job_id}, {"agent", j.agent.index}, {"env", {{"id", j.env.id}, {"params", j.env.params}}},
-                    {"seed", j.seed}, {"max_steps", j.max_steps}, {"prefix_actions", prefix},
-                    {"handover_step", j.handover_step}, {"task", j.task}, {"action_mask", j.action_mask},
-                    {"memory_chain", j.memory_chain}, {"record_actions", j.record_actions}};
+  const json doc = {{"job_id", j.job_id},
+                    {"agent", j.agent.index},
+                    {"env", {{"id", j.env.id}, {"params", j.env.params}}},
+                    {"seed", j.seed},
+                    {"max_steps", j.max_steps},
+                    {"prefix_actions", prefix},
+                    {"handover_step", j.handover_step},
+                    {"task", j.task},
+                    {"action_mask", j.action_mask},
+                    {"memory_chain", j.memory_chain},
+                    {"record_actions", j.record_actions}};
   return doc.dump();
 }
 
@@ -245,8 +264,8 @@ EvalJob eval_job_from_json(const std::string& text) {
 std::string eval_result_json(const EvalResult& r) {
   json actions = json::array();
   for (double v : r.actions) actions.push_back(number(v));
-  const json doc = {{"job_id", r.job_id}, {"return", number(r.episode_return)}, {"length", r.length},
-                    {"terminated", r.terminated}, {"truncated", r.truncated}, {"decisions", r.decisions},
+  const json doc = {{"job_id", r.job_id},         {"return", number(r.episode_return)}, {"length", r.length},
+                    {"terminated", r.terminated}, {"truncated", r.truncated},           {"decisions", r.decisions},
                     {"actions", actions}};
   return doc.dump();
 }
@@ -283,7 +302,8 @@ Graph extract_agent(const Graph& g, TeamId root) {
 
 void compile_all(Graph& g, const RunConfig& config, const EnvInfo& env) {
   const std::uint32_t inputs = static_cast<std::uint32_t>(env.observation.dim);
-  const std::uint32_t outputs = static_cast<std::uint32_t>(env.action.kind == SpaceKind::kDiscrete ? 1 : env.action.dim);
+  const std::uint32_t outputs =
+      static_cast<std::uint32_t>(env.action.kind == SpaceKind::kDiscrete ? 1 : env.action.dim);
   const ProgramShape bid{inputs, config.evo.prog_regs, 1, config.registers};
   const ProgramShape act{inputs, config.evo.actProg_regs, outputs, config.registers};
   for (LearnerId l : g.learner_ids()) {
@@ -339,11 +359,12 @@ AgentFile read_agent_file(const std::filesystem::path& path) {
   } catch (const json::exception& e) {
     throw FileError(fmt::format("{}: malformed agent file: {}", file, e.what()));
   }
-  if (!f.graph.is_root(f.root)) throw FileError(fmt::format("{}: root {} is not a root team of the file", file, f.root));
+  if (!f.graph.is_root(f.root))
+    throw FileError(fmt::format("{}: root {} is not a root team of the file", file, f.root));
   const EnvInfo env = env_info(f.config.env);
   if (doc["env"].value("observation_dim", std::size_t{0}) != env.observation.dim)
-    throw FileError(fmt::format("{}: observation_dim {} does not match {} ({})", file, doc["env"].value("observation_dim", 0),
-                                f.config.env.id, env.observation.dim));
+    throw FileError(fmt::format("{}: observation_dim {} does not match {} ({})", file,
+                                doc["env"].value("observation_dim", 0), f.config.env.id, env.observation.dim));
   compile_all(f.graph, f.config, env);
   return f;
 }

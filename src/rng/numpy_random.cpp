@@ -112,10 +112,9 @@ std::int64_t NumpyGenerator::integers(std::int64_t lo, std::int64_t hi) {
 
 std::string NumpyGenerator::state_hex() const {
   char buf[128];
-  std::snprintf(buf, sizeof buf, "%016llx%016llx:%016llx%016llx:%d:%08x",
-                static_cast<unsigned long long>(state_ >> 64), static_cast<unsigned long long>(state_),
-                static_cast<unsigned long long>(inc_ >> 64), static_cast<unsigned long long>(inc_),
-                has_uint32_ ? 1 : 0, uinteger_);
+  std::snprintf(buf, sizeof buf, "%016llx%016llx:%016llx%016llx:%d:%08x", static_cast<unsigned long long>(state_ >> 64),
+                static_cast<unsigned long long>(state_), static_cast<unsigned long long>(inc_ >> 64),
+                static_cast<unsigned long long>(inc_), has_uint32_ ? 1 : 0, uinteger_);
   return buf;
 }
 
@@ -125,9 +124,11 @@ void NumpyGenerator::set_state_hex(const std::string& hex) {
   unsigned u;
   char tail;
   if (hex.size() != 16 * 4 + 3 + 1 + 8 ||
-      std::sscanf(hex.c_str(), "%16llx%16llx:%16llx%16llx:%d:%8x%c", &s_hi, &s_lo, &i_hi, &i_lo, &has, &u, &tail) != 6 ||
+      std::sscanf(hex.c_str(), "%16llx%16llx:%16llx%16llx:%d:%8x%c", &s_hi, &s_lo, &i_hi, &i_lo, &has, &u, &tail) !=
+          6 ||
       (has != 0 && has != 1) || (i_lo & 1u) == 0)
-    throw std::invalid_argument("malformed PCG64 state '" + hex + "' (expected 32 hex:32 hex:0|1:8 hex, odd increment)");
+    throw std::invalid_argument("malformed PCG64 state '" + hex +
+                                "' (expected 32 hex:32 hex:0|1:8 hex, odd increment)");
   state_ = (static_cast<uint128_t>(s_hi) << 64) | s_lo;
   inc_ = (static_cast<uint128_t>(i_hi) << 64) | i_lo;
   has_uint32_ = has == 1;

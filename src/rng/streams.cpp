@@ -6,8 +6,8 @@ namespace tpg {
 
 Rng make_stream(std::uint64_t run_seed, Purpose purpose, std::uint64_t generation, std::uint64_t index) {
   const std::array<std::uint32_t, 7> key{
-      static_cast<std::uint32_t>(run_seed),   static_cast<std::uint32_t>(run_seed >> 32),
-      static_cast<std::uint32_t>(purpose),    static_cast<std::uint32_t>(generation),
+      static_cast<std::uint32_t>(run_seed),         static_cast<std::uint32_t>(run_seed >> 32),
+      static_cast<std::uint32_t>(purpose),          static_cast<std::uint32_t>(generation),
       static_cast<std::uint32_t>(generation >> 32), static_cast<std::uint32_t>(index),
       static_cast<std::uint32_t>(index >> 32)};
   return Rng(SeedSequence(key));

@@ -168,9 +168,7 @@ void replay_all() {
 TEST(ClassicControlReference, CartPoleMatchesNumpyReference) { replay_all<tpg::CartPole>(); }
 TEST(ClassicControlReference, AcrobotMatchesNumpyReference) { replay_all<tpg::Acrobot>(); }
 TEST(ClassicControlReference, PendulumMatchesNumpyReference) { replay_all<tpg::Pendulum>(); }
-TEST(ClassicControlReference, MountainCarContinuousMatchesNumpyReference) {
-  replay_all<tpg::MountainCarContinuous>();
-}
+TEST(ClassicControlReference, MountainCarContinuousMatchesNumpyReference) { replay_all<tpg::MountainCarContinuous>(); }
 
 // The reference data covers what it is meant to: whole episodes ending by truncation at exactly the
 // time limit, terminations (with CartPole stepped past its end), goal rewards.
@@ -453,7 +451,8 @@ TEST(EnvRegistry, IdsInfoAndSpaces) {
 TEST(EnvRegistry, UnknownIdListsKnownIdsAndSuggests) {
   const std::string msg = error_of({"CartPole-v0", {}});
   EXPECT_NE(msg.find("unknown environment 'CartPole-v0'"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("known: Acrobot-v1, CartPole-v1, MountainCarContinuous-v0, Pendulum-v1"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("known: Acrobot-v1, CartPole-v1, MountainCarContinuous-v0, Pendulum-v1"), std::string::npos)
+      << msg;
   EXPECT_NE(msg.find("did you mean 'CartPole-v1'?"), std::string::npos) << msg;
   EXPECT_NE(error_of({"pendulum", {}}).find("did you mean 'Pendulum-v1'?"), std::string::npos);
   EXPECT_NE(error_of({"MountainCarContinuous-v1", {}}).find("did you mean 'MountainCarContinuous-v0'?"),

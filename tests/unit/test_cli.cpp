@@ -2,15 +2,15 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <fcntl.h>
-#include <sys/wait.h>
 #include <thread>
-#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -47,7 +47,8 @@ std::size_t log_rows(const fs::path& log) {
   return n;
 }
 
-const char* kConfig = "env = \"CartPole-v1\"\naction = \"discrete\"\nN = 20\nG = 5\ne = 2\nseed = 4\ncheckpoint_every = 2\n";
+const char* kConfig =
+    "env = \"CartPole-v1\"\naction = \"discrete\"\nN = 20\nG = 5\ne = 2\nseed = 4\ncheckpoint_every = 2\n";
 
 }  // namespace
 
@@ -89,7 +90,8 @@ TEST(Cli, TrainEvalPlayInspect) {
   fs::create_directories(dir);
   write(dir / "c.toml", kConfig);
   ASSERT_EQ(run("train " + (dir / "c.toml").string() + " --out " + (dir / "run").string() + " --threads 2").status, 0);
-  for (const char* f : {"config.toml", "log.csv", "champion.json", "checkpoint.json"}) EXPECT_TRUE(fs::exists(dir / "run" / f)) << f;
+  for (const char* f : {"config.toml", "log.csv", "champion.json", "checkpoint.json"})
+    EXPECT_TRUE(fs::exists(dir / "run" / f)) << f;
   EXPECT_EQ(log_rows(dir / "run" / "log.csv"), 5u);
   const std::string champ = (dir / "run" / "champion.json").string();
   Output o = run("eval " + champ + " --episodes 7 --seed 3 --json");
@@ -112,7 +114,10 @@ TEST(Cli, TrainEvalPlayInspect) {
   EXPECT_EQ(o.status, 2);
   EXPECT_NE(o.text.find("--resume"), std::string::npos);
   // A truncated champion is rejected with a clear error.
-  const std::string text = [&] { std::ifstream in(champ); return std::string(std::istreambuf_iterator<char>(in), {}); }();
+  const std::string text = [&] {
+    std::ifstream in(champ);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }();
   write(dir / "cut.json", text.substr(0, text.size() / 3));
   o = run("eval " + (dir / "cut.json").string());
   EXPECT_EQ(o.status, 2);
@@ -123,13 +128,15 @@ TEST(Cli, TrainEvalPlayInspect) {
 TEST(Cli, SigintCheckpointsAndResumeMatchesAnUninterruptedRun) {
   const fs::path dir = temp("sigint");
   fs::create_directories(dir);
-  write(dir / "c.toml", "env = \"Pendulum-v1\"\naction = \"program\"\nN = 40\nG = 400\ne = 2\nseed = 9\ncheckpoint_every = 1000\n");
+  write(dir / "c.toml",
+        "env = \"Pendulum-v1\"\naction = \"program\"\nN = 40\nG = 400\ne = 2\nseed = 9\ncheckpoint_every = 1000\n");
   const fs::path run_dir = dir / "run";
   const pid_t pid = ::fork();
   if (pid == 0) {
     const int devnull = ::open("/dev/null", O_WRONLY);
     ::dup2(devnull, 2);
-    ::execl(TPG_BINARY, TPG_BINARY, "train", (dir / "c.toml").c_str(), "--out", run_dir.c_str(), "--threads", "1", nullptr);
+    ::execl(TPG_BINARY, TPG_BINARY, "train", (dir / "c.toml").c_str(), "--out", run_dir.c_str(), "--threads", "1",
+            nullptr);
     ::_exit(127);
   }
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
@@ -146,8 +153,13 @@ TEST(Cli, SigintCheckpointsAndResumeMatchesAnUninterruptedRun) {
   const std::string G = std::to_string(done + 3);
   ASSERT_EQ(run("train --resume " + run_dir.string() + " --generations " + G).status, 0);
   EXPECT_EQ(log_rows(run_dir / "log.csv"), done + 3);
-  ASSERT_EQ(run("train " + (dir / "c.toml").string() + " --out " + (dir / "whole").string() + " --generations " + G).status, 0);
-  auto read = [](const fs::path& p) { std::ifstream in(p); return std::string(std::istreambuf_iterator<char>(in), {}); };
+  ASSERT_EQ(
+      run("train " + (dir / "c.toml").string() + " --out " + (dir / "whole").string() + " --generations " + G).status,
+      0);
+  auto read = [](const fs::path& p) {
+    std::ifstream in(p);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
   EXPECT_EQ(read(run_dir / "champion.json"), read(dir / "whole" / "champion.json"));
   EXPECT_EQ(read(run_dir / "checkpoint.json"), read(dir / "whole" / "checkpoint.json"));
   fs::remove_all(dir);

@@ -29,11 +29,11 @@ std::string error_of(const std::string& text) {
   return "";
 }
 
-#define EXPECT_ERROR(text, ...)                                                        \
-  do {                                                                                 \
-    const std::string msg_ = error_of(text);                                           \
-    ASSERT_FALSE(msg_.empty()) << "no error for: " << (text);                          \
-    for (const std::string& part_ : std::vector<std::string>{__VA_ARGS__})             \
+#define EXPECT_ERROR(text, ...)                                                                   \
+  do {                                                                                            \
+    const std::string msg_ = error_of(text);                                                      \
+    ASSERT_FALSE(msg_.empty()) << "no error for: " << (text);                                     \
+    for (const std::string& part_ : std::vector<std::string>{__VA_ARGS__})                        \
       EXPECT_NE(msg_.find(part_), std::string::npos) << "missing '" << part_ << "' in: " << msg_; \
   } while (0)
 
@@ -228,7 +228,8 @@ TEST(Config, RangeErrors) {
   EXPECT_ERROR("G = 0", "key 'G' = 0 is out of range; expected an integer >= 1");
   EXPECT_ERROR("e = 0", "key 'e' = 0 is out of range; expected an integer >= 1");
   EXPECT_ERROR("team_min = 1", "key 'team_min' = 1 is out of range; expected an integer >= 2");
-  EXPECT_ERROR("team_min = 3", "key 'team_maxInit' = 2 (the default) is out of range; expected an integer >= team_min (3)");
+  EXPECT_ERROR("team_min = 3",
+               "key 'team_maxInit' = 2 (the default) is out of range; expected an integer >= team_min (3)");
   EXPECT_ERROR("team_maxInit = 5", "key 'team_max' = 4 (the default) is out of range",
                "expected 0 (no bound) or an integer >= team_maxInit (5)");
   EXPECT_EQ(parse("team_maxInit = 5\nteam_max = 0").evo.team_max, 0u);
@@ -272,7 +273,8 @@ TEST(Config, ChoiceErrors) {
   EXPECT_ERROR("mutation_loop = \"until-changed\"", "did you mean \"until_changed\"?");
   EXPECT_ERROR("profile = \"thesis\"", "key 'profile' = \"thesis\" is not allowed",
                "expected one of \"pytpg\", \"thesis-text\"");
-  EXPECT_ERROR("algorithm = \"neat\"", "key 'algorithm' = \"neat\" is not allowed; expected one of \"gp\", \"sbb\", \"tpg\"");
+  EXPECT_ERROR("algorithm = \"neat\"",
+               "key 'algorithm' = \"neat\" is not allowed; expected one of \"gp\", \"sbb\", \"tpg\"");
   EXPECT_ERROR("action = \"continuous\"", "key 'action' = \"continuous\" is not allowed");
   EXPECT_ERROR("registers = \"Episode\"", "did you mean \"episode\"?");
 }
@@ -364,8 +366,8 @@ team_max = 0
 prog_max = 4294967295
 reevaluate_survivors = true
 )");
-  odd.env.params = {{"g", 9.80665}, {"tiny", 5e-324}, {"big", 1.7976931348623157e308}, {"neg", -0.0},
-                    {"odd key", 1.0 / 3.0}, {"x.y", 1e16}};
+  odd.env.params = {{"g", 9.80665}, {"tiny", 5e-324},       {"big", 1.7976931348623157e308},
+                    {"neg", -0.0},  {"odd key", 1.0 / 3.0}, {"x.y", 1e16}};
   configs.push_back(odd);
   for (const RunConfig& c : configs) {
     const std::string text = tpg::to_toml(c);

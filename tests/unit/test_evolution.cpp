@@ -60,7 +60,8 @@ TEST(Variation, InitialPopulationHasNRootsOfAllowedSizesWithTwoDistinctActions) 
 }
 
 TEST(Variation, MutateTeamRespectsSizeBoundsPoolsAndAtomicLearners) {
-  RunConfig cfg = config("team_min = 2\nteam_max = 5\nteam_maxInit = 3\nlrnr_del = 0.9\nlrnr_add = 0.9\nlrnr_mut = 0.9\nact_atom = 0.2\n");
+  RunConfig cfg = config(
+      "team_min = 2\nteam_max = 5\nteam_maxInit = 3\nlrnr_del = 0.9\nlrnr_add = 0.9\nlrnr_mut = 0.9\nact_atom = 0.2\n");
   cfg.action = ActionKind::kDiscrete;
   const VariationContext v = make_variation_context(cfg, env_info(cfg.env));
   Graph g;
@@ -152,7 +153,8 @@ TEST(Trainer, RampancyGivesMoreVariationInRampantGenerations) {
 
 TEST(Hitchhikers, TracedEpisodesAreBitIdenticalAfterRemoval) {
   for (const char* regs : {"episode", "decision"}) {
-    RunConfig cfg = parse_config(std::string("env = \"Pendulum-v1\"\naction = \"program\"\nN = 60\nG = 30\ne = 1\nframes = 100\nact_atom = 0.5\nlrnr_del = 0.1\nlrnr_add = 0.9\n"
+    RunConfig cfg = parse_config(std::string("env = \"Pendulum-v1\"\naction = \"program\"\nN = 60\nG = 30\ne = "
+                                             "1\nframes = 100\nact_atom = 0.5\nlrnr_del = 0.1\nlrnr_add = 0.9\n"
                                              "prog_maxInit = 8\nactProg_maxInit = 8\nteam_max = 8\nregisters = \"") +
                                      regs + "\"\n",
                                  "test.toml");
@@ -231,7 +233,8 @@ TEST(OutputMapping, MultiButtonPressesPositiveRegistersUnderTheTaskMask) {
 TEST(Episode, HandOverReplaysThePrefixExactly) {
   // An agent with decision-mode registers continues identically after a hand-over to itself, so the
   // reward after the hand-over must equal its full-episode reward minus the prefix's reward.
-  RunConfig cfg = parse_config("env = \"Pendulum-v1\"\naction = \"program\"\nN = 10\nregisters = \"decision\"\n", "t.toml");
+  RunConfig cfg =
+      parse_config("env = \"Pendulum-v1\"\naction = \"program\"\nN = 10\nregisters = \"decision\"\n", "t.toml");
   const VariationContext v = make_variation_context(cfg, env_info(cfg.env));
   Graph g;
   initial_population(g, v, 4);
@@ -249,7 +252,8 @@ TEST(Episode, HandOverReplaysThePrefixExactly) {
   std::vector<double> obs(env->info().observation.dim);
   env->reset(17, obs);
   double prefix_reward = 0;
-  for (std::uint32_t t = 0; t < k; ++t) prefix_reward += env->step(action_from_values(env->info().action, &whole.actions[t]), obs).reward;
+  for (std::uint32_t t = 0; t < k; ++t)
+    prefix_reward += env->step(action_from_values(env->info().action, &whole.actions[t]), obs).reward;
   EvalJob handover = full;
   handover.prefix_actions.assign(whole.actions.begin(), whole.actions.begin() + k);
   handover.handover_step = k;
@@ -310,10 +314,10 @@ TEST(Hitchhikers, SharedLearnerWithPersistentRegistersIsKeptWhereItNeverWon) {
   ASSERT_EQ(g.num_teams(), 0u);
   const ProgramShape shape = t.variation().bid_shape;
   auto ins = [](std::uint32_t src, std::uint8_t dest, Op op, Mode mode) { return Instruction{src, dest, op, mode, 0}; };
-  const Instruction one = ins(7, 1, Op::kCos, Mode::kRegister);      // r1 = cos(r7) = 1 (r7 is never written)
-  const Instruction count = ins(1, 0, Op::kAdd, Mode::kRegister);    // r0 += r1
-  const Instruction r0_one = ins(7, 0, Op::kCos, Mode::kRegister);   // r0 = 1
-  const Instruction exp0 = ins(0, 0, Op::kExp, Mode::kRegister);     // r0 = exp(r0)
+  const Instruction one = ins(7, 1, Op::kCos, Mode::kRegister);     // r1 = cos(r7) = 1 (r7 is never written)
+  const Instruction count = ins(1, 0, Op::kAdd, Mode::kRegister);   // r0 += r1
+  const Instruction r0_one = ins(7, 0, Op::kCos, Mode::kRegister);  // r0 = 1
+  const Instruction exp0 = ins(0, 0, Op::kExp, Mode::kRegister);    // r0 = exp(r0)
   auto learner = [&](std::vector<Instruction> bid, std::int64_t action) {
     Learner L;
     L.bid.instructions = std::move(bid);

@@ -115,10 +115,12 @@ TEST(NumpyRandomReference, MixedThirtyTwoAndSixtyFourBitDraws) {
       if (kind == "random") {
         EXPECT_TRUE(same_bits(op["value"].get<double>(), gen.random()));
       } else if (kind == "uniform") {
-        EXPECT_TRUE(same_bits(op["value"].get<double>(), gen.uniform(op["low"].get<double>(), op["high"].get<double>())));
+        EXPECT_TRUE(
+            same_bits(op["value"].get<double>(), gen.uniform(op["low"].get<double>(), op["high"].get<double>())));
       } else {
         ASSERT_EQ(kind, "integers");
-        EXPECT_EQ(gen.integers(op["low"].get<std::int64_t>(), op["high"].get<std::int64_t>()), op["value"].get<std::int64_t>());
+        EXPECT_EQ(gen.integers(op["low"].get<std::int64_t>(), op["high"].get<std::int64_t>()),
+                  op["value"].get<std::int64_t>());
       }
     }
   }

@@ -183,7 +183,8 @@ TEST(Trainer, ChampionFileIsSelfDescribingAndReloads) {
   EXPECT_EQ(f.graph.check_invariants(), "");
   EXPECT_EQ(f.code_version, code_version());
   const std::string text = read_file(dir / "champion.json");
-  for (const char* key : {"\"env\"", "\"action_space\"", "\"ops\"", "\"registers\"", "\"config_toml\"", "\"code_version\"", "\"memory\""})
+  for (const char* key :
+       {"\"env\"", "\"action_space\"", "\"ops\"", "\"registers\"", "\"config_toml\"", "\"code_version\"", "\"memory\""})
     EXPECT_NE(text.find(key), std::string::npos) << key;
   fs::remove_all(dir);
 }

@@ -52,12 +52,15 @@ struct OperandReads {
 };
 constexpr OperandReads operand_reads(Op op) {
   switch (op) {
-    case Op::kNeg: return {true, false};
+    case Op::kNeg:
+      return {true, false};
     case Op::kCos:
-    case Op::kExp: return {false, true};
+    case Op::kExp:
+      return {false, true};
     // log leaves x unchanged when y <= 0, so x is read too: the spec lists log with cos and exp,
     // but treating it as x-free would make effective code differ from full execution.
-    default: return {true, true};
+    default:
+      return {true, true};
   }
 }
 

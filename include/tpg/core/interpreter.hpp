@@ -28,16 +28,16 @@ inline void execute(const ExecInstruction* code, std::size_t n, double* reg, con
     const ExecInstruction ins = code[i];
     double& x = reg[ins.dest];
     double r;
-#define TPG_OP(OP, EXPR)                                   \
-  case 2 * static_cast<unsigned>(OP): {                    \
-    const double y = reg[ins.src];                         \
-    r = (EXPR);                                            \
-    break;                                                 \
-  }                                                        \
-  case 2 * static_cast<unsigned>(OP) + 1: {                \
-    const double y = in[ins.src];                          \
-    r = (EXPR);                                            \
-    break;                                                 \
+#define TPG_OP(OP, EXPR)                    \
+  case 2 * static_cast<unsigned>(OP): {     \
+    const double y = reg[ins.src];          \
+    r = (EXPR);                             \
+    break;                                  \
+  }                                         \
+  case 2 * static_cast<unsigned>(OP) + 1: { \
+    const double y = in[ins.src];           \
+    r = (EXPR);                             \
+    break;                                  \
   }
     switch (ins.code) {
       TPG_OP(Op::kAdd, x + y)
@@ -50,7 +50,9 @@ inline void execute(const ExecInstruction* code, std::size_t n, double* reg, con
       TPG_OP(Op::kCos, std::cos(y))
       TPG_OP(Op::kLog, y > 0.0 ? std::log(y) : x)
       TPG_OP(Op::kExp, std::exp(y))
-      default: r = x; break;  // READ/WRITE are rejected when an op set is built
+      default:
+        r = x;
+        break;  // READ/WRITE are rejected when an op set is built
     }
 #undef TPG_OP
     x = sanitize(r);

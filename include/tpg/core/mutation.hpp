@@ -12,15 +12,15 @@ namespace tpg {
 
 /// What a random instruction may contain, and the Algorithm 2 probabilities.
 struct ProgramVariation {
-  std::vector<Op> ops;               ///< the op set
-  std::uint32_t num_registers = 8;   ///< dest in [0, R)
-  std::uint32_t src_range = 8;       ///< src in [0, max(|obs|, R)) (thesis 2.4.1)
-  std::uint32_t max_init = 64;       ///< initial length uniform in [1, max_init]
+  std::vector<Op> ops;              ///< the op set
+  std::uint32_t num_registers = 8;  ///< dest in [0, R)
+  std::uint32_t src_range = 8;      ///< src in [0, max(|obs|, R)) (thesis 2.4.1)
+  std::uint32_t max_init = 64;      ///< initial length uniform in [1, max_init]
   double inst_del = 0.5;
   double inst_add = 0.5;
   double inst_swp = 0.5;
   double inst_mut = 0.5;
-  std::uint32_t prog_max = 0;        ///< 0 = no cap
+  std::uint32_t prog_max = 0;  ///< 0 = no cap
   MutationLoop loop = MutationLoop::kUntilChanged;
 };
 

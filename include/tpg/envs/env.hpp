@@ -15,7 +15,7 @@ namespace tpg {
 
 /// Static facts about an environment instance.
 struct EnvInfo {
-  std::string id;                   ///< Gymnasium id, e.g. "CartPole-v1"
+  std::string id;  ///< Gymnasium id, e.g. "CartPole-v1"
   ObservationSpace observation;
   ActionSpace action;
   std::uint32_t max_episode_steps;  ///< Gymnasium's TimeLimit; step() reports truncated when reached
@@ -27,7 +27,7 @@ struct EnvInfo {
 template <class E>
 concept Environment = requires(E e, const E ce, std::uint64_t seed, const Action& a, std::span<double> obs) {
   { ce.info() } -> std::same_as<const EnvInfo&>;
-  { e.reset(seed, obs) };
+  {e.reset(seed, obs)};
   { e.step(a, obs) } -> std::same_as<StepResult>;
 };
 

@@ -14,9 +14,9 @@ enum class SpaceKind : std::uint8_t { kBox, kDiscrete, kMultiButton };
 
 struct ActionSpace {
   SpaceKind kind = SpaceKind::kDiscrete;
-  std::size_t dim = 1;          ///< Box: vector length; Discrete: 1; MultiButton: number of buttons
-  std::int64_t n = 0;           ///< Discrete: number of actions
-  std::vector<double> low;      ///< Box bounds (size dim)
+  std::size_t dim = 1;      ///< Box: vector length; Discrete: 1; MultiButton: number of buttons
+  std::int64_t n = 0;       ///< Discrete: number of actions
+  std::vector<double> low;  ///< Box bounds (size dim)
   std::vector<double> high;
 
   static ActionSpace box(std::vector<double> low, std::vector<double> high);
@@ -27,15 +27,15 @@ struct ActionSpace {
 
 struct ObservationSpace {
   std::size_t dim = 0;
-  std::vector<double> low;   ///< may hold +-inf
+  std::vector<double> low;  ///< may hold +-inf
   std::vector<double> high;
 };
 
 /// One action as handed to an environment's step. Exactly one member is meaningful, by space kind.
 struct Action {
-  std::int64_t discrete = 0;            ///< Discrete
-  std::span<const double> continuous;   ///< Box, already clipped to the bounds
-  std::uint64_t buttons = 0;            ///< MultiButton, bit i = button i pressed
+  std::int64_t discrete = 0;           ///< Discrete
+  std::span<const double> continuous;  ///< Box, already clipped to the bounds
+  std::uint64_t buttons = 0;           ///< MultiButton, bit i = button i pressed
 };
 
 /// Result of one environment step (Gymnasium's step tuple without info).

@@ -18,9 +18,15 @@ namespace tpg {
 inline Action action_from_values(const ActionSpace& space, const double* v) {
   Action a;
   switch (space.kind) {
-    case SpaceKind::kBox: a.continuous = std::span<const double>(v, space.dim); break;
-    case SpaceKind::kDiscrete: a.discrete = static_cast<std::int64_t>(v[0]); break;
-    case SpaceKind::kMultiButton: a.buttons = static_cast<std::uint64_t>(v[0]); break;
+    case SpaceKind::kBox:
+      a.continuous = std::span<const double>(v, space.dim);
+      break;
+    case SpaceKind::kDiscrete:
+      a.discrete = static_cast<std::int64_t>(v[0]);
+      break;
+    case SpaceKind::kMultiButton:
+      a.buttons = static_cast<std::uint64_t>(v[0]);
+      break;
   }
   return a;
 }
@@ -44,7 +50,9 @@ EvalResult run_episode(E& env, const Policy& policy, ExecutionContext& ctx, std:
     const Action a = action_from_values(info.action, job.prefix_actions.data() + t * nv);
     s = env.step(a, obs);
     ++res.length;
-    if (job.record_actions) res.actions.insert(res.actions.end(), job.prefix_actions.data() + t * nv, job.prefix_actions.data() + (t + 1) * nv);
+    if (job.record_actions)
+      res.actions.insert(res.actions.end(), job.prefix_actions.data() + t * nv,
+                         job.prefix_actions.data() + (t + 1) * nv);
     if (s.terminated || s.truncated) {
       res.terminated = s.terminated;
       res.truncated = s.truncated;
@@ -56,9 +64,15 @@ EvalResult run_episode(E& env, const Policy& policy, ExecutionContext& ctx, std:
     const Action a = mapping.map(d);
     if (job.record_actions) {
       switch (info.action.kind) {
-        case SpaceKind::kBox: res.actions.insert(res.actions.end(), a.continuous.begin(), a.continuous.end()); break;
-        case SpaceKind::kDiscrete: res.actions.push_back(static_cast<double>(a.discrete)); break;
-        case SpaceKind::kMultiButton: res.actions.push_back(static_cast<double>(a.buttons)); break;
+        case SpaceKind::kBox:
+          res.actions.insert(res.actions.end(), a.continuous.begin(), a.continuous.end());
+          break;
+        case SpaceKind::kDiscrete:
+          res.actions.push_back(static_cast<double>(a.discrete));
+          break;
+        case SpaceKind::kMultiButton:
+          res.actions.push_back(static_cast<double>(a.buttons));
+          break;
       }
     }
     s = env.step(a, obs);

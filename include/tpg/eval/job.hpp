@@ -10,7 +10,7 @@ namespace tpg {
 
 /// Which agent of the current population snapshot a job plays.
 struct AgentRef {
-  std::uint32_t index = 0;   ///< into the backend's policy table for this batch
+  std::uint32_t index = 0;  ///< into the backend's policy table for this batch
   bool operator==(const AgentRef&) const = default;
 };
 
@@ -19,28 +19,28 @@ struct EvalJob {
   std::uint64_t job_id = 0;
   AgentRef agent;
   EnvSpec env;
-  std::uint64_t seed = 0;                 ///< Gymnasium reset seed
-  std::uint32_t max_steps = 0;            ///< cap counted from the true start; 0 = env's time limit
+  std::uint64_t seed = 0;       ///< Gymnasium reset seed
+  std::uint32_t max_steps = 0;  ///< cap counted from the true start; 0 = env's time limit
   /// Mid-episode start (intermittent SBBr phases): the recorded actions of another agent, replayed
   /// from reset; the agent takes over at `handover_step` and only reward after it counts.
-  std::vector<double> prefix_actions;     ///< handover_step * action dim values (discrete as integers)
+  std::vector<double> prefix_actions;  ///< handover_step * action dim values (discrete as integers)
   std::uint32_t handover_step = 0;
-  std::uint32_t task = 0;                 ///< curriculum task id
+  std::uint32_t task = 0;                         ///< curriculum task id
   std::uint64_t action_mask = ~std::uint64_t{0};  ///< multi-button mask of the task
-  std::int32_t memory_chain = -1;         ///< shared-memory chain id; -1 = none
-  bool record_actions = false;            ///< return the actions taken (for later prefixes)
+  std::int32_t memory_chain = -1;                 ///< shared-memory chain id; -1 = none
+  bool record_actions = false;                    ///< return the actions taken (for later prefixes)
   bool operator==(const EvalJob&) const = default;
 };
 
 /// The outcome of one job.
 struct EvalResult {
   std::uint64_t job_id = 0;
-  double episode_return = 0.0;            ///< reward after the hand-over
-  std::uint32_t length = 0;               ///< steps from the true start
+  double episode_return = 0.0;  ///< reward after the hand-over
+  std::uint32_t length = 0;     ///< steps from the true start
   bool terminated = false;
   bool truncated = false;
   std::uint64_t decisions = 0;
-  std::vector<double> actions;            ///< when record_actions: every action from the true start
+  std::vector<double> actions;  ///< when record_actions: every action from the true start
   bool operator==(const EvalResult&) const = default;
 };
 

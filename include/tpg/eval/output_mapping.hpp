@@ -24,9 +24,12 @@ class OutputMapping {
     if (!std::isfinite(r)) return 0;
     const double f = std::floor(r);
     std::int64_t a;
-    if (f >= 9.2233720368547758e18) a = std::numeric_limits<std::int64_t>::max();
-    else if (f <= -9.2233720368547758e18) a = std::numeric_limits<std::int64_t>::min();
-    else a = static_cast<std::int64_t>(f);
+    if (f >= 9.2233720368547758e18)
+      a = std::numeric_limits<std::int64_t>::max();
+    else if (f <= -9.2233720368547758e18)
+      a = std::numeric_limits<std::int64_t>::min();
+    else
+      a = static_cast<std::int64_t>(f);
     return ((a % n) + n) % n;
   }
 

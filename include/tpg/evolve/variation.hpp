@@ -19,12 +19,12 @@ struct VariationContext {
   ActionKind action = ActionKind::kProgram;
   ActionSpace action_space;
   std::uint32_t num_inputs = 0;
-  std::int64_t num_atomic = 0;      ///< TPGd: number of discrete atomic actions
+  std::int64_t num_atomic = 0;  ///< TPGd: number of discrete atomic actions
   ProgramShape bid_shape;
   ProgramShape act_shape;
   ProgramVariation bid_variation;
   ProgramVariation act_variation;
-  double act_atom = 0.8;            ///< 1 for SBB
+  double act_atom = 0.8;  ///< 1 for SBB
 };
 
 /// Builds the context; throws ConfigError when the config does not fit the environment

@@ -17,16 +17,16 @@ inline constexpr std::uint32_t kNoId = std::numeric_limits<std::uint32_t>::max()
 /// Where a team or learner came from. Survives cloning, so that the SBBr material absorbed into the
 /// TPG population can be counted (Figure 6.5).
 struct Provenance {
-  std::uint8_t origin = 0;    ///< 0 = the main population, 1 = an intermittent SBBr phase
-  std::uint32_t phase = 0;    ///< SBBr phase number when origin == 1
+  std::uint8_t origin = 0;  ///< 0 = the main population, 1 = an intermittent SBBr phase
+  std::uint32_t phase = 0;  ///< SBBr phase number when origin == 1
   bool operator==(const Provenance&) const = default;
 };
 
 /// Bookkeeping carried with every team and learner.
 struct GenomeMeta {
-  std::uint64_t uid = 0;             ///< creation order over the whole run; lower = older (tie rule)
+  std::uint64_t uid = 0;  ///< creation order over the whole run; lower = older (tie rule)
   std::uint32_t created_gen = 0;
-  std::uint64_t parent_uid = 0;      ///< uid of the team or learner this was cloned from; 0 = none
+  std::uint64_t parent_uid = 0;  ///< uid of the team or learner this was cloned from; 0 = none
   Provenance provenance{};
   bool operator==(const GenomeMeta&) const = default;
 };
@@ -50,11 +50,11 @@ enum class ActionType : std::uint8_t {
 struct Learner {
   Program bid;
   ActionType action_type = ActionType::kAtomic;
-  std::int64_t atomic = 0;          ///< kAtomic: the discrete action
-  TeamId team = kNoId;              ///< kTeam: the target
-  Program action_program;           ///< kProgram
+  std::int64_t atomic = 0;  ///< kAtomic: the discrete action
+  TeamId team = kNoId;      ///< kTeam: the target
+  Program action_program;   ///< kProgram
   GenomeMeta meta;
-  std::uint32_t ref_count = 0;      ///< derived: number of teams that hold this learner
+  std::uint32_t ref_count = 0;  ///< derived: number of teams that hold this learner
 
   bool is_atomic() const { return action_type != ActionType::kTeam; }
 };
@@ -63,10 +63,10 @@ struct Learner {
 struct Team {
   std::vector<LearnerId> learners;
   GenomeMeta meta;
-  std::optional<double> fitness;         ///< mean return over `episodes`; empty = not evaluated
+  std::optional<double> fitness;  ///< mean return over `episodes`; empty = not evaluated
   std::vector<EpisodeRecord> episodes;
-  bool external = false;                 ///< an injected SBBr team: not a root, exempt from selection
-  std::uint32_t in_refs = 0;             ///< derived: number of live learners pointing at this team
+  bool external = false;      ///< an injected SBBr team: not a root, exempt from selection
+  std::uint32_t in_refs = 0;  ///< derived: number of live learners pointing at this team
 };
 
 }  // namespace tpg

@@ -16,29 +16,29 @@ namespace tpg {
 /// must not change while the policy is in use).
 struct Policy {
   struct TeamNode {
-    std::uint32_t first;   ///< into team_learners
+    std::uint32_t first;  ///< into team_learners
     std::uint32_t count;
   };
   struct LearnerNode {
     const ExecInstruction* bid;
     std::uint32_t bid_len;
     ActionType type;
-    std::uint32_t target;         ///< kTeam: local team index
-    std::int64_t atomic;          ///< kAtomic: the action
-    const ExecInstruction* act;   ///< kProgram: the action program
+    std::uint32_t target;        ///< kTeam: local team index
+    std::int64_t atomic;         ///< kAtomic: the action
+    const ExecInstruction* act;  ///< kProgram: the action program
     std::uint32_t act_len;
-    std::uint32_t bid_regs;       ///< offset of this learner's bid registers in the context
-    std::uint32_t act_regs;       ///< offset of its action-program registers
+    std::uint32_t bid_regs;  ///< offset of this learner's bid registers in the context
+    std::uint32_t act_regs;  ///< offset of its action-program registers
   };
-  std::vector<TeamNode> teams;              ///< [0] is the root
+  std::vector<TeamNode> teams;  ///< [0] is the root
   std::vector<std::uint32_t> team_learners;
   std::vector<LearnerNode> learners;
-  std::vector<TeamId> team_ids;             ///< local -> graph id
+  std::vector<TeamId> team_ids;  ///< local -> graph id
   std::vector<LearnerId> learner_ids;
-  std::uint32_t bid_registers = 8;          ///< registers per bid program
-  std::uint32_t act_registers = 8;          ///< registers per action program
-  std::uint32_t register_count = 0;         ///< total registers a context needs
-  bool gp = false;                          ///< a GP agent: learners[0].act is the whole agent
+  std::uint32_t bid_registers = 8;   ///< registers per bid program
+  std::uint32_t act_registers = 8;   ///< registers per action program
+  std::uint32_t register_count = 0;  ///< total registers a context needs
+  bool gp = false;                   ///< a GP agent: learners[0].act is the whole agent
   RegisterMode mode = RegisterMode::kEpisode;
 };
 
@@ -73,8 +73,8 @@ class ExecutionContext {
 
  private:
   std::vector<double> regs_;
-  std::vector<std::uint64_t> team_visit_;   ///< decision stamp when the team was visited
-  std::vector<std::uint64_t> bid_stamp_;    ///< decision stamp when the learner last bid
+  std::vector<std::uint64_t> team_visit_;  ///< decision stamp when the team was visited
+  std::vector<std::uint64_t> bid_stamp_;   ///< decision stamp when the learner last bid
   std::vector<double> bid_value_;
   std::uint64_t stamp_ = 0;
 };

@@ -20,10 +20,10 @@ class ConfigError : public std::runtime_error {
 };
 
 enum class Algorithm : std::uint8_t { kGp, kSbb, kTpg };
-enum class ActionKind : std::uint8_t { kDiscrete, kProgram };          ///< TPGd atomic actions | TPGr action programs
-enum class PopulationMode : std::uint8_t { kRoots, kTeams };            ///< (profile) section 4
-enum class RegisterMode : std::uint8_t { kEpisode, kDecision };         ///< section 1
-enum class MutationLoop : std::uint8_t { kUntilChanged, kOnce };        ///< (profile) Algorithm 2
+enum class ActionKind : std::uint8_t { kDiscrete, kProgram };     ///< TPGd atomic actions | TPGr action programs
+enum class PopulationMode : std::uint8_t { kRoots, kTeams };      ///< (profile) section 4
+enum class RegisterMode : std::uint8_t { kEpisode, kDecision };   ///< section 1
+enum class MutationLoop : std::uint8_t { kUntilChanged, kOnce };  ///< (profile) Algorithm 2
 enum class Profile : std::uint8_t { kPytpg, kThesisText };
 
 /// Rampancy (freq, r_min, r_max), thesis 4.4; freq = 0 disables it.
@@ -42,14 +42,14 @@ struct EvolutionParams {
   std::uint32_t e = 5;
   Rampancy rampancy{};
   std::uint32_t team_min = 2;
-  std::uint32_t team_max = 4;       ///< 0 = no upper bound
+  std::uint32_t team_max = 4;  ///< 0 = no upper bound
   std::uint32_t team_maxInit = 2;
   double lrnr_del = 0.3;
   double lrnr_add = 0.3;
   double lrnr_mut = 0.7;
   double prog_mut = 0.5;
   double act_mut = 0.7;
-  double act_atom = 0.8;            ///< forced to 1 for algorithm = "sbb"
+  double act_atom = 0.8;  ///< forced to 1 for algorithm = "sbb"
   std::uint32_t prog_maxInit = 128;
   std::uint32_t prog_regs = 8;
   std::uint32_t actProg_maxInit = 128;
@@ -58,11 +58,11 @@ struct EvolutionParams {
   double inst_add = 0.5;
   double inst_swp = 0.5;
   double inst_mut = 0.5;
-  std::uint32_t prog_max = 0;       ///< safety cap on program length; 0 = off (thesis: no bound)
+  std::uint32_t prog_max = 0;  ///< safety cap on program length; 0 = off (thesis: no bound)
   MutationLoop mutation_loop = MutationLoop::kOnce;
   PopulationMode population = PopulationMode::kRoots;
   bool reevaluate_survivors = false;
-  std::uint32_t g_hh = 0;           ///< hitchhiker removal every g_hh generations; 0 = off
+  std::uint32_t g_hh = 0;  ///< hitchhiker removal every g_hh generations; 0 = off
   bool operator==(const EvolutionParams&) const = default;
 };
 
@@ -72,11 +72,11 @@ struct RunConfig {
   Algorithm algorithm = Algorithm::kTpg;
   ActionKind action = ActionKind::kProgram;
   EnvSpec env{"CartPole-v1", {}};
-  std::uint32_t frames = 0;                 ///< per-episode step cap; 0 = the environment's time limit
-  std::vector<std::string> ops;             ///< resolved op names (a preset name in the file expands here)
+  std::uint32_t frames = 0;      ///< per-episode step cap; 0 = the environment's time limit
+  std::vector<std::string> ops;  ///< resolved op names (a preset name in the file expands here)
   RegisterMode registers = RegisterMode::kEpisode;
   std::uint64_t seed = 0;
-  std::uint32_t checkpoint_every = 10;      ///< generations between checkpoints; 0 = only at the end / on signal
+  std::uint32_t checkpoint_every = 10;  ///< generations between checkpoints; 0 = only at the end / on signal
   EvolutionParams evo{};
   bool operator==(const RunConfig&) const = default;
 };

@@ -26,20 +26,20 @@ inline constexpr int kLogSchemaVersion = 1;
 
 /// One agent with everything needed to replay it: `tpg eval CHAMPION` needs nothing else.
 struct AgentFile {
-  RunConfig config;                  ///< resolved config of the run (env, op set, registers, action kind ...)
-  Graph graph;                       ///< the teams and learners reachable from root (ids as in the run)
+  RunConfig config;  ///< resolved config of the run (env, op set, registers, action kind ...)
+  Graph graph;       ///< the teams and learners reachable from root (ids as in the run)
   TeamId root = kNoId;
-  std::uint32_t generation = 0;      ///< generation at which it was written
+  std::uint32_t generation = 0;  ///< generation at which it was written
   std::string code_version;
 };
 
 /// Trainer state at a generation boundary: resuming from it continues byte-identically.
 struct CheckpointData {
   RunConfig config;
-  Graph graph;                       ///< the whole population
-  std::uint32_t generation = 0;      ///< the next generation to run
-  double best_ever = 0;              ///< -inf before the first generation
-  std::uint32_t stall = 0;           ///< generations without improvement of best_ever
+  Graph graph;                   ///< the whole population
+  std::uint32_t generation = 0;  ///< the next generation to run
+  double best_ever = 0;          ///< -inf before the first generation
+  std::uint32_t stall = 0;       ///< generations without improvement of best_ever
   std::uint64_t hitchhikers_removed = 0;
   std::string code_version;
 };

@@ -15,13 +15,13 @@ namespace tpg {
 enum class Purpose : std::uint32_t {
   kInitialPopulation = 1,
   kEpisodeSeeds = 2,
-  kSelection = 3,     ///< parent choice during refill
-  kMutation = 4,      ///< one stream per child (index = child number in the generation)
+  kSelection = 3,  ///< parent choice during refill
+  kMutation = 4,   ///< one stream per child (index = child number in the generation)
   kRampancy = 5,
-  kEvalSeeds = 6,     ///< post-training evaluation seeds
+  kEvalSeeds = 6,  ///< post-training evaluation seeds
   kSbbPhase = 7,
   kHandover = 8,
-  kEnvAction = 9,     ///< random policies
+  kEnvAction = 9,  ///< random policies
 };
 
 using Rng = NumpyGenerator;

@@ -24,7 +24,7 @@ constexpr double kDt = 0.05;
 constexpr double kM = 1.0;
 constexpr double kL = 1.0;
 constexpr double kDefaultG = 10.0;
-constexpr double kResetTheta = kPi;   // DEFAULT_X
+constexpr double kResetTheta = kPi;     // DEFAULT_X
 constexpr double kResetThetaDot = 1.0;  // DEFAULT_Y
 
 /// ((x + pi) % (2 pi)) - pi with Python's (sign-of-divisor) modulo.
