@@ -138,37 +138,34 @@ void Graph::remove_team(TeamId t) {
   for (LearnerId l : ls) release_learner(l);
 }
 
-void Graph::place_team(TeamId id, Team team) {
+namespace {
+// Puts `item` into slot `id` of an arena (file loading), growing it and keeping the free list exact.
+template <class T>
+void place_in_arena(std::vector<T>& items, std::vector<bool>& alive, std::set<std::uint32_t>& free, std::uint32_t id,
+                    T item, const char* what) {
   if (id >= kMaxFileId)
-    throw std::invalid_argument(fmt::format("team id {} is out of range (max {})", id, kMaxFileId - 1));
-  if (id >= teams_.size()) {
-    for (TeamId k = static_cast<TeamId>(teams_.size()); k < id; ++k) free_teams_.insert(k);
-    teams_.resize(id + 1);
-    team_alive_.resize(id + 1, false);
-  } else if (team_alive_[id]) {
-    throw std::invalid_argument(fmt::format("team id {} appears twice", id));
+    throw std::invalid_argument(fmt::format("{} id {} is out of range (max {})", what, id, kMaxFileId - 1));
+  if (id >= items.size()) {
+    for (auto k = static_cast<std::uint32_t>(items.size()); k < id; ++k) free.insert(k);
+    items.resize(id + 1);
+    alive.resize(id + 1, false);
+  } else if (alive[id]) {
+    throw std::invalid_argument(fmt::format("{} id {} appears twice", what, id));
   } else {
-    free_teams_.erase(id);
+    free.erase(id);
   }
-  teams_[id] = std::move(team);
-  team_alive_[id] = true;
+  items[id] = std::move(item);
+  alive[id] = true;
+}
+}  // namespace
+
+void Graph::place_team(TeamId id, Team team) {
+  place_in_arena(teams_, team_alive_, free_teams_, id, std::move(team), "team");
   ++num_teams_;
 }
 
 void Graph::place_learner(LearnerId id, Learner learner) {
-  if (id >= kMaxFileId)
-    throw std::invalid_argument(fmt::format("learner id {} is out of range (max {})", id, kMaxFileId - 1));
-  if (id >= learners_.size()) {
-    for (LearnerId k = static_cast<LearnerId>(learners_.size()); k < id; ++k) free_learners_.insert(k);
-    learners_.resize(id + 1);
-    learner_alive_.resize(id + 1, false);
-  } else if (learner_alive_[id]) {
-    throw std::invalid_argument(fmt::format("learner id {} appears twice", id));
-  } else {
-    free_learners_.erase(id);
-  }
-  learners_[id] = std::move(learner);
-  learner_alive_[id] = true;
+  place_in_arena(learners_, learner_alive_, free_learners_, id, std::move(learner), "learner");
   ++num_learners_;
 }
 
