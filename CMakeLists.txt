@@ -26,6 +26,7 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(box2d REQUIRED)
 
 # Code version recorded in champion and checkpoint files.
 execute_process(COMMAND git describe --always --dirty --tags
@@ -39,7 +40,7 @@ configure_file(src/version.cpp.in ${CMAKE_BINARY_DIR}/generated/version.cpp @ONL
 file(GLOB_RECURSE TPG_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 add_library(tpg_lib STATIC ${TPG_SOURCES} ${CMAKE_BINARY_DIR}/generated/version.cpp)
 target_include_directories(tpg_lib PUBLIC include)
-target_link_libraries(tpg_lib PUBLIC TBB::tbb fmt::fmt PRIVATE nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
+target_link_libraries(tpg_lib PUBLIC TBB::tbb fmt::fmt PRIVATE nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus box2d::box2d)
 set_target_properties(tpg_lib PROPERTIES OUTPUT_NAME tpg)
 
 add_executable(tpg apps/main.cpp)

@@ -1,0 +1,164 @@
+#pragma once
+// BipedalWalker-v3 and BipedalWalkerHardcore-v3: a port of gymnasium/envs/box2d/bipedal_walker.py onto
+// Box2D 2.4.1 (the facts behind it are in the project's bipedal-walker.md spec; section numbers below
+// refer to it).
+//
+// What is exact: every numpy draw (terrain, the 110 cloud draws, the initial force), the terrain, the
+// static bodies in creation order, the fixtures, masses and inertias, and the lidar / observation /
+// reward assembly from a given body state. What is not: the physics itself, since Box2D 2.4.1 solves
+// joints limits, edge contacts and pairs differently from the pybox2d 2.3 of the original (section 10),
+// so trajectories drift from the recorded ones after a few steps.
+//
+// Every reset builds a fresh b2World, so an episode is a pure function of (seed, actions) (section 11.1:
+// the original reuses one world, which makes outcomes depend on the env's history).
+//
+// Observation: 24 float32 values (section 6). Action: Box(4) in [-1, 1]: hip0, knee0, hip1, knee1 motor
+// torque fractions. Truncation after 1600 steps (normal) or 2000 (hardcore), as gymnasium's TimeLimit.
+// Box2D stays out of this header: the world lives behind a pointer to an implementation struct.
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "tpg/envs/env.hpp"
+
+namespace tpg {
+
+struct BipedalVec2 {
+  double x = 0.0;
+  double y = 0.0;
+};
+
+/// A convex polygon (or a two-point edge) with at most 8 vertices (b2_maxPolygonVertices in 2.4.1).
+struct BipedalPolygon {
+  std::array<BipedalVec2, 8> v{};
+  std::size_t n = 0;
+};
+
+/// One dynamic body, in the layout of the golden traces: body origin, angle, linear and angular
+/// velocity (all float32 inside Box2D), and whether it is awake.
+struct BipedalBodyState {
+  double x = 0.0, y = 0.0, angle = 0.0, vx = 0.0, vy = 0.0, omega = 0.0;
+  bool awake = true;
+};
+
+/// One numpy draw made during reset, in order (section 7): what was called and what it returned.
+struct BipedalRngDraw {
+  enum class Kind : std::uint8_t { kUniform, kIntegers, kRandom };
+  Kind kind = Kind::kUniform;
+  double lo = 0.0;  ///< uniform/integers bounds; 0 for random()
+  double hi = 0.0;
+  double value = 0.0;
+};
+
+/// A static terrain fixture as Box2D holds it (float32 vertices in world coordinates).
+struct BipedalStaticFixture {
+  bool edge = false;  ///< two-sided edge (terrain line) or polygon (stump, stair, pit wall)
+  BipedalPolygon vertices;
+  double friction = 0.0;
+  std::uint16_t category_bits = 0;
+  std::uint16_t mask_bits = 0;
+};
+
+struct BipedalMassData {
+  double mass = 0.0;
+  double inertia = 0.0;  ///< about the body origin (b2Body::GetInertia)
+  double local_center_x = 0.0;
+  double local_center_y = 0.0;
+};
+
+/// Everything a renderer needs for one frame, copied out of the world (section 10b). Body order:
+/// hull, upper leg 0, lower leg 0, upper leg 1, lower leg 1 (leg 0 is the left one, i = -1).
+struct BipedalScene {
+  std::span<const double> terrain_x;  ///< 200 points of the terrain line
+  std::span<const double> terrain_y;
+  std::span<const BipedalPolygon> obstacles;  ///< stumps, stairs and pit walls, world coordinates
+  std::array<BipedalPolygon, 5> body_shapes;  ///< local vertices of each body's polygon
+  std::array<BipedalBodyState, 5> bodies;     ///< transforms (and velocities) of the five bodies
+  std::array<BipedalVec2, 10> lidar_from{};   ///< ray start (the hull origin after the last step)
+  std::array<BipedalVec2, 10> lidar_to{};     ///< closest terrain hit, or the ray's far end
+  std::array<double, 10> lidar_fraction{};
+  std::array<bool, 2> ground_contact{};  ///< lower legs 0 and 1
+  bool game_over = false;
+};
+
+/// The environment, normal or hardcore terrain. Use it through the two registered types below.
+class BipedalWalkerBase {
+ public:
+  static constexpr std::size_t kObsDim = 24;
+  static constexpr std::size_t kActionDim = 4;
+
+  BipedalWalkerBase(const char* id, bool hardcore, std::uint32_t max_episode_steps,
+                    const std::map<std::string, double>& params);
+  ~BipedalWalkerBase();
+  BipedalWalkerBase(BipedalWalkerBase&&) noexcept;
+  BipedalWalkerBase& operator=(BipedalWalkerBase&&) noexcept;
+  BipedalWalkerBase(const BipedalWalkerBase&) = delete;
+  BipedalWalkerBase& operator=(const BipedalWalkerBase&) = delete;
+
+  const EnvInfo& info() const { return info_; }
+  /// Seeds numpy's Generator(PCG64(SeedSequence(seed))), builds terrain and walker in a fresh world,
+  /// and writes the observation of the internal zero-action step (section 4), which the time limit
+  /// does not count.
+  void reset(std::uint64_t seed, std::span<double> obs);
+  /// Reads a.continuous[0..3]. Allocates nothing of its own (Box2D's pools aside).
+  StepResult step(const Action& a, std::span<double> obs);
+
+  bool hardcore() const { return hardcore_; }
+  std::uint32_t elapsed_steps() const { return elapsed_; }
+
+  // Read-only access for tests and renderers (valid after reset).
+  std::span<const double> terrain_x() const;
+  std::span<const double> terrain_y() const;
+  std::span<const BipedalRngDraw> rng_draws() const;
+  double initial_force_x() const;
+  /// Every static body's fixture, read back from Box2D, in creation order (obstacle polygons as the
+  /// terrain loop creates them, then the 199 edges).
+  std::vector<BipedalStaticFixture> static_fixtures() const;
+  /// Body i in the scene order (hull, upper0, lower0, upper1, lower1).
+  BipedalMassData mass_data(std::size_t body) const;
+  BipedalBodyState body_state(std::size_t body) const;
+  /// Joint j (hip0, knee0, hip1, knee1): GetJointAngle (relative to the reference angle) and speed.
+  std::array<double, 2> joint_state(std::size_t joint) const;
+  std::span<const double> lidar_fractions() const;
+  bool game_over() const;
+  BipedalScene scene() const;
+
+  /// For checking the observation code without the physics: overwrites the five bodies' states and
+  /// the two foot-contact flags, then computes lidar, observation, reward and termination exactly as
+  /// the end of step() does (prev_shaping carries over from the previous call, step or reset). Does
+  /// not step the world and does not count towards the time limit.
+  StepResult observe_synced(const std::array<BipedalBodyState, 5>& bodies, std::array<bool, 2> ground_contact,
+                            std::span<const double> action, std::span<double> obs);
+
+ private:
+  struct Impl;
+  EnvInfo info_;
+  bool hardcore_ = false;
+  std::uint32_t elapsed_ = 0;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// BipedalWalker-v3: grass only. Takes no parameter.
+class BipedalWalker : public BipedalWalkerBase {
+ public:
+  static constexpr const char* kId = "BipedalWalker-v3";
+  static constexpr std::uint32_t kMaxEpisodeSteps = 1600;
+  explicit BipedalWalker(const std::map<std::string, double>& params = {})
+      : BipedalWalkerBase(kId, false, kMaxEpisodeSteps, params) {}
+};
+
+/// BipedalWalkerHardcore-v3: grass with stumps, stairs and pits. Takes no parameter.
+class BipedalWalkerHardcore : public BipedalWalkerBase {
+ public:
+  static constexpr const char* kId = "BipedalWalkerHardcore-v3";
+  static constexpr std::uint32_t kMaxEpisodeSteps = 2000;
+  explicit BipedalWalkerHardcore(const std::map<std::string, double>& params = {})
+      : BipedalWalkerBase(kId, true, kMaxEpisodeSteps, params) {}
+};
+
+}  // namespace tpg

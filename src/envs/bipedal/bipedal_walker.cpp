@@ -1,0 +1,555 @@
+// BipedalWalker-v3 / BipedalWalkerHardcore-v3 on Box2D 2.4.1. Section numbers refer to the
+// bipedal-walker.md spec; constants and formulas follow gymnasium/envs/box2d/bipedal_walker.py, with
+// Python's operation order kept wherever it changes a double's rounding.
+
+#include "tpg/envs/bipedal/bipedal_walker.hpp"
+
+#include <box2d/box2d.h>
+
+#include <cassert>
+#include <cmath>
+#include <stdexcept>
+
+#include "../classic/classic_common.hpp"
+#include "tpg/rng/numpy_random.hpp"
+
+namespace tpg {
+namespace {
+using classic_detail::to_f32;
+
+// Section 1. Pixel constants are divided by SCALE in double, as Python does.
+constexpr double kFps = 50.0;
+constexpr double kScale = 30.0;
+constexpr double kMotorsTorque = 80.0;
+constexpr double kSpeedHip = 4.0;
+constexpr double kSpeedKnee = 6.0;
+constexpr double kLidarRange = 160.0 / kScale;
+constexpr double kInitialRandom = 5.0;
+constexpr double kLegDown = -8.0 / kScale;
+constexpr double kLegW = 8.0 / kScale;
+constexpr double kLegH = 34.0 / kScale;
+constexpr double kViewportW = 600.0;
+constexpr double kViewportH = 400.0;
+constexpr double kTerrainStep = 14.0 / kScale;
+constexpr int kTerrainLength = 200;
+constexpr double kTerrainHeight = kViewportH / kScale / 4.0;
+constexpr int kTerrainGrass = 10;
+constexpr int kTerrainStartpad = 20;
+constexpr double kFriction = 2.5;
+constexpr int kLidarCount = 10;
+constexpr std::array<std::array<double, 2>, 5> kHullPoly{{{-30, +9}, {+6, +9}, {+34, +1}, {+34, -8}, {-30, -8}}};
+constexpr double kPi = classic_detail::kPi;
+
+enum TerrainState { kGrass = 0, kStump = 1, kStairs = 2, kPit = 3, kStates = 4 };
+
+/// np.sign for the finite doubles used here: sign(0) = 0.
+double np_sign(double v) { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0); }
+/// np.clip(np.abs(a), 0, 1).
+double clip_abs(double a) { return std::fmin(std::fabs(a), 1.0); }
+
+/// The v3 lidar callback (sections 6 and 8): ignore non-terrain fixtures (-1), otherwise clip the ray
+/// at this hit (return the fraction), so the last report is the closest hit. No allocation.
+class LidarCallback final : public b2RayCastCallback {
+ public:
+  float ReportFixture(b2Fixture* fixture, const b2Vec2& point, const b2Vec2& /*normal*/, float fraction) override {
+    if ((fixture->GetFilterData().categoryBits & 1) == 0) return -1.0f;
+    p2 = point;
+    this->fraction = fraction;
+    return fraction;
+  }
+  b2Vec2 p1{0.0f, 0.0f};
+  b2Vec2 p2{0.0f, 0.0f};
+  float fraction = 1.0f;
+};
+
+/// Section 5: hull contact ends the episode; the lower legs' contact flag is a plain boolean set on
+/// begin and cleared on end (not a counter, as in the original).
+class ContactDetector final : public b2ContactListener {
+ public:
+  void BeginContact(b2Contact* contact) override {
+    const b2Body* a = contact->GetFixtureA()->GetBody();
+    const b2Body* b = contact->GetFixtureB()->GetBody();
+    if (a == hull || b == hull) game_over = true;
+    for (int k = 0; k < 2; ++k)
+      if (a == lower[k] || b == lower[k]) ground_contact[k] = true;
+  }
+  void EndContact(b2Contact* contact) override {
+    const b2Body* a = contact->GetFixtureA()->GetBody();
+    const b2Body* b = contact->GetFixtureB()->GetBody();
+    for (int k = 0; k < 2; ++k)
+      if (a == lower[k] || b == lower[k]) ground_contact[k] = false;
+  }
+  const b2Body* hull = nullptr;
+  std::array<const b2Body*, 2> lower{};
+  bool game_over = false;
+  std::array<bool, 2> ground_contact{};
+};
+
+BipedalPolygon polygon_from(const b2Shape* shape) {
+  BipedalPolygon p;
+  if (shape->GetType() == b2Shape::e_edge) {
+    const auto* e = static_cast<const b2EdgeShape*>(shape);
+    p.n = 2;
+    p.v[0] = {e->m_vertex1.x, e->m_vertex1.y};
+    p.v[1] = {e->m_vertex2.x, e->m_vertex2.y};
+  } else if (shape->GetType() == b2Shape::e_polygon) {
+    const auto* poly = static_cast<const b2PolygonShape*>(shape);
+    p.n = static_cast<std::size_t>(poly->m_count);
+    for (std::size_t i = 0; i < p.n; ++i) p.v[i] = {poly->m_vertices[i].x, poly->m_vertices[i].y};
+  }
+  return p;
+}
+
+}  // namespace
+
+struct BipedalWalkerBase::Impl {
+  std::unique_ptr<b2World> world;
+  ContactDetector contacts;
+  std::vector<b2Body*> static_bodies;  // creation order
+  b2Body* hull = nullptr;
+  std::array<b2Body*, 4> legs{};  // upper0, lower0, upper1, lower1
+  std::array<b2RevoluteJoint*, 4> joints{};  // hip0, knee0, hip1, knee1
+  std::array<LidarCallback, kLidarCount> lidar;
+  std::array<double, kLidarCount> lidar_fraction{};
+
+  std::vector<double> terrain_x, terrain_y;
+  std::vector<BipedalPolygon> obstacles;
+  std::vector<BipedalRngDraw> draws;
+  double force_x = 0.0;
+  bool has_prev_shaping = false;
+  double prev_shaping = 0.0;
+
+  b2Body* body(std::size_t i) const { return i == 0 ? hull : legs.at(i - 1); }
+
+  // Recording wrappers around the numpy generator (section 7), so tests can compare every draw.
+  NumpyGenerator rng;
+  double uniform(double lo, double hi) {
+    const double v = rng.uniform(lo, hi);
+    draws.push_back({BipedalRngDraw::Kind::kUniform, lo, hi, v});
+    return v;
+  }
+  std::int64_t integers(std::int64_t lo, std::int64_t hi) {
+    const std::int64_t v = rng.integers(lo, hi);
+    draws.push_back({BipedalRngDraw::Kind::kIntegers, static_cast<double>(lo), static_cast<double>(hi),
+                     static_cast<double>(v)});
+    return v;
+  }
+  double random() {
+    const double v = rng.random();
+    draws.push_back({BipedalRngDraw::Kind::kRandom, 0.0, 0.0, v});
+    return v;
+  }
+
+  void add_static_polygon(const std::array<std::array<double, 2>, 4>& pts) {
+    b2Vec2 v[4];
+    BipedalPolygon drawn;
+    for (int k = 0; k < 4; ++k) v[k].Set(static_cast<float>(pts[k][0]), static_cast<float>(pts[k][1]));
+    b2PolygonShape shape;
+    shape.Set(v, 4);  // convex hull, same vertex order as 2.3's Set (rightmost-lowest first, CCW)
+    b2FixtureDef fd;
+    fd.shape = &shape;
+    fd.friction = static_cast<float>(kFriction);
+    fd.restitution = 0.0f;
+    b2BodyDef bd;  // static, at the origin
+    b2Body* b = world->CreateBody(&bd);
+    b->CreateFixture(&fd);
+    static_bodies.push_back(b);
+    obstacles.push_back(polygon_from(&shape));
+  }
+
+  // Section 3, branch by branch.
+  void generate_terrain(bool hardcore) {
+    int state = kGrass;
+    double velocity = 0.0;
+    double y = kTerrainHeight;
+    std::int64_t counter = kTerrainStartpad;
+    bool oneshot = false;
+    std::int64_t stair_steps = 0, stair_width = 0, stair_height = 0;
+    double original_y = 0.0;
+    terrain_x.clear();
+    terrain_y.clear();
+    for (int i = 0; i < kTerrainLength; ++i) {
+      const double x = i * kTerrainStep;
+      terrain_x.push_back(x);
+      if (state == kGrass && !oneshot) {
+        velocity = 0.8 * velocity + 0.01 * np_sign(kTerrainHeight - y);
+        if (i > kTerrainStartpad) velocity += uniform(-1, 1) / kScale;
+        y += velocity;
+      } else if (state == kPit && oneshot) {
+        counter = integers(3, 5);
+        const std::array<std::array<double, 2>, 4> poly{
+            {{x, y}, {x + kTerrainStep, y}, {x + kTerrainStep, y - 4 * kTerrainStep}, {x, y - 4 * kTerrainStep}}};
+        add_static_polygon(poly);
+        std::array<std::array<double, 2>, 4> shifted = poly;
+        for (auto& p : shifted) p[0] = p[0] + kTerrainStep * static_cast<double>(counter);
+        add_static_polygon(shifted);
+        counter += 2;
+        original_y = y;
+      } else if (state == kPit && !oneshot) {
+        y = original_y;
+        if (counter > 1) y -= 4 * kTerrainStep;
+      } else if (state == kStump && oneshot) {
+        counter = integers(1, 3);
+        const double c = static_cast<double>(counter);
+        add_static_polygon({{{x, y},
+                             {x + c * kTerrainStep, y},
+                             {x + c * kTerrainStep, y + c * kTerrainStep},
+                             {x, y + c * kTerrainStep}}});
+      } else if (state == kStairs && oneshot) {
+        stair_height = random() > 0.5 ? 1 : -1;
+        stair_width = integers(4, 5);  // range of one: numpy returns 4 and draws nothing (section 3)
+        stair_steps = integers(3, 5);
+        original_y = y;
+        for (std::int64_t s = 0; s < stair_steps; ++s) {
+          // Integer products first, then times TERRAIN_STEP, as in the Python expressions.
+          const double x0 = x + static_cast<double>(s * stair_width) * kTerrainStep;
+          const double x1 = x + static_cast<double>((1 + s) * stair_width) * kTerrainStep;
+          const double y0 = y + static_cast<double>(s * stair_height) * kTerrainStep;
+          const double y1 = y + static_cast<double>(-1 + s * stair_height) * kTerrainStep;
+          add_static_polygon({{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}});
+        }
+        counter = stair_steps * stair_width;
+      } else if (state == kStairs && !oneshot) {
+        const std::int64_t s = stair_steps * stair_width - counter - stair_height;
+        const double n = static_cast<double>(s) / static_cast<double>(stair_width);  // true division
+        y = original_y + (n * static_cast<double>(stair_height)) * kTerrainStep;
+      }
+      oneshot = false;
+      terrain_y.push_back(y);
+      counter -= 1;
+      if (counter == 0) {
+        counter = integers(kTerrainGrass / 2, kTerrainGrass);  // drawn first, even when overwritten
+        state = (state == kGrass && hardcore) ? static_cast<int>(integers(1, kStates)) : kGrass;
+        oneshot = true;
+      }
+    }
+    // The 199 two-sided terrain edges, each on its own static body at the origin.
+    for (int i = 0; i + 1 < kTerrainLength; ++i) {
+      b2EdgeShape edge;
+      edge.SetTwoSided(b2Vec2(static_cast<float>(terrain_x[i]), static_cast<float>(terrain_y[i])),
+                       b2Vec2(static_cast<float>(terrain_x[i + 1]), static_cast<float>(terrain_y[i + 1])));
+      b2FixtureDef fd;
+      fd.shape = &edge;
+      fd.friction = static_cast<float>(kFriction);
+      fd.filter.categoryBits = 0x0001;
+      b2BodyDef bd;
+      b2Body* b = world->CreateBody(&bd);
+      b->CreateFixture(&fd);
+      static_bodies.push_back(b);
+    }
+  }
+
+  // Section 3, "clouds matter for the RNG stream": draw exactly what _generate_clouds draws.
+  void consume_cloud_draws() {
+    for (int c = 0; c < kTerrainLength / 20; ++c) {
+      uniform(0, kTerrainLength);
+      for (int a = 0; a < 5; ++a) {
+        uniform(0, 5 * kTerrainStep);
+        uniform(0, 5 * kTerrainStep);
+      }
+    }
+  }
+
+  // Section 2.
+  void create_walker() {
+    const double init_x = kTerrainStep * kTerrainStartpad / 2;
+    const double init_y = kTerrainHeight + 2 * kLegH;
+
+    b2PolygonShape hull_shape;
+    b2Vec2 hv[5];
+    for (int k = 0; k < 5; ++k)
+      hv[k].Set(static_cast<float>(kHullPoly[k][0] / kScale), static_cast<float>(kHullPoly[k][1] / kScale));
+    hull_shape.Set(hv, 5);
+    b2FixtureDef hull_fd;
+    hull_fd.shape = &hull_shape;
+    hull_fd.density = 5.0f;
+    hull_fd.friction = 0.1f;
+    hull_fd.filter.categoryBits = 0x0020;
+    hull_fd.filter.maskBits = 0x0001;
+    hull_fd.restitution = 0.0f;
+
+    b2BodyDef hull_bd;
+    hull_bd.type = b2_dynamicBody;
+    hull_bd.position.Set(static_cast<float>(init_x), static_cast<float>(init_y));
+    hull = world->CreateBody(&hull_bd);
+    hull->CreateFixture(&hull_fd);
+    force_x = uniform(-kInitialRandom, kInitialRandom);
+    hull->ApplyForceToCenter(b2Vec2(static_cast<float>(force_x), 0.0f), true);
+
+    // Upper legs keep Box2D's default friction 0.2 (the original's fixtureDef does not set it).
+    b2PolygonShape upper_shape;
+    upper_shape.SetAsBox(static_cast<float>(kLegW / 2), static_cast<float>(kLegH / 2));
+    b2PolygonShape lower_shape;
+    lower_shape.SetAsBox(static_cast<float>(0.8 * kLegW / 2), static_cast<float>(kLegH / 2));
+    auto leg_fd = [](const b2PolygonShape* shape) {
+      b2FixtureDef fd;
+      fd.shape = shape;
+      fd.density = 1.0f;
+      fd.restitution = 0.0f;
+      fd.filter.categoryBits = 0x0020;
+      fd.filter.maskBits = 0x0001;
+      return fd;
+    };
+    const b2FixtureDef upper_fd = leg_fd(&upper_shape);
+    const b2FixtureDef lower_fd = leg_fd(&lower_shape);
+
+    for (int side = 0; side < 2; ++side) {
+      const double i = side == 0 ? -1.0 : 1.0;
+      b2BodyDef ubd;
+      ubd.type = b2_dynamicBody;
+      // Quirk 2: "- LEG_DOWN" puts the upper leg 16 px too high; the reset step snaps it into place.
+      ubd.position.Set(static_cast<float>(init_x), static_cast<float>(init_y - kLegH / 2 - kLegDown));
+      ubd.angle = static_cast<float>(i * 0.05);
+      b2Body* upper = world->CreateBody(&ubd);
+      upper->CreateFixture(&upper_fd);
+
+      b2RevoluteJointDef hip;
+      hip.bodyA = hull;
+      hip.bodyB = upper;
+      hip.localAnchorA.Set(0.0f, static_cast<float>(kLegDown));
+      hip.localAnchorB.Set(0.0f, static_cast<float>(kLegH / 2));
+      // Quirk 1: pybox2d sets referenceAngle = bodyB.angle - bodyA.angle (from the float angles).
+      hip.referenceAngle =
+          static_cast<float>(static_cast<double>(upper->GetAngle()) - static_cast<double>(hull->GetAngle()));
+      hip.enableMotor = true;
+      hip.enableLimit = true;
+      hip.maxMotorTorque = static_cast<float>(kMotorsTorque);
+      hip.motorSpeed = static_cast<float>(i);
+      hip.lowerAngle = -0.8f;
+      hip.upperAngle = 1.1f;
+      legs[2 * side] = upper;
+      joints[2 * side] = static_cast<b2RevoluteJoint*>(world->CreateJoint(&hip));
+
+      b2BodyDef lbd;
+      lbd.type = b2_dynamicBody;
+      lbd.position.Set(static_cast<float>(init_x), static_cast<float>(init_y - kLegH * 3 / 2 - kLegDown));
+      lbd.angle = static_cast<float>(i * 0.05);
+      b2Body* lower = world->CreateBody(&lbd);
+      lower->CreateFixture(&lower_fd);
+
+      b2RevoluteJointDef knee;
+      knee.bodyA = upper;
+      knee.bodyB = lower;
+      knee.localAnchorA.Set(0.0f, static_cast<float>(-kLegH / 2));
+      knee.localAnchorB.Set(0.0f, static_cast<float>(kLegH / 2));
+      knee.referenceAngle =
+          static_cast<float>(static_cast<double>(lower->GetAngle()) - static_cast<double>(upper->GetAngle()));
+      knee.enableMotor = true;
+      knee.enableLimit = true;
+      knee.maxMotorTorque = static_cast<float>(kMotorsTorque);
+      knee.motorSpeed = 1.0f;
+      knee.lowerAngle = -1.6f;
+      knee.upperAngle = -0.1f;
+      legs[2 * side + 1] = lower;
+      joints[2 * side + 1] = static_cast<b2RevoluteJoint*>(world->CreateJoint(&knee));
+    }
+    contacts.hull = hull;
+    contacts.lower = {legs[1], legs[3]};
+    contacts.ground_contact = {false, false};
+  }
+
+  // Section 6, motors.
+  void apply_action(std::span<const double> a) {
+    for (std::size_t k = 0; k < 4; ++k) {
+      const double speed = (k % 2 == 0) ? kSpeedHip : kSpeedKnee;
+      joints[k]->SetMotorSpeed(static_cast<float>(speed * np_sign(a[k])));
+      joints[k]->SetMaxMotorTorque(static_cast<float>(kMotorsTorque * clip_abs(a[k])));
+    }
+  }
+
+  // Section 6, lidar, observation, reward and termination after the world step.
+  StepResult finish(std::span<const double> a, std::span<double> obs) {
+    assert(obs.size() == kObsDim);
+    const b2Vec2 pos = hull->GetPosition();
+    const double px = pos.x;
+    const double py = pos.y;
+    for (int i = 0; i < kLidarCount; ++i) {
+      LidarCallback& l = lidar[static_cast<std::size_t>(i)];
+      l.fraction = 1.0f;
+      l.p1 = pos;
+      // math.sin(1.5 * i / 10.0) in the original: keep that expression (not 0.15 * i) for the rounding.
+      const double ang = 1.5 * i / 10.0;
+      l.p2.Set(static_cast<float>(px + std::sin(ang) * kLidarRange), static_cast<float>(py - std::cos(ang) * kLidarRange));
+      world->RayCast(&l, l.p1, l.p2);
+    }
+    const b2Vec2 vel = hull->GetLinearVelocity();
+    const double hull_angle = hull->GetAngle();
+    obs[0] = to_f32(hull_angle);
+    obs[1] = to_f32(2.0 * static_cast<double>(hull->GetAngularVelocity()) / kFps);
+    obs[2] = to_f32(0.3 * static_cast<double>(vel.x) * (kViewportW / kScale) / kFps);
+    obs[3] = to_f32(0.3 * static_cast<double>(vel.y) * (kViewportH / kScale) / kFps);
+    for (std::size_t side = 0; side < 2; ++side) {
+      const b2RevoluteJoint* hip = joints[2 * side];
+      const b2RevoluteJoint* knee = joints[2 * side + 1];
+      const std::size_t o = 4 + 5 * side;
+      obs[o + 0] = to_f32(hip->GetJointAngle());
+      obs[o + 1] = to_f32(static_cast<double>(hip->GetJointSpeed()) / kSpeedHip);
+      obs[o + 2] = to_f32(static_cast<double>(knee->GetJointAngle()) + 1.0);
+      obs[o + 3] = to_f32(static_cast<double>(knee->GetJointSpeed()) / kSpeedKnee);
+      obs[o + 4] = contacts.ground_contact[side] ? 1.0 : 0.0;
+    }
+    for (std::size_t i = 0; i < kLidarCount; ++i) {
+      lidar_fraction[i] = lidar[i].fraction;
+      obs[14 + i] = lidar_fraction[i];
+    }
+
+    StepResult r;
+    double shaping = 130 * px / kScale;
+    shaping -= 5.0 * std::fabs(hull_angle);
+    double reward = has_prev_shaping ? shaping - prev_shaping : 0.0;
+    prev_shaping = shaping;
+    has_prev_shaping = true;
+    for (std::size_t k = 0; k < 4; ++k) reward -= 0.00035 * kMotorsTorque * clip_abs(a[k]);
+    if (contacts.game_over || px < 0) {
+      reward = -100;
+      r.terminated = true;
+    }
+    if (px > (kTerrainLength - kTerrainGrass) * kTerrainStep) r.terminated = true;
+    r.reward = reward;
+    return r;
+  }
+
+  /// Section 6, physics. Before the step, wake every sleeping body: 2.3's motor setters woke both
+  /// bodies on every call, 2.4.1's only when the value changes (section 10, item 4).
+  void physics_step() {
+    for (std::size_t i = 0; i < 5; ++i)
+      if (!body(i)->IsAwake()) body(i)->SetAwake(true);
+    world->Step(static_cast<float>(1.0 / kFps), 6 * 30, 2 * 30);
+  }
+};
+
+BipedalWalkerBase::BipedalWalkerBase(const char* id, bool hardcore, std::uint32_t max_episode_steps,
+                                     const std::map<std::string, double>& params)
+    : hardcore_(hardcore), impl_(std::make_unique<Impl>()) {
+  classic_detail::check_params(id, params, {});
+  info_.id = id;
+  // Section 6, spaces (float32 bounds).
+  const double pi = to_f32(kPi);
+  const std::array<double, 14> high{pi, 5, 5, 5, pi, 5, pi, 5, 5, pi, 5, pi, 5, 5};
+  info_.observation.dim = kObsDim;
+  info_.observation.low.assign(kObsDim, -1.0);
+  info_.observation.high.assign(kObsDim, 1.0);
+  for (std::size_t k = 0; k < high.size(); ++k) {
+    info_.observation.high[k] = high[k];
+    info_.observation.low[k] = (k == 8 || k == 13) ? -0.0 : -high[k];
+  }
+  info_.action = ActionSpace::box(std::vector<double>(kActionDim, -1.0), std::vector<double>(kActionDim, 1.0));
+  info_.max_episode_steps = max_episode_steps;
+  impl_->draws.reserve(512);
+  impl_->terrain_x.reserve(kTerrainLength);
+  impl_->terrain_y.reserve(kTerrainLength);
+  impl_->static_bodies.reserve(512);
+}
+
+BipedalWalkerBase::~BipedalWalkerBase() = default;
+BipedalWalkerBase::BipedalWalkerBase(BipedalWalkerBase&&) noexcept = default;
+BipedalWalkerBase& BipedalWalkerBase::operator=(BipedalWalkerBase&&) noexcept = default;
+
+void BipedalWalkerBase::reset(std::uint64_t seed, std::span<double> obs) {
+  Impl& m = *impl_;
+  m.rng = NumpyGenerator(seed);
+  m.draws.clear();
+  m.static_bodies.clear();
+  m.obstacles.clear();
+  m.world = std::make_unique<b2World>(b2Vec2(0.0f, -10.0f));  // fresh world (section 11.1)
+  m.contacts = ContactDetector{};
+  m.world->SetContactListener(&m.contacts);
+  m.has_prev_shaping = false;
+  m.prev_shaping = 0.0;
+  m.generate_terrain(hardcore_);
+  m.consume_cloud_draws();
+  m.create_walker();
+  elapsed_ = 0;
+  // Section 4.6: the observation of step([0, 0, 0, 0]), not counted by the time limit.
+  static constexpr std::array<double, 4> kZero{};
+  m.apply_action(kZero);
+  m.physics_step();
+  m.finish(kZero, obs);
+}
+
+StepResult BipedalWalkerBase::step(const Action& a, std::span<double> obs) {
+  assert(a.continuous.size() == kActionDim);
+  Impl& m = *impl_;
+  m.apply_action(a.continuous);
+  m.physics_step();
+  StepResult r = m.finish(a.continuous, obs);
+  r.truncated = ++elapsed_ >= info_.max_episode_steps;
+  return r;
+}
+
+std::span<const double> BipedalWalkerBase::terrain_x() const { return impl_->terrain_x; }
+std::span<const double> BipedalWalkerBase::terrain_y() const { return impl_->terrain_y; }
+std::span<const BipedalRngDraw> BipedalWalkerBase::rng_draws() const { return impl_->draws; }
+double BipedalWalkerBase::initial_force_x() const { return impl_->force_x; }
+bool BipedalWalkerBase::game_over() const { return impl_->contacts.game_over; }
+
+std::vector<BipedalStaticFixture> BipedalWalkerBase::static_fixtures() const {
+  std::vector<BipedalStaticFixture> out;
+  for (const b2Body* b : impl_->static_bodies) {
+    for (const b2Fixture* f = b->GetFixtureList(); f; f = f->GetNext()) {
+      BipedalStaticFixture s;
+      s.edge = f->GetShape()->GetType() == b2Shape::e_edge;
+      s.vertices = polygon_from(f->GetShape());
+      s.friction = f->GetFriction();
+      s.category_bits = f->GetFilterData().categoryBits;
+      s.mask_bits = f->GetFilterData().maskBits;
+      out.push_back(s);
+    }
+  }
+  return out;
+}
+
+BipedalMassData BipedalWalkerBase::mass_data(std::size_t i) const {
+  const b2Body* b = impl_->body(i);
+  return {b->GetMass(), b->GetInertia(), b->GetLocalCenter().x, b->GetLocalCenter().y};
+}
+
+BipedalBodyState BipedalWalkerBase::body_state(std::size_t i) const {
+  const b2Body* b = impl_->body(i);
+  return {b->GetPosition().x,       b->GetPosition().y,       b->GetAngle(), b->GetLinearVelocity().x,
+          b->GetLinearVelocity().y, b->GetAngularVelocity(), b->IsAwake()};
+}
+
+std::array<double, 2> BipedalWalkerBase::joint_state(std::size_t j) const {
+  const b2RevoluteJoint* joint = impl_->joints.at(j);
+  return {joint->GetJointAngle(), joint->GetJointSpeed()};
+}
+
+std::span<const double> BipedalWalkerBase::lidar_fractions() const { return impl_->lidar_fraction; }
+
+BipedalScene BipedalWalkerBase::scene() const {
+  const Impl& m = *impl_;
+  BipedalScene s;
+  s.terrain_x = m.terrain_x;
+  s.terrain_y = m.terrain_y;
+  s.obstacles = m.obstacles;
+  for (std::size_t i = 0; i < 5; ++i) {
+    s.body_shapes[i] = polygon_from(m.body(i)->GetFixtureList()->GetShape());
+    s.bodies[i] = body_state(i);
+  }
+  for (std::size_t i = 0; i < kLidarCount; ++i) {
+    s.lidar_from[i] = {m.lidar[i].p1.x, m.lidar[i].p1.y};
+    s.lidar_to[i] = {m.lidar[i].p2.x, m.lidar[i].p2.y};
+    s.lidar_fraction[i] = m.lidar[i].fraction;
+  }
+  s.ground_contact = m.contacts.ground_contact;
+  s.game_over = m.contacts.game_over;
+  return s;
+}
+
+StepResult BipedalWalkerBase::observe_synced(const std::array<BipedalBodyState, 5>& bodies,
+                                             std::array<bool, 2> ground_contact, std::span<const double> action,
+                                             std::span<double> obs) {
+  Impl& m = *impl_;
+  for (std::size_t i = 0; i < 5; ++i) {
+    b2Body* b = m.body(i);
+    const BipedalBodyState& st = bodies[i];
+    b->SetTransform(b2Vec2(static_cast<float>(st.x), static_cast<float>(st.y)), static_cast<float>(st.angle));
+    b->SetLinearVelocity(b2Vec2(static_cast<float>(st.vx), static_cast<float>(st.vy)));
+    b->SetAngularVelocity(static_cast<float>(st.omega));
+  }
+  m.contacts.ground_contact = ground_contact;
+  return m.finish(action, obs);
+}
+
+}  // namespace tpg
