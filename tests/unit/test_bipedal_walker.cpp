@@ -407,3 +407,59 @@ TEST(BipedalWalker, InfoTimeLimitsAndParams) {
 }
 
 }  // namespace
+
+// The bundled heuristic fed the recorded observations reproduces the recorded actions exactly (spec
+// section 11.3): a[k + 1] = h(obs[k]), and the recorded gait state after each call.
+#include "tpg/envs/bipedal/heuristic.hpp"
+
+namespace {
+
+TEST(BipedalHeuristic, ReproducesRecordedActionsExactly) {
+  for (const Case& c : kCases) {
+    SCOPED_TRACE(name(c));
+    const json& trace = seed_data(c).at("traceB_heuristic");
+    tpg::BipedalHeuristic h;
+    std::vector<double> s(24);
+    for (std::size_t k = 0; k + 1 < trace.size(); ++k) {
+      for (std::size_t i = 0; i < 24; ++i) s[i] = trace[k].at("obs")[i];
+      const std::array<double, 4> a = h(s);
+      const json& want = trace[k + 1].at("a");
+      for (std::size_t i = 0; i < 4; ++i) ASSERT_EQ(a[i], want[i].get<double>()) << "step " << k + 1 << " a" << i;
+      ASSERT_EQ(h.state(), trace[k + 1].at("state").get<int>()) << "step " << k + 1;
+      ASSERT_EQ(h.moving_leg(), trace[k + 1].at("moving_leg").get<int>()) << "step " << k + 1;
+    }
+  }
+}
+
+}  // namespace
+
+namespace {
+
+// Closed loop: the heuristic on our physics versus the recorded return on 2.3 (spec section 10.5:
+// expected to differ by tens of points). Printed, not asserted, apart from a finite return.
+TEST(BipedalHeuristic, ClosedLoopReturnsAreReported) {
+  for (const Case& c : kCases) {
+    auto env = make(c.hardcore);
+    std::vector<double> obs(24);
+    env->reset(static_cast<std::uint64_t>(c.seed), obs);
+    tpg::BipedalHeuristic h;
+    std::array<double, 4> a{};  // the demo loop's first action is zero
+    double ret = 0.0;
+    std::uint32_t steps = 0;
+    for (;;) {
+      tpg::Action act;
+      act.continuous = a;
+      const tpg::StepResult r = env->step(act, obs);
+      ret += r.reward;
+      ++steps;
+      if (r.terminated || r.truncated) break;
+      a = h(obs);
+    }
+    std::printf("[bipedal] %s: heuristic return %.2f in %u steps (original on Box2D 2.3: %.2f in %zu)\n",
+                name(c).c_str(), ret, steps, seed_data(c).at("traceB_return").get<double>(),
+                seed_data(c).at("traceB_heuristic").size());
+    EXPECT_TRUE(std::isfinite(ret));
+  }
+}
+
+}  // namespace
