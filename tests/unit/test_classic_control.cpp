@@ -415,7 +415,8 @@ std::string error_of(const tpg::EnvSpec& spec) {
 }
 
 TEST(EnvRegistry, IdsInfoAndSpaces) {
-  const std::vector<std::string> expected{"Acrobot-v1", "CartPole-v1", "MountainCarContinuous-v0", "Pendulum-v1"};
+  const std::vector<std::string> expected{"Acrobot-v1",  "BipedalWalker-v3",         "BipedalWalkerHardcore-v3",
+                                          "CartPole-v1", "MountainCarContinuous-v0", "Pendulum-v1"};
   EXPECT_EQ(tpg::env_ids(), expected);
   for (const std::string& id : expected) {
     EXPECT_TRUE(tpg::is_env_id(id));
@@ -451,7 +452,8 @@ TEST(EnvRegistry, IdsInfoAndSpaces) {
 TEST(EnvRegistry, UnknownIdListsKnownIdsAndSuggests) {
   const std::string msg = error_of({"CartPole-v0", {}});
   EXPECT_NE(msg.find("unknown environment 'CartPole-v0'"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("known: Acrobot-v1, CartPole-v1, MountainCarContinuous-v0, Pendulum-v1"), std::string::npos)
+  EXPECT_NE(msg.find("known: Acrobot-v1, BipedalWalker-v3, BipedalWalkerHardcore-v3, CartPole-v1, "
+                     "MountainCarContinuous-v0, Pendulum-v1"), std::string::npos)
       << msg;
   EXPECT_NE(msg.find("did you mean 'CartPole-v1'?"), std::string::npos) << msg;
   EXPECT_NE(error_of({"pendulum", {}}).find("did you mean 'Pendulum-v1'?"), std::string::npos);

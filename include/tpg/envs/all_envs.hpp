@@ -2,6 +2,7 @@
 // The list of concrete environment types, for code that instantiates a template per environment
 // (the episode runner, the registry). Adding an environment = one header + one line here.
 
+#include "tpg/envs/bipedal/bipedal_walker.hpp"
 #include "tpg/envs/classic/acrobot.hpp"
 #include "tpg/envs/classic/cartpole.hpp"
 #include "tpg/envs/classic/mountain_car_continuous.hpp"
@@ -9,4 +10,5 @@
 
 // X(Type) for every environment type; each Type has `static constexpr const char* kId` and a
 // constructor taking `const std::map<std::string, double>& params`.
-#define TPG_FOR_EACH_ENV(X) X(CartPole) X(Acrobot) X(Pendulum) X(MountainCarContinuous)
+#define TPG_FOR_EACH_ENV(X) X(CartPole) X(Acrobot) X(Pendulum) X(MountainCarContinuous) \
+  X(BipedalWalker) X(BipedalWalkerHardcore)
