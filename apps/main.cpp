@@ -10,6 +10,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "tpg/envs/bipedal/heuristic.hpp"
 #include "tpg/eval/episode.hpp"
 #include "tpg/eval/summary.hpp"
 #include "tpg/evolve/trainer.hpp"
@@ -106,32 +107,23 @@ int play_agent(const tpg::AgentFile& f, std::uint32_t episodes, std::uint64_t se
   return 0;
 }
 
-int play_random(const std::string& env_id, std::uint32_t episodes, std::uint64_t seed, bool json) {
+// Plays episodes of `env_id` with a built-in policy: `act(obs, action, step)` fills the action for
+// the observation of the previous step (step 0: the reset observation).
+template <class Policy>
+int play_builtin(const std::string& env_id, std::uint32_t episodes, std::uint64_t seed, bool json,
+                 Policy&& make_policy) {
   auto env = tpg::make_env(tpg::EnvSpec{env_id, {}});
   const tpg::EnvInfo& info = env->info();
   std::vector<double> obs(info.observation.dim), act(info.action.dim);
   std::vector<double> returns;
   std::vector<std::uint32_t> lengths;
   for (std::uint32_t k = 0; k < episodes; ++k) {
-    tpg::Rng rng = tpg::make_stream(seed + k, tpg::Purpose::kEnvAction, 0, 0);
+    auto policy = make_policy(seed + k);
     env->reset(seed + k, obs);
     double ret = 0;
     std::uint32_t len = 0;
     for (;;) {
-      tpg::Action a;
-      switch (info.action.kind) {
-        case tpg::SpaceKind::kBox:
-          for (std::size_t i = 0; i < info.action.dim; ++i)
-            act[i] = rng.uniform(info.action.low[i], info.action.high[i]);
-          a.continuous = act;
-          break;
-        case tpg::SpaceKind::kDiscrete:
-          a.discrete = rng.integers(0, info.action.n);
-          break;
-        case tpg::SpaceKind::kMultiButton:
-          a.buttons = rng.next_uint64() & ((1ull << info.action.dim) - 1);
-          break;
-      }
+      const tpg::Action a = policy(info, obs, act, len);
       const tpg::StepResult s = env->step(a, obs);
       ret += s.reward;
       ++len;
@@ -142,6 +134,44 @@ int play_random(const std::string& env_id, std::uint32_t episodes, std::uint64_t
   }
   print_summary(returns, lengths, json);
   return 0;
+}
+
+// Uniform random actions from the stream (seed, kEnvAction) of each episode's seed.
+auto random_policy(std::uint64_t episode_seed) {
+  return [rng = tpg::make_stream(episode_seed, tpg::Purpose::kEnvAction, 0, 0)](
+             const tpg::EnvInfo& info, const std::vector<double>&, std::vector<double>& act, std::uint32_t) mutable {
+    tpg::Action a;
+    switch (info.action.kind) {
+      case tpg::SpaceKind::kBox:
+        for (std::size_t i = 0; i < info.action.dim; ++i) act[i] = rng.uniform(info.action.low[i], info.action.high[i]);
+        a.continuous = act;
+        break;
+      case tpg::SpaceKind::kDiscrete:
+        a.discrete = rng.integers(0, info.action.n);
+        break;
+      case tpg::SpaceKind::kMultiButton:
+        a.buttons = rng.next_uint64() & ((1ull << info.action.dim) - 1);
+        break;
+    }
+    return a;
+  };
+}
+
+// Gymnasium's bundled BipedalWalker heuristic, driven as its demo loop does: zero action on the
+// first step, then the heuristic of the previous step's observation (bipedal-walker.md section 9).
+auto heuristic_policy(std::uint64_t) {
+  return [h = tpg::BipedalHeuristic{}](const tpg::EnvInfo&, const std::vector<double>& obs, std::vector<double>& act,
+                                       std::uint32_t step) mutable {
+    if (step == 0) {
+      std::fill(act.begin(), act.end(), 0.0);
+    } else {
+      const std::array<double, 4> a = h(obs);
+      std::copy(a.begin(), a.end(), act.begin());
+    }
+    tpg::Action out;
+    out.continuous = act;
+    return out;
+  };
 }
 
 int cmd_inspect(const std::string& path, const std::string& dot, std::uint64_t seed) {
@@ -239,7 +269,7 @@ int main(int argc, char** argv) {
   std::uint64_t play_seed = 0;
   bool play_json = false;
   play->add_option("env", env_id, "Gymnasium id, e.g. CartPole-v1")->required();
-  play->add_option("--policy", policy, "random | CHAMPION file");
+  play->add_option("--policy", policy, "random | heuristic (BipedalWalker) | CHAMPION file");
   play->add_option("--episodes", play_episodes, "Number of episodes")->check(CLI::PositiveNumber);
   play->add_option("--seed", play_seed, "First Gymnasium seed");
   play->add_flag("--json", play_json, "JSON output");
@@ -263,9 +293,12 @@ int main(int argc, char** argv) {
       return play_agent(f, episodes, eval_seed, json);
     }
     if (*play) {
-      if (policy == "random") {
-        if (!tpg::is_env_id(env_id)) tpg::make_env(tpg::EnvSpec{env_id, {}});  // throws with the known ids
-        return play_random(env_id, play_episodes, play_seed, play_json);
+      if (policy == "random") return play_builtin(env_id, play_episodes, play_seed, play_json, random_policy);
+      if (policy == "heuristic") {
+        if (env_id.rfind("BipedalWalker", 0) != 0)
+          throw std::invalid_argument("--policy heuristic is BipedalWalker's bundled controller; " + env_id +
+                                      " has none");
+        return play_builtin(env_id, play_episodes, play_seed, play_json, heuristic_policy);
       }
       const tpg::AgentFile f = tpg::read_agent_file(policy);
       if (f.config.env.id != env_id)
