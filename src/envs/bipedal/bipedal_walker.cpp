@@ -477,6 +477,11 @@ StepResult BipedalWalkerBase::step(const Action& a, std::span<double> obs) {
   return r;
 }
 
+void BipedalWalkerBase::physics_step_only(std::span<const double> action) {
+  impl_->apply_action(action);
+  impl_->physics_step();
+}
+
 std::span<const double> BipedalWalkerBase::terrain_x() const { return impl_->terrain_x; }
 std::span<const double> BipedalWalkerBase::terrain_y() const { return impl_->terrain_y; }
 std::span<const BipedalRngDraw> BipedalWalkerBase::rng_draws() const { return impl_->draws; }

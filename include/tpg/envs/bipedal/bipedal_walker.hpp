@@ -108,6 +108,10 @@ class BipedalWalkerBase {
   /// Reads a.continuous[0..3]. Allocates nothing of its own (Box2D's pools aside).
   StepResult step(const Action& a, std::span<double> obs);
 
+  /// For the speed benchmark only: the motor settings and the bare b2World::Step of step(), without
+  /// lidar, observation, reward or the time limit, so that the port's overhead can be measured.
+  void physics_step_only(std::span<const double> action);
+
   bool hardcore() const { return hardcore_; }
   std::uint32_t elapsed_steps() const { return elapsed_; }
 
