@@ -27,6 +27,10 @@ find_package(nlohmann_json REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(box2d REQUIRED)
+# Rendering (src/render): cairo draws and writes PNG, giflib writes the animated GIF.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+pkg_check_modules(GIFLIB REQUIRED IMPORTED_TARGET libgif)
 
 # Code version recorded in champion and checkpoint files.
 execute_process(COMMAND git describe --always --dirty --tags
@@ -40,7 +44,8 @@ configure_file(src/version.cpp.in ${CMAKE_BINARY_DIR}/generated/version.cpp @ONL
 file(GLOB_RECURSE TPG_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 add_library(tpg_lib STATIC ${TPG_SOURCES} ${CMAKE_BINARY_DIR}/generated/version.cpp)
 target_include_directories(tpg_lib PUBLIC include)
-target_link_libraries(tpg_lib PUBLIC TBB::tbb fmt::fmt PRIVATE nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus box2d::box2d)
+target_link_libraries(tpg_lib PUBLIC TBB::tbb fmt::fmt PRIVATE nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus box2d::box2d
+  PkgConfig::CAIRO PkgConfig::GIFLIB)
 set_target_properties(tpg_lib PROPERTIES OUTPUT_NAME tpg)
 
 add_executable(tpg apps/main.cpp)
@@ -49,6 +54,7 @@ target_link_libraries(tpg PRIVATE tpg_lib CLI11::CLI11 nlohmann_json::nlohmann_j
 if(TPG_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  target_link_libraries(tpg_unit_tests PRIVATE PkgConfig::CAIRO PkgConfig::GIFLIB)  # test_render reads the files back
 endif()
 if(TPG_BUILD_BENCH)
   find_package(benchmark QUIET)

@@ -16,6 +16,7 @@
 #include "tpg/evolve/trainer.hpp"
 #include "tpg/graph/complexity.hpp"
 #include "tpg/io/files.hpp"
+#include "tpg/render/bipedal_render.hpp"
 #include "tpg/version.hpp"
 
 namespace {
@@ -134,6 +135,64 @@ int play_builtin(const std::string& env_id, std::uint32_t episodes, std::uint64_
   }
   print_summary(returns, lengths, json);
   return 0;
+}
+
+// play_builtin's loop on a BipedalWalker stepped directly, drawing every frame (after reset and after
+// each step) into `dir` (one episode) or dir/episode_<seed>/ (several): frame PNGs, strip.png,
+// episode.gif. `max_steps` caps the episode as EvalJob::max_steps does (0: the env's time limit).
+template <class Policy>
+int play_rendered(const std::string& env_id, std::uint32_t episodes, std::uint64_t seed, bool json,
+                  const std::string& dir, Policy&& make_policy, std::uint32_t max_steps = 0) {
+  const bool hardcore = env_id == tpg::BipedalWalkerHardcore::kId;
+  if (!hardcore && env_id != tpg::BipedalWalker::kId)
+    throw std::invalid_argument("--render draws BipedalWalker-v3 and BipedalWalkerHardcore-v3 only, not " + env_id);
+  tpg::BipedalWalkerBase env(hardcore ? tpg::BipedalWalkerHardcore::kId : tpg::BipedalWalker::kId, hardcore,
+                             hardcore ? tpg::BipedalWalkerHardcore::kMaxEpisodeSteps
+                                      : tpg::BipedalWalker::kMaxEpisodeSteps,
+                             {});
+  const tpg::EnvInfo& info = env.info();
+  const std::uint32_t cap = max_steps ? max_steps : info.max_episode_steps;
+  std::vector<double> obs(info.observation.dim), act(info.action.dim);
+  std::vector<double> returns;
+  std::vector<std::uint32_t> lengths;
+  for (std::uint32_t k = 0; k < episodes; ++k) {
+    auto policy = make_policy(seed + k);
+    env.reset(seed + k, obs);
+    const std::string ep_dir =
+        episodes == 1 ? dir : (std::filesystem::path(dir) / fmt::format("episode_{}", seed + k)).string();
+    tpg::BipedalEpisodeRecorder rec(ep_dir, env);
+    rec.record(env.scene());
+    double ret = 0;
+    std::uint32_t len = 0;
+    while (len < cap) {
+      const tpg::Action a = policy(info, obs, act, len);
+      const tpg::StepResult s = env.step(a, obs);
+      ret += s.reward;
+      ++len;
+      rec.record(env.scene());
+      if (s.terminated || s.truncated) break;
+    }
+    rec.finish();
+    fmt::print(stderr, "rendered {} frames into {}\n", rec.frames(), ep_dir);
+    returns.push_back(ret);
+    lengths.push_back(len);
+  }
+  print_summary(returns, lengths, json);
+  return 0;
+}
+
+// A champion as a built-in policy (for rendering): the decision loop of run_episode, with a fresh
+// ExecutionContext bound to the policy for each episode.
+auto champion_policy(const tpg::Policy& p, const tpg::ActionSpace& space) {
+  return [&p, &space](std::uint64_t) {
+    auto ctx = std::make_shared<tpg::ExecutionContext>();
+    ctx->bind(p);
+    return [&p, ctx, mapping = std::make_shared<tpg::OutputMapping>(space)](
+               const tpg::EnvInfo&, const std::vector<double>& obs, std::vector<double>&, std::uint32_t) {
+      tpg::NullTracer tracer;
+      return mapping->map(ctx->decide(p, obs.data(), tracer));
+    };
+  };
 }
 
 // Uniform random actions from the stream (seed, kEnvAction) of each episode's seed.
@@ -273,6 +332,10 @@ int main(int argc, char** argv) {
   play->add_option("--episodes", play_episodes, "Number of episodes")->check(CLI::PositiveNumber);
   play->add_option("--seed", play_seed, "First Gymnasium seed");
   play->add_flag("--json", play_json, "JSON output");
+  std::string render_dir;
+  play->add_option("--render", render_dir,
+                   "BipedalWalker only: write frame PNGs, strip.png and episode.gif into DIR "
+                   "(DIR/episode_<seed>/ for several episodes)");
 
   auto* inspect = app.add_subcommand("inspect", "Complexity of a champion and a Graphviz drawing");
   std::string inspect_path, dot;
@@ -293,16 +356,29 @@ int main(int argc, char** argv) {
       return play_agent(f, episodes, eval_seed, json);
     }
     if (*play) {
-      if (policy == "random") return play_builtin(env_id, play_episodes, play_seed, play_json, random_policy);
+      const bool render = !render_dir.empty();
+      if (render && env_id != tpg::BipedalWalker::kId && env_id != tpg::BipedalWalkerHardcore::kId)
+        throw std::invalid_argument("--render draws BipedalWalker-v3 and BipedalWalkerHardcore-v3 only, not " +
+                                    env_id);
+      if (policy == "random")
+        return render ? play_rendered(env_id, play_episodes, play_seed, play_json, render_dir, random_policy)
+                      : play_builtin(env_id, play_episodes, play_seed, play_json, random_policy);
       if (policy == "heuristic") {
         if (env_id.rfind("BipedalWalker", 0) != 0)
           throw std::invalid_argument("--policy heuristic is BipedalWalker's bundled controller; " + env_id +
                                       " has none");
-        return play_builtin(env_id, play_episodes, play_seed, play_json, heuristic_policy);
+        return render ? play_rendered(env_id, play_episodes, play_seed, play_json, render_dir, heuristic_policy)
+                      : play_builtin(env_id, play_episodes, play_seed, play_json, heuristic_policy);
       }
       const tpg::AgentFile f = tpg::read_agent_file(policy);
       if (f.config.env.id != env_id)
         throw std::invalid_argument(fmt::format("{} was trained on {}, not {}", policy, f.config.env.id, env_id));
+      if (render) {
+        const tpg::Policy p = tpg::agent_policy(f.graph, f.root, f.config);
+        const tpg::EnvInfo info = tpg::env_info(f.config.env);
+        return play_rendered(env_id, play_episodes, play_seed, play_json, render_dir,
+                             champion_policy(p, info.action), f.config.frames);
+      }
       return play_agent(f, play_episodes, play_seed, play_json);
     }
     if (*inspect) return cmd_inspect(inspect_path, dot, inspect_seed);

@@ -5,7 +5,7 @@ packages=(
   build-essential cmake ninja-build git pkg-config
   libtbb-dev libfmt-dev nlohmann-json3-dev libtomlplusplus-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libbox2d-dev libcairo2-dev
+  libbox2d-dev libcairo2-dev libgif-dev
   python3-numpy python3-matplotlib graphviz valgrind
 )
 missing=()
