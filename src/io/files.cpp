@@ -313,6 +313,27 @@ void compile_all(Graph& g, const RunConfig& config, const EnvInfo& env) {
   }
 }
 
+namespace {
+// Every learner's action must be one the run's action kind and the environment allow, or playing the
+// agent would read an action program that is not there or step the env with an illegal action.
+void check_actions(const Graph& g, const RunConfig& config, const EnvInfo& env, const std::string& file) {
+  const bool programs = config.algorithm == Algorithm::kGp || config.action == ActionKind::kProgram;
+  for (LearnerId l : g.learner_ids()) {
+    const Learner& L = g.learner(l);
+    if (L.action_type == ActionType::kProgram && !programs)
+      throw FileError(
+          fmt::format("{}: learner {} has an action program, but the run uses action = \"discrete\"", file, l));
+    if (L.action_type == ActionType::kAtomic) {
+      if (programs)
+        throw FileError(fmt::format("{}: learner {} has an atomic action, but the run uses action programs", file, l));
+      if (L.atomic < 0 || L.atomic >= env.action.n)
+        throw FileError(fmt::format("{}: learner {} has atomic action {}, outside {}'s {}", file, l, L.atomic,
+                                    config.env.id, env.action.describe()));
+    }
+  }
+}
+}  // namespace
+
 std::string agent_file_json(const AgentFile& f, const EnvInfo& env) {
   json doc;
   doc["format"] = "tpg-agent";
@@ -365,6 +386,7 @@ AgentFile read_agent_file(const std::filesystem::path& path) {
   if (doc["env"].value("observation_dim", std::size_t{0}) != env.observation.dim)
     throw FileError(fmt::format("{}: observation_dim {} does not match {} ({})", file,
                                 doc["env"].value("observation_dim", 0), f.config.env.id, env.observation.dim));
+  check_actions(f.graph, f.config, env, file);
   compile_all(f.graph, f.config, env);
   return f;
 }
@@ -408,7 +430,9 @@ CheckpointData read_checkpoint(const std::filesystem::path& path) {
   } catch (const json::exception& e) {
     throw FileError(fmt::format("{}: malformed checkpoint: {}", file, e.what()));
   }
-  compile_all(c.graph, c.config, env_info(c.config.env));
+  const EnvInfo env = env_info(c.config.env);
+  check_actions(c.graph, c.config, env, file);
+  compile_all(c.graph, c.config, env);
   return c;
 }
 

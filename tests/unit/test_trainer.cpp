@@ -372,3 +372,22 @@ TEST(Trainer, CommonRandomNumbersWithinAGenerationAndFreshSeedsAcrossGenerations
   }
   fs::remove_all(dir);
 }
+
+TEST(Trainer, IllegalActionsInFilesAreRejected) {
+  const RunConfig cfg = small_config(kCartPoleTpgd);
+  const fs::path dir = fresh_dir("acts");
+  run_to_end(cfg, dir, 1);
+  const std::string good = read_file(dir / "champion.json");
+  std::string bad = good;
+  const auto pos = bad.find("\"atomic\": ");
+  ASSERT_NE(pos, std::string::npos);
+  bad.replace(pos, 11, "\"atomic\": 7");  // CartPole has Discrete(2)
+  write_file_atomic(dir / "bad.json", bad);
+  try {
+    read_agent_file(dir / "bad.json");
+    ADD_FAILURE() << "accepted an illegal atomic action";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("atomic action 7"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
+}
