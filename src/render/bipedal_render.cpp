@@ -301,7 +301,9 @@ void BipedalRenderer::write_strip(const std::string& png_path, std::uint32_t eve
   if (every == 0) {
     // About one pose per 40 px (1.3 m, most of a hull length) of walked distance, at least every 4th frame.
     const double walked_px = std::max(1.0, (hi - lo - 5.0) * kScale);
-    every = static_cast<std::uint32_t>(std::clamp(std::lround(m.poses.size() * 40.0 / walked_px), 4L, 1000L));
+    // At least 10 poses over the episode, whatever the distance (a walker that stalls still shows its moves).
+    const long most = std::max(4L, static_cast<long>(m.poses.size() / 10));
+    every = static_cast<std::uint32_t>(std::clamp(std::lround(m.poses.size() * 40.0 / walked_px), 4L, most));
   }
   cairo_surface_t* s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height);
   cairo_t* cr = cairo_create(s);
