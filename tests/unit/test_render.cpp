@@ -4,6 +4,7 @@
 #include <gif_lib.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdlib>
@@ -34,6 +35,9 @@ struct Png {
     return {static_cast<int>((p >> 16) & 255), static_cast<int>((p >> 8) & 255), static_cast<int>(p & 255)};
   }
   int count(std::array<int, 3> c, int x0, int y0, int x1, int y1) const {
+    // Clamped to the image, so a region larger than a cropped image never reads past its pixels.
+    x1 = std::min(x1, width());
+    y1 = std::min(y1, height());
     int n = 0;
     for (int y = y0; y < y1; ++y)
       for (int x = x0; x < x1; ++x) n += rgb(x, y) == c;
@@ -107,7 +111,7 @@ TEST(Render, BipedalFramesStripAndGif) {
   EXPECT_GT(strip.width(), 150);
   EXPECT_GT(strip.height(), 100);
   EXPECT_LE(strip.height(), 400);
-  EXPECT_GT(strip.count({127, 51, 229}, 0, 0, strip.width(), 400), 200);  // the last pose, opaque
+  EXPECT_GT(strip.count({127, 51, 229}, 0, 0, strip.width(), strip.height()), 200);  // the last pose, opaque
 
   // episode.gif: GIF89a, frames 0, 2, ..., 20 = 11 images of 600 x 400.
   {
