@@ -139,19 +139,18 @@ int play_builtin(const std::string& env_id, std::uint32_t episodes, std::uint64_
 
 // play_builtin's loop on a BipedalWalker stepped directly, drawing every frame (after reset and after
 // each step) into `dir` (one episode) or dir/episode_<seed>/ (several): frame PNGs, strip.png,
-// episode.gif. `max_steps` caps the episode as EvalJob::max_steps does (0: the env's time limit).
+// episode.gif.
 template <class Policy>
 int play_rendered(const std::string& env_id, std::uint32_t episodes, std::uint64_t seed, bool json,
-                  const std::string& dir, Policy&& make_policy, std::uint32_t max_steps = 0) {
+                  const std::string& dir, Policy&& make_policy) {
   const bool hardcore = env_id == tpg::BipedalWalkerHardcore::kId;
   if (!hardcore && env_id != tpg::BipedalWalker::kId)
     throw std::invalid_argument("--render draws BipedalWalker-v3 and BipedalWalkerHardcore-v3 only, not " + env_id);
-  tpg::BipedalWalkerBase env(hardcore ? tpg::BipedalWalkerHardcore::kId : tpg::BipedalWalker::kId, hardcore,
-                             hardcore ? tpg::BipedalWalkerHardcore::kMaxEpisodeSteps
-                                      : tpg::BipedalWalker::kMaxEpisodeSteps,
-                             {});
+  tpg::BipedalWalkerBase env(
+      hardcore ? tpg::BipedalWalkerHardcore::kId : tpg::BipedalWalker::kId, hardcore,
+      hardcore ? tpg::BipedalWalkerHardcore::kMaxEpisodeSteps : tpg::BipedalWalker::kMaxEpisodeSteps, {});
   const tpg::EnvInfo& info = env.info();
-  const std::uint32_t cap = max_steps ? max_steps : info.max_episode_steps;
+  const std::uint32_t cap = info.max_episode_steps;
   std::vector<double> obs(info.observation.dim), act(info.action.dim);
   std::vector<double> returns;
   std::vector<std::uint32_t> lengths;
@@ -181,18 +180,55 @@ int play_rendered(const std::string& env_id, std::uint32_t episodes, std::uint64
   return 0;
 }
 
-// A champion as a built-in policy (for rendering): the decision loop of run_episode, with a fresh
-// ExecutionContext bound to the policy for each episode.
-auto champion_policy(const tpg::Policy& p, const tpg::ActionSpace& space) {
-  return [&p, &space](std::uint64_t) {
-    auto ctx = std::make_shared<tpg::ExecutionContext>();
-    ctx->bind(p);
-    return [&p, ctx, mapping = std::make_shared<tpg::OutputMapping>(space)](
-               const tpg::EnvInfo&, const std::vector<double>& obs, std::vector<double>&, std::uint32_t) {
-      tpg::NullTracer tracer;
-      return mapping->map(ctx->decide(p, obs.data(), tracer));
-    };
-  };
+// The walker under any observation wrapper, for the renderer.
+template <class E>
+const tpg::BipedalWalkerBase& walker_of(const E& env) {
+  if constexpr (requires { env.inner(); })
+    return walker_of(env.inner());
+  else
+    return env;
+}
+
+// A champion's episodes, played by run_episode itself (so the rendered episode is the one `tpg eval`
+// scores, prefix conventions and frame cap included) with a step hook drawing every frame.
+template <class E>
+int render_champion(E env, const tpg::AgentFile& f, std::uint32_t episodes, std::uint64_t seed, bool json,
+                    const std::string& dir) {
+  const tpg::Policy p = tpg::agent_policy(f.graph, f.root, f.config);
+  tpg::ExecutionContext ctx;
+  std::vector<double> obs(env.info().observation.dim);
+  std::vector<double> returns;
+  std::vector<std::uint32_t> lengths;
+  for (std::uint32_t k = 0; k < episodes; ++k) {
+    tpg::EvalJob job;
+    job.env = f.config.env;
+    job.seed = seed + k;
+    job.max_steps = f.config.frames;
+    const std::string ep_dir =
+        episodes == 1 ? dir : (std::filesystem::path(dir) / fmt::format("episode_{}", seed + k)).string();
+    std::unique_ptr<tpg::BipedalEpisodeRecorder> rec;
+    tpg::NullTracer tracer;
+    const tpg::EvalResult r = tpg::run_episode(env, p, ctx, obs, job, tracer, [&](const E& e) {
+      if (!rec) rec = std::make_unique<tpg::BipedalEpisodeRecorder>(ep_dir, walker_of(e));
+      rec->record(walker_of(e).scene());
+    });
+    rec->finish();
+    fmt::print(stderr, "rendered {} frames into {}\n", rec->frames(), ep_dir);
+    returns.push_back(r.episode_return);
+    lengths.push_back(r.length);
+  }
+  print_summary(returns, lengths, json);
+  return 0;
+}
+
+template <class Walker>
+int render_champion_on(const tpg::AgentFile& f, std::uint32_t episodes, std::uint64_t seed, bool json,
+                       const std::string& dir) {
+  const tpg::EnvSpec& spec = f.config.env;
+  if (spec.periodic_inputs != tpg::PeriodicInputs::kNone)
+    return render_champion(tpg::WithPeriodicInputs<Walker>(spec.periodic_inputs, spec.params), f, episodes, seed, json,
+                           dir);
+  return render_champion(Walker(spec.params), f, episodes, seed, json, dir);
 }
 
 // Uniform random actions from the stream (seed, kEnvAction) of each episode's seed.
@@ -358,8 +394,7 @@ int main(int argc, char** argv) {
     if (*play) {
       const bool render = !render_dir.empty();
       if (render && env_id != tpg::BipedalWalker::kId && env_id != tpg::BipedalWalkerHardcore::kId)
-        throw std::invalid_argument("--render draws BipedalWalker-v3 and BipedalWalkerHardcore-v3 only, not " +
-                                    env_id);
+        throw std::invalid_argument("--render draws BipedalWalker-v3 and BipedalWalkerHardcore-v3 only, not " + env_id);
       if (policy == "random")
         return render ? play_rendered(env_id, play_episodes, play_seed, play_json, render_dir, random_policy)
                       : play_builtin(env_id, play_episodes, play_seed, play_json, random_policy);
@@ -373,12 +408,10 @@ int main(int argc, char** argv) {
       const tpg::AgentFile f = tpg::read_agent_file(policy);
       if (f.config.env.id != env_id)
         throw std::invalid_argument(fmt::format("{} was trained on {}, not {}", policy, f.config.env.id, env_id));
-      if (render) {
-        const tpg::Policy p = tpg::agent_policy(f.graph, f.root, f.config);
-        const tpg::EnvInfo info = tpg::env_info(f.config.env);
-        return play_rendered(env_id, play_episodes, play_seed, play_json, render_dir,
-                             champion_policy(p, info.action), f.config.frames);
-      }
+      if (render)
+        return env_id == tpg::BipedalWalker::kId
+                   ? render_champion_on<tpg::BipedalWalker>(f, play_episodes, play_seed, play_json, render_dir)
+                   : render_champion_on<tpg::BipedalWalkerHardcore>(f, play_episodes, play_seed, play_json, render_dir);
       return play_agent(f, play_episodes, play_seed, play_json);
     }
     if (*inspect) return cmd_inspect(inspect_path, dot, inspect_seed);

@@ -14,12 +14,14 @@ namespace {
 
 struct Entry {
   const char* id;
-  std::unique_ptr<Env> (*make)(const std::map<std::string, double>& params);
+  std::unique_ptr<Env> (*make)(const EnvSpec& spec);
 };
 
 template <Environment E>
-std::unique_ptr<Env> make_adapter(const std::map<std::string, double>& params) {
-  return std::make_unique<EnvAdapter<E>>(params);
+std::unique_ptr<Env> make_adapter(const EnvSpec& spec) {
+  if (spec.periodic_inputs != PeriodicInputs::kNone)
+    return std::make_unique<EnvAdapter<WithPeriodicInputs<E>>>(spec.periodic_inputs, spec.params);
+  return std::make_unique<EnvAdapter<E>>(spec.params);
 }
 
 #define TPG_REGISTRY_ENTRY(Type) Entry{Type::kId, &make_adapter<Type>},
@@ -79,7 +81,7 @@ bool is_env_id(const std::string& id) {
   return std::any_of(kEntries.begin(), kEntries.end(), [&](const Entry& e) { return id == e.id; });
 }
 
-std::unique_ptr<Env> make_env(const EnvSpec& spec) { return find_entry(spec.id).make(spec.params); }
+std::unique_ptr<Env> make_env(const EnvSpec& spec) { return find_entry(spec.id).make(spec); }
 
 EnvInfo env_info(const EnvSpec& spec) { return make_env(spec)->info(); }
 

@@ -10,7 +10,9 @@ namespace {
 template <Environment E>
 class RunnerImpl final : public EpisodeRunner {
  public:
-  explicit RunnerImpl(const EnvSpec& spec) : spec_(spec), env_(spec.params), obs_(env_.info().observation.dim) {}
+  template <class... Args>
+  explicit RunnerImpl(const EnvSpec& spec, Args&&... args)
+      : spec_(spec), env_(std::forward<Args>(args)...), obs_(env_.info().observation.dim) {}
   const EnvInfo& info() const override { return env_.info(); }
   const EnvSpec& spec() const override { return spec_; }
   EvalResult run(const Policy& policy, const EvalJob& job) override {
@@ -31,8 +33,12 @@ class RunnerImpl final : public EpisodeRunner {
 }  // namespace
 
 std::unique_ptr<EpisodeRunner> make_runner(const EnvSpec& spec) {
-#define TPG_RUNNER_CASE(T) \
-  if (spec.id == T::kId) return std::make_unique<RunnerImpl<T>>(spec);
+#define TPG_RUNNER_CASE(T)                                                                                 \
+  if (spec.id == T::kId) {                                                                                 \
+    if (spec.periodic_inputs != PeriodicInputs::kNone)                                                     \
+      return std::make_unique<RunnerImpl<WithPeriodicInputs<T>>>(spec, spec.periodic_inputs, spec.params); \
+    return std::make_unique<RunnerImpl<T>>(spec, spec.params);                                             \
+  }
   TPG_FOR_EACH_ENV(TPG_RUNNER_CASE)
 #undef TPG_RUNNER_CASE
   make_env(spec);  // throws the registry's message (known ids, did-you-mean)

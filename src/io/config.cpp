@@ -30,6 +30,7 @@ constexpr std::string_view kKeys[] = {"profile",
                                       "algorithm",
                                       "action",
                                       "env",
+                                      "periodic_inputs",
                                       "frames",
                                       "seed",
                                       "checkpoint_every",  //
@@ -228,6 +229,8 @@ class Reader {
                       "agent is one action program, tpg-semantics.md section 2)",
                       quote(to_string(c.action))));
     read_env(c.env);
+    get_enum("periodic_inputs", {PeriodicInputs::kNone, PeriodicInputs::kHarness, PeriodicInputs::kText},
+             c.env.periodic_inputs);
     get_u32("frames", c.frames, 0, "a non-negative integer (0 = the environment's time limit)");
     read_seed(c.seed);
     get_u32("checkpoint_every", c.checkpoint_every, 0, "a non-negative integer (0 = only at the end)");
@@ -566,6 +569,7 @@ std::string to_toml(const RunConfig& c) {
   line("algorithm", s(to_string(c.algorithm)));
   line("action", s(to_string(c.action)));
   line("env", quote(c.env.id));
+  line("periodic_inputs", quote(std::string(to_string(c.env.periodic_inputs))));
   line("frames", u(c.frames));
   line("seed", u(c.seed));
   line("checkpoint_every", u(c.checkpoint_every));

@@ -227,7 +227,10 @@ std::string eval_job_json(const EvalJob& j) {
   for (double v : j.prefix_actions) prefix.push_back(number(v));
   const json doc = {{"job_id", j.job_id},
                     {"agent", j.agent.index},
-                    {"env", {{"id", j.env.id}, {"params", j.env.params}}},
+                    {"env",
+                     {{"id", j.env.id},
+                      {"params", j.env.params},
+                      {"periodic_inputs", std::string(to_string(j.env.periodic_inputs))}}},
                     {"seed", j.seed},
                     {"max_steps", j.max_steps},
                     {"prefix_actions", prefix},
@@ -247,6 +250,10 @@ EvalJob eval_job_from_json(const std::string& text) {
     j.agent.index = d.at("agent").get<std::uint32_t>();
     j.env.id = d.at("env").at("id").get<std::string>();
     j.env.params = d.at("env").at("params").get<std::map<std::string, double>>();
+    const std::string periodic = d.at("env").at("periodic_inputs").get<std::string>();
+    if (!parse_periodic_inputs(periodic, j.env.periodic_inputs))
+      throw FileError("malformed evaluation job: env.periodic_inputs = \"" + periodic +
+                      "\"; expected \"none\", \"harness\" or \"text\"");
     j.seed = d.at("seed").get<std::uint64_t>();
     j.max_steps = d.at("max_steps").get<std::uint32_t>();
     for (const json& v : d.at("prefix_actions")) j.prefix_actions.push_back(to_number(v, "eval job prefix_actions"));
@@ -332,6 +339,17 @@ void check_actions(const Graph& g, const RunConfig& config, const EnvInfo& env, 
     }
   }
 }
+
+// What the agent sees beyond the environment's own observation, in the order the values are appended.
+// Informative (config_toml is what a reader builds the environment from), and checked against it.
+json observation_wrappers_json(const EnvSpec& spec) {
+  json w = json::array();
+  if (spec.periodic_inputs != PeriodicInputs::kNone)
+    w.push_back({{"name", "periodic_inputs"},
+                 {"form", std::string(to_string(spec.periodic_inputs))},
+                 {"values", kPeriodicInputCount}});
+  return w;
+}
 }  // namespace
 
 std::string agent_file_json(const AgentFile& f, const EnvInfo& env) {
@@ -343,7 +361,7 @@ std::string agent_file_json(const AgentFile& f, const EnvInfo& env) {
   doc["env"] = {{"id", f.config.env.id},
                 {"params", f.config.env.params},
                 {"observation_dim", env.observation.dim},
-                {"observation_wrappers", json::array()},
+                {"observation_wrappers", observation_wrappers_json(f.config.env)},
                 {"action_space", action_space_json(env.action)},
                 {"max_episode_steps", env.max_episode_steps},
                 {"frames", f.config.frames}};
@@ -376,6 +394,10 @@ AgentFile read_agent_file(const std::filesystem::path& path) {
     f.root = doc.at("root").get<std::uint32_t>();
     if (doc.at("env").at("id").get<std::string>() != f.config.env.id)
       throw FileError(file + ": env.id disagrees with config_toml");
+    if (doc.at("env").at("observation_wrappers") != observation_wrappers_json(f.config.env))
+      throw FileError(
+          fmt::format("{}: env.observation_wrappers {} disagrees with config_toml (periodic_inputs = \"{}\")", file,
+                      doc.at("env").at("observation_wrappers").dump(), to_string(f.config.env.periodic_inputs)));
     graph_from(doc, f.graph, f.config.algorithm == Algorithm::kGp, file);
   } catch (const json::exception& e) {
     throw FileError(fmt::format("{}: malformed agent file: {}", file, e.what()));

@@ -102,6 +102,7 @@ profile = "pytpg"
 algorithm = "tpg"
 action = "discrete"
 env = "Pendulum-v1"
+periodic_inputs = "text"
 frames = 1600
 seed = 9223372036854775807
 checkpoint_every = 0
@@ -140,6 +141,7 @@ length = 2
 )");
   EXPECT_EQ(c.action, tpg::ActionKind::kDiscrete);
   EXPECT_EQ(c.env.id, "Pendulum-v1");
+  EXPECT_EQ(c.env.periodic_inputs, tpg::PeriodicInputs::kText);
   EXPECT_EQ(c.env.params, (std::map<std::string, double>{{"g", 9.81}, {"length", 2.0}}));
   EXPECT_EQ(c.frames, 1600u);
   EXPECT_EQ(c.seed, 9223372036854775807ull);
@@ -277,6 +279,10 @@ TEST(Config, ChoiceErrors) {
                "key 'algorithm' = \"neat\" is not allowed; expected one of \"gp\", \"sbb\", \"tpg\"");
   EXPECT_ERROR("action = \"continuous\"", "key 'action' = \"continuous\" is not allowed");
   EXPECT_ERROR("registers = \"Episode\"", "did you mean \"episode\"?");
+  EXPECT_ERROR("periodic_inputs = \"harnes\"",
+               "key 'periodic_inputs' = \"harnes\" is not allowed; expected one of \"none\", \"harness\", \"text\"; "
+               "did you mean \"harness\"?");
+  EXPECT_ERROR("periodic_inputs = true", "key 'periodic_inputs' = true has the wrong type");
 }
 
 TEST(Config, UnknownKeys) {
@@ -356,6 +362,7 @@ TEST(Config, RoundTrip) {
 profile = "thesis-text"
 action = "discrete"
 env = "MountainCarContinuous-v0"
+periodic_inputs = "harness"
 ops = ["cos", "neg"]
 gap = 0.1
 lrnr_del = 0.30000000000000004

@@ -7,14 +7,17 @@
 #include <vector>
 
 #include "tpg/envs/env.hpp"
+#include "tpg/envs/periodic_inputs.hpp"
 
 namespace tpg {
 
-/// An environment id plus optional numeric parameters (for example Pendulum's "g"); recorded in
-/// champion files so that a replay builds the same environment.
+/// An environment id plus optional numeric parameters (for example Pendulum's "g") and observation
+/// wrappers; recorded in champion files so that a replay builds the same environment.
 struct EnvSpec {
   std::string id;
   std::map<std::string, double> params;
+  /// The thesis's six periodic inputs appended to the observation (tpg/envs/periodic_inputs.hpp).
+  PeriodicInputs periodic_inputs = PeriodicInputs::kNone;
   bool operator==(const EnvSpec&) const = default;
 };
 

@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "tpg/envs/env.hpp"
@@ -33,15 +34,25 @@ inline Action action_from_values(const ActionSpace& space, const double* v) {
 /// Number of stored values per action in prefixes and recordings.
 inline std::size_t action_values(const ActionSpace& space) { return space.kind == SpaceKind::kBox ? space.dim : 1; }
 
-template <Environment E, class Tracer>
+/// The default per-step hook of run_episode: nothing.
+struct NoStepHook {
+  template <class E>
+  void operator()(const E&) const {}
+};
+
+/// Plays `job` with `policy` on `env`. `on_step(env)` is called after the reset and after every step,
+/// prefix steps included (the renderer draws each frame from it); the default does nothing and costs
+/// nothing.
+template <Environment E, class Tracer, class OnStep = NoStepHook>
 EvalResult run_episode(E& env, const Policy& policy, ExecutionContext& ctx, std::span<double> obs, const EvalJob& job,
-                       Tracer& tracer) {
+                       Tracer& tracer, OnStep&& on_step = {}) {
   const EnvInfo& info = env.info();
   const std::size_t nv = action_values(info.action);
   OutputMapping mapping(info.action, job.action_mask);
   EvalResult res;
   res.job_id = job.job_id;
   env.reset(job.seed, obs);
+  on_step(std::as_const(env));
   ctx.bind(policy);
   const std::uint32_t cap = job.max_steps ? job.max_steps : info.max_episode_steps;
   StepResult s;
@@ -49,6 +60,7 @@ EvalResult run_episode(E& env, const Policy& policy, ExecutionContext& ctx, std:
   for (std::uint32_t t = 0; t < job.handover_step && res.length < cap; ++t) {
     const Action a = action_from_values(info.action, job.prefix_actions.data() + t * nv);
     s = env.step(a, obs);
+    on_step(std::as_const(env));
     ++res.length;
     if (job.record_actions)
       res.actions.insert(res.actions.end(), job.prefix_actions.data() + t * nv,
@@ -76,6 +88,7 @@ EvalResult run_episode(E& env, const Policy& policy, ExecutionContext& ctx, std:
       }
     }
     s = env.step(a, obs);
+    on_step(std::as_const(env));
     res.episode_return += s.reward;
     ++res.length;
     if (s.terminated || s.truncated) break;
