@@ -10,6 +10,7 @@
 #include <map>
 #include <set>
 
+#include "tpg/eval/episode.hpp"
 #include "tpg/eval/summary.hpp"
 #include "tpg/evolve/selection.hpp"
 #include "tpg/version.hpp"
@@ -38,7 +39,8 @@ const char* log_header() {
   return "generation,wall_s,cpu_s,evaluated,fit_min,fit_mean,fit_max,best_ever,champ_mean,champ_sd,"
          "champ_teams,champ_learners,champ_learners_bidding,champ_learners_winning,champ_inst_reach_all,"
          "champ_inst_reach_eff,champ_inst_exec_all,champ_inst_exec_eff,roots,teams,learners,"
-         "hitchhikers_removed,deleted,children";
+         "hitchhikers_removed,deleted,children,population,phase,phase_generation,stall,sbb_best,sbb_teams,"
+         "sbb_learners,external_teams";
 }
 
 Trainer::Trainer(RunConfig config, std::filesystem::path out_dir, int threads)
@@ -79,7 +81,9 @@ Trainer::Trainer(CheckpointData data, std::filesystem::path out_dir, int threads
       generation_(data.generation),
       best_ever_(data.best_ever),
       stall_(data.stall),
-      hitchhikers_removed_(data.hitchhikers_removed) {
+      hitchhikers_removed_(data.hitchhikers_removed),
+      tpg_generations_(data.tpg_generations),
+      sbb_(std::move(data.sbb)) {
   init_common(threads);
   // Drop log rows written after the checkpoint, so the resumed log equals an uninterrupted one.
   const auto log_path = out_dir_ / "log.csv";
@@ -104,6 +108,11 @@ std::unique_ptr<Trainer> Trainer::resume(const std::filesystem::path& out_dir, i
 void Trainer::init_common(int threads) {
   env_ = env_info(config_.env);
   variation_ = make_variation_context(config_, env_);
+  if (config_.evo.G_sbb > 0) {
+    RunConfig sbb = config_;
+    sbb.algorithm = Algorithm::kSbb;  // act_atom = 1: no team pointers (section 5)
+    sbb_variation_ = make_variation_context(sbb, env_);
+  }
   backend_ = make_tbb_backend(threads);
 }
 
@@ -114,22 +123,19 @@ TeamId Trainer::champion() const {
   return ranked.empty() ? kNoId : ranked.front();
 }
 
-void Trainer::evaluate(std::vector<TeamId> agents, GenerationStats& st) {
-  const std::uint32_t e = config_.evo.e;
+void Trainer::evaluate(Graph& g, const std::vector<TeamId>& agents, const std::vector<EvalJob>& slots,
+                       GenerationStats& st) {
+  const auto e = static_cast<std::uint32_t>(slots.size());
   std::vector<Policy> policies;
   policies.reserve(agents.size());
-  for (TeamId t : agents) policies.push_back(policy_for(t));
+  for (TeamId t : agents) policies.push_back(agent_policy(g, t, config_));
   std::vector<EvalJob> jobs;
   jobs.reserve(agents.size() * e);
   for (std::uint32_t a = 0; a < agents.size(); ++a)
     for (std::uint32_t k = 0; k < e; ++k) {
-      EvalJob j;
+      EvalJob j = slots[k];
       j.job_id = jobs.size();
       j.agent.index = a;
-      j.env = config_.env;
-      // Common random numbers: every agent of a generation sees the same e seeds.
-      j.seed = training_episode_seed(config_.seed, generation_, k);
-      j.max_steps = config_.frames;
       jobs.push_back(std::move(j));
     }
   std::vector<EvalResult> results(jobs.size());
@@ -139,7 +145,7 @@ void Trainer::evaluate(std::vector<TeamId> agents, GenerationStats& st) {
   st.fit_min = std::numeric_limits<double>::infinity();
   st.fit_max = kNegInf;
   for (std::uint32_t a = 0; a < agents.size(); ++a) {
-    Team& T = graph_.team(agents[a]);
+    Team& T = g.team(agents[a]);
     T.episodes.clear();
     double f = 0;
     for (std::uint32_t k = 0; k < e; ++k) {
@@ -203,20 +209,30 @@ std::uint32_t Trainer::remove_hitchhikers() {
   return removed;
 }
 
-void Trainer::refill(GenerationStats& st) {
-  // Pools: snapshots after truncation and cleanup, before the first child (section 3).
+void Trainer::refill(Graph& g, const VariationContext& v, Purpose purpose, PopulationMode mode, GenerationStats& st) {
+  // Pools: snapshots after truncation and cleanup, before the first child (section 3). Every team is
+  // a pointer target, the injected SBBr champions included (section 5); the learner pool holds the
+  // learners of TPG material only: an offered SBBr team's learners join it once a TPG learner points
+  // at the team (from then on "a team and its learners are ordinary TPG material").
   Pools pools;
-  pools.learners = graph_.learner_ids();
-  pools.teams = graph_.team_ids();
-  const std::vector<TeamId> parents = graph_.roots();
+  pools.teams = g.team_ids();
+  std::size_t external = 0;
+  std::vector<bool> in_pool(g.learner_capacity(), false);
+  for (TeamId t : pools.teams) {
+    const Team& T = g.team(t);
+    external += T.external;
+    if (T.external && T.in_refs == 0) continue;
+    for (LearnerId l : T.learners) in_pool[l] = true;
+  }
+  for (LearnerId l : g.learner_ids())
+    if (in_pool[l]) pools.learners.push_back(l);
+  const std::vector<TeamId> parents = g.roots();
   const Rampancy& ramp = config_.evo.rampancy;
   const bool rampant = ramp.freq > 0 && generation_ > 0 && generation_ % ramp.freq == 0;
   const bool gp = config_.algorithm == Algorithm::kGp;
-  std::size_t external = 0;
-  for (TeamId t : pools.teams) external += graph_.team(t).external;
   auto target_reached = [&] {
-    if (config_.evo.population == PopulationMode::kTeams || gp) return graph_.num_teams() - external >= config_.evo.N;
-    return graph_.num_roots() >= config_.evo.N;
+    if (mode == PopulationMode::kTeams || gp) return g.num_teams() - external >= config_.evo.N;
+    return g.num_roots() >= config_.evo.N;
   };
   const std::size_t limit = 100 * static_cast<std::size_t>(config_.evo.N);
   std::uint32_t child = 0;
@@ -224,21 +240,20 @@ void Trainer::refill(GenerationStats& st) {
     if (child >= limit)
       throw std::runtime_error(fmt::format(
           "refill made {} children at generation {} without reaching the population target", child, generation_));
-    Rng rng = make_stream(config_.seed, Purpose::kMutation, generation_, child);
+    Rng rng = make_stream(config_.seed, purpose, generation_, child);
     const TeamId parent = parents[rng.index(parents.size())];
     const std::uint32_t rounds =
         rampant ? static_cast<std::uint32_t>(rng.integers(ramp.r_min, static_cast<std::int64_t>(ramp.r_max) + 1)) : 1;
-    const TeamId c = clone_team(graph_, parent, generation_);
+    const TeamId c = clone_team(g, parent, generation_);
     if (gp) {
       // GP: clone the program and mutate it (Algorithm 2); rampancy at the program level (thesis 4.4).
-      Learner copy = graph_.learner(graph_.team(c).learners[0]);
-      copy.meta = GenomeMeta{graph_.next_uid(), generation_, copy.meta.uid, copy.meta.provenance};
-      for (std::uint32_t r = 0; r < rounds; ++r)
-        mutate_program(copy.action_program.instructions, variation_.act_variation, rng);
-      compile(copy.action_program, variation_.act_shape);
-      graph_.team_replace_learner_at(c, 0, graph_.add_learner(std::move(copy)));
+      Learner copy = g.learner(g.team(c).learners[0]);
+      copy.meta = GenomeMeta{g.next_uid(), generation_, copy.meta.uid, copy.meta.provenance};
+      for (std::uint32_t r = 0; r < rounds; ++r) mutate_program(copy.action_program.instructions, v.act_variation, rng);
+      compile(copy.action_program, v.act_shape);
+      g.team_replace_learner_at(c, 0, g.add_learner(std::move(copy)));
     } else {
-      for (std::uint32_t r = 0; r < rounds; ++r) mutate_team(graph_, c, pools, variation_, rng, generation_);
+      for (std::uint32_t r = 0; r < rounds; ++r) mutate_team(g, c, pools, v, rng, generation_);
     }
     ++child;
   }
@@ -248,13 +263,54 @@ void Trainer::refill(GenerationStats& st) {
 GenerationStats Trainer::run_generation() {
   const auto wall0 = std::chrono::steady_clock::now();
   const double cpu0 = cpu_seconds();
+  // Algorithm 8: a phase at generation 0 (noImprovements starts at infinity) and whenever the TPG
+  // best has not improved for more than g_fail generations.
+  if (config_.evo.G_sbb > 0 && !sbb_.active && (sbb_.phase == 0 || stall_ > config_.evo.g_fail)) start_phase();
+  GenerationStats st = sbb_.active ? run_sbb_generation() : run_tpg_generation();
+  st.phase = sbb_.phase;
+  st.stall = stall_;
+  st.sbb_best = sbb_.phase > 0 ? sbb_.best : 0.0;
+  st.roots = static_cast<std::uint32_t>(graph_.roots().size());
+  st.teams = static_cast<std::uint32_t>(graph_.num_teams());
+  st.learners = static_cast<std::uint32_t>(graph_.num_learners());
+  count_sbb_material(st);
+  ++generation_;
+  st.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  st.cpu_s = cpu_seconds() - cpu0;
+  append_log(st);
+  if (config_.checkpoint_every > 0 && generation_ % config_.checkpoint_every == 0) save_checkpoint();
+  return st;
+}
+
+// The training champion and its complexity over one traced episode (the first training seed).
+void Trainer::trace_champion(GenerationStats& st) {
+  st.champion = champion();
+  if (st.champion == kNoId) return;
+  return_stats(graph_.team(st.champion), st.champ_mean, st.champ_sd);
+  const Policy p = policy_for(st.champion);
+  RecordingTracer tr;
+  EvalJob job;
+  job.env = config_.env;
+  job.seed = training_episode_seed(config_.seed, generation_, 0);
+  job.max_steps = config_.frames;
+  make_runner(config_.env)->run_traced(p, job, tr);
+  st.champ = complexity(graph_, p, tr);
+}
+
+GenerationStats Trainer::run_tpg_generation() {
   GenerationStats st;
   st.generation = generation_;
-
   std::vector<TeamId> todo;
   for (TeamId r : graph_.roots())
     if (config_.evo.reevaluate_survivors || !graph_.team(r).fitness) todo.push_back(r);
-  evaluate(todo, st);
+  std::vector<EvalJob> slots(config_.evo.e);
+  for (std::uint32_t k = 0; k < slots.size(); ++k) {
+    slots[k].env = config_.env;
+    // Common random numbers: every agent of a generation sees the same e seeds.
+    slots[k].seed = training_episode_seed(config_.seed, generation_, k);
+    slots[k].max_steps = config_.frames;
+  }
+  evaluate(graph_, todo, slots, st);
   if (st.evaluated > 0 && st.fit_max > best_ever_) {
     best_ever_ = st.fit_max;
     stall_ = 0;
@@ -263,38 +319,146 @@ GenerationStats Trainer::run_generation() {
   }
   st.best_ever = best_ever_;
 
-  if (config_.evo.g_hh > 0 && generation_ > 0 && generation_ % config_.evo.g_hh == 0) {
+  // Hitchhiker removal every g_hh TPG generations (SBBr generations do not count here).
+  if (config_.evo.g_hh > 0 && tpg_generations_ > 0 && tpg_generations_ % config_.evo.g_hh == 0) {
     st.hitchhikers_removed = remove_hitchhikers();
     hitchhikers_removed_ += st.hitchhikers_removed;
   }
-
-  // The training champion and its complexity over one traced episode (the first training seed).
-  st.champion = champion();
-  if (st.champion != kNoId) {
-    return_stats(graph_.team(st.champion), st.champ_mean, st.champ_sd);
-    const Policy p = policy_for(st.champion);
-    RecordingTracer tr;
-    EvalJob job;
-    job.env = config_.env;
-    job.seed = training_episode_seed(config_.seed, generation_, 0);
-    job.max_steps = config_.frames;
-    make_runner(config_.env)->run_traced(p, job, tr);
-    st.champ = complexity(graph_, p, tr);
-    write_champion();
-  }
+  trace_champion(st);
+  if (st.champion != kNoId) write_champion();
 
   st.deleted = truncate_roots(graph_, config_.evo.gap);
-  refill(st);
-
-  st.roots = static_cast<std::uint32_t>(graph_.roots().size());
-  st.teams = static_cast<std::uint32_t>(graph_.num_teams());
-  st.learners = static_cast<std::uint32_t>(graph_.num_learners());
-  ++generation_;
-  st.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  st.cpu_s = cpu_seconds() - cpu0;
-  append_log(st);
-  if (config_.checkpoint_every > 0 && generation_ % config_.checkpoint_every == 0) save_checkpoint();
+  refill(graph_, variation_, Purpose::kMutation, config_.evo.population, st);
+  ++tpg_generations_;
   return st;
+}
+
+void Trainer::start_phase() {
+  ++sbb_.phase;
+  sbb_.active = true;
+  sbb_.generation = 0;
+  sbb_.best = kNegInf;
+  sbb_.stall = 0;
+  // The champion is the best TPG root at the phase's start, fixed for the phase; before any TPG
+  // generation has been evaluated there is none and SBBr episodes start at step 0 (section 5).
+  const TeamId c = champion();
+  sbb_.champion = c != kNoId && graph_.team(c).fitness ? c : kNoId;
+  // A fresh SBBr population of N teams, tagged with the phase. It shares the run's uid counter (the
+  // TPG population does not change while the phase runs), so uids stay unique and ordered by age.
+  sbb_.population = Graph{};
+  sbb_.population.set_uid_counter(graph_.uid_counter());
+  initial_population(sbb_.population, sbb_variation_, config_.seed, Purpose::kSbbInitialPopulation, sbb_.phase,
+                     Provenance{1, sbb_.phase}, generation_);
+}
+
+GenerationStats Trainer::run_sbb_generation() {
+  GenerationStats st;
+  st.generation = generation_;
+  st.sbb_row = true;
+  st.phase_generation = sbb_.generation;
+  const std::uint32_t e = config_.evo.e;
+  std::vector<EvalJob> slots(e);
+  for (std::uint32_t k = 0; k < e; ++k) {
+    slots[k].env = config_.env;
+    slots[k].seed = sbb_episode_seed(config_.seed, sbb_.phase, sbb_.generation, k, e);
+    slots[k].max_steps = config_.frames;
+  }
+  if (sbb_.champion != kNoId) {
+    // Mid-episode starts (section 5): the champion is replayed from reset on each seed and its actions
+    // recorded; the SBBr agents replay the first h of them and take over at h, drawn per (phase
+    // generation, slot) uniformly in [floor(L/2), floor(3L/4)] for the champion's episode length L.
+    // Only reward after h counts; the time limit and the periodic-input clock count from reset.
+    std::vector<EvalJob> replays = slots;
+    for (std::uint32_t k = 0; k < e; ++k) {
+      replays[k].job_id = k;
+      replays[k].record_actions = true;
+    }
+    const std::vector<Policy> champion{policy_for(sbb_.champion)};
+    std::vector<EvalResult> recorded(e);
+    backend_->evaluate(champion, replays, recorded);
+    const std::size_t nv = action_values(env_.action);
+    for (std::uint32_t k = 0; k < e; ++k) {
+      const std::uint32_t L = recorded[k].length;
+      Rng rng = make_stream(config_.seed, Purpose::kHandover, sbb_.phase, std::uint64_t{sbb_.generation} * e + k);
+      const std::uint32_t h = static_cast<std::uint32_t>(rng.integers(L / 2, std::int64_t{3} * L / 4 + 1));
+      slots[k].handover_step = h;
+      slots[k].prefix_actions.assign(recorded[k].actions.begin(), recorded[k].actions.begin() + h * nv);
+    }
+  }
+  Graph& pop = sbb_.population;
+  std::vector<TeamId> todo;
+  for (TeamId r : pop.roots())
+    if (config_.evo.reevaluate_survivors || !pop.team(r).fitness) todo.push_back(r);
+  evaluate(pop, todo, slots, st);
+  // Algorithm 9: improvement is a best above the phase's best so far; stop after more than g_fail
+  // generations without one, or after G_sbb generations.
+  if (st.evaluated > 0 && st.fit_max > sbb_.best) {
+    sbb_.best = st.fit_max;
+    sbb_.stall = 0;
+  } else {
+    ++sbb_.stall;
+  }
+  st.best_ever = best_ever_;
+  trace_champion(st);
+  ++sbb_.generation;
+  if (sbb_.generation >= config_.evo.G_sbb || sbb_.stall > config_.evo.g_fail) {
+    end_phase();
+  } else {
+    st.deleted = truncate_roots(pop, config_.evo.gap);
+    refill(pop, sbb_variation_, Purpose::kSbbMutation, PopulationMode::kRoots, st);
+  }
+  return st;
+}
+
+void Trainer::end_phase() {
+  // The previous phase's offers: those a TPG learner points at are ordinary TPG material from now on,
+  // the others are replaced (section 5).
+  for (TeamId t : graph_.team_ids()) {
+    if (!graph_.team_alive(t) || !graph_.team(t).external) continue;
+    if (graph_.team(t).in_refs > 0)
+      graph_.set_external(t, false);
+    else
+      graph_.remove_team(t);
+  }
+  // The n_sbb best evaluated SBBr roots (Algorithm 9 GetFittest) join the team pool as external
+  // targets: copies with their learners, uids and provenance. Their fitness was earned from hand-over
+  // states and is not a TPG fitness, so it is cleared.
+  const Graph& pop = sbb_.population;
+  graph_.set_uid_counter(std::max(graph_.uid_counter(), pop.uid_counter()));
+  std::uint32_t injected = 0;
+  for (TeamId r : rank_roots(pop)) {
+    if (injected >= config_.evo.n_sbb || !pop.team(r).fitness) break;
+    Team copy;
+    copy.meta = pop.team(r).meta;
+    copy.external = true;
+    for (LearnerId l : pop.team(r).learners) {
+      Learner L = pop.learner(l);
+      L.ref_count = 0;
+      copy.learners.push_back(graph_.add_learner(std::move(L)));
+    }
+    graph_.add_team(std::move(copy));
+    ++injected;
+  }
+  sbb_.population = Graph{};
+  sbb_.active = false;
+  stall_ = 0;  // the stall counter restarts after a phase (section 5)
+}
+
+// Figure 6.5: SBBr material in the TPG population. A team counts when it is TPG material (not an
+// offer, or an offer some TPG learner points at); a learner when such a team holds it.
+void Trainer::count_sbb_material(GenerationStats& st) const {
+  std::vector<bool> counted(graph_.learner_capacity(), false);
+  for (TeamId t : graph_.team_ids()) {
+    const Team& T = graph_.team(t);
+    st.external_teams += T.external;
+    if (T.external && T.in_refs == 0) continue;
+    st.sbb_teams += T.meta.provenance.origin == 1;
+    for (LearnerId l : T.learners)
+      if (!counted[l] && graph_.learner(l).meta.provenance.origin == 1) {
+        counted[l] = true;
+        ++st.sbb_learners;
+      }
+  }
 }
 
 void Trainer::run(const std::atomic<bool>* stop, const std::function<void(const GenerationStats&)>& progress) {
@@ -308,11 +472,13 @@ void Trainer::run(const std::atomic<bool>* stop, const std::function<void(const 
 
 void Trainer::append_log(const GenerationStats& s) const {
   std::ofstream log(out_dir_ / "log.csv", std::ios::app);
-  log << fmt::format("{},{:.3f},{:.3f},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", s.generation,
+  log << fmt::format("{},{:.3f},{:.3f},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},", s.generation,
                      s.wall_s, s.cpu_s, s.evaluated, s.fit_min, s.fit_mean, s.fit_max, s.best_ever, s.champ_mean,
                      s.champ_sd, s.champ.teams, s.champ.learners, s.champ.learners_bidding, s.champ.learners_winning,
                      s.champ.inst_reach_all, s.champ.inst_reach_eff, s.champ.inst_exec_all, s.champ.inst_exec_eff,
-                     s.roots, s.teams, s.learners, s.hitchhikers_removed, s.deleted, s.children);
+                     s.roots, s.teams, s.learners, s.hitchhikers_removed, s.deleted, s.children)
+      << fmt::format("{},{},{},{},{},{},{},{}\n", s.sbb_row ? "sbbr" : "tpg", s.phase, s.phase_generation, s.stall,
+                     s.sbb_best, s.sbb_teams, s.sbb_learners, s.external_teams);
   log.flush();
   if (!log) throw std::runtime_error("cannot append to " + (out_dir_ / "log.csv").string());
 }
@@ -325,12 +491,29 @@ CheckpointData Trainer::checkpoint_data() const {
   c.best_ever = best_ever_;
   c.stall = stall_;
   c.hitchhikers_removed = hitchhikers_removed_;
+  c.tpg_generations = tpg_generations_;
+  c.sbb = sbb_;
   c.code_version = code_version();
   return c;
 }
 
 void Trainer::save_checkpoint() const {
   write_file_atomic(checkpoint_path(out_dir_), checkpoint_json(checkpoint_data()));
+  write_top_agents();
+}
+
+void Trainer::write_top_agents(std::size_t k) const {
+  const std::vector<TeamId> ranked = rank_roots(graph_);
+  std::filesystem::create_directories(out_dir_ / "top");
+  for (std::size_t i = 0; i < k && i < ranked.size(); ++i) {
+    AgentFile f;
+    f.config = config_;
+    f.graph = extract_agent(graph_, ranked[i]);
+    f.root = ranked[i];
+    f.generation = generation_;
+    f.code_version = code_version();
+    write_file_atomic(out_dir_ / "top" / fmt::format("agent_{}.json", i + 1), agent_file_json(f, env_));
+  }
 }
 
 void Trainer::write_champion() const {

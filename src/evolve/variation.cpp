@@ -68,9 +68,10 @@ Learner random_learner(const VariationContext& v, Rng& rng, std::int64_t atomic_
   return L;
 }
 
-void initial_population(Graph& g, const VariationContext& v, std::uint64_t seed) {
+void initial_population(Graph& g, const VariationContext& v, std::uint64_t seed, Purpose purpose,
+                        std::uint64_t stream_generation, Provenance provenance, std::uint32_t created_gen) {
   for (std::uint32_t i = 0; i < v.evo.N; ++i) {
-    Rng rng = make_stream(seed, Purpose::kInitialPopulation, 0, i);
+    Rng rng = make_stream(seed, purpose, stream_generation, i);
     const std::uint32_t size =
         v.evo.team_min + static_cast<std::uint32_t>(rng.index(v.evo.team_maxInit - v.evo.team_min + 1));
     Team team;
@@ -84,10 +85,10 @@ void initial_population(Graph& g, const VariationContext& v, std::uint64_t seed)
         if (k == 1 && v.num_atomic > 1 && a == first_action)
           a = (a + 1 + static_cast<std::int64_t>(rng.index(static_cast<std::size_t>(v.num_atomic - 1)))) % v.num_atomic;
       }
-      GenomeMeta meta{g.next_uid(), 0, 0, {}};
+      GenomeMeta meta{g.next_uid(), created_gen, 0, provenance};
       team.learners.push_back(g.add_learner(random_learner(v, rng, a, meta)));
     }
-    team.meta = GenomeMeta{g.next_uid(), 0, 0, {}};
+    team.meta = GenomeMeta{g.next_uid(), created_gen, 0, provenance};
     g.add_team(std::move(team));
   }
 }

@@ -53,7 +53,10 @@ constexpr std::string_view kKeys[] = {"profile",
                                       "rampancy",
                                       "population",
                                       "reevaluate_survivors",
-                                      "g_hh",  //
+                                      "g_hh",
+                                      "G_sbb",
+                                      "g_fail",
+                                      "n_sbb",  //
                                       "team_min",
                                       "team_max",
                                       "team_maxInit",
@@ -265,6 +268,9 @@ class Reader {
     get_enum("population", {PopulationMode::kRoots, PopulationMode::kTeams}, p.population);
     get_bool("reevaluate_survivors", p.reevaluate_survivors);
     get_u32("g_hh", p.g_hh, 0, "a non-negative integer (0 = off)");
+    get_u32("G_sbb", p.G_sbb, 0, "a non-negative integer (0 = no SBBr phases)");
+    get_u32("g_fail", p.g_fail, 0, "a non-negative integer");
+    get_u32("n_sbb", p.n_sbb, 1, "an integer >= 1");
 
     check_relations(c);
     return c;
@@ -492,6 +498,14 @@ class Reader {
       out_of_range("prog_max", shown("prog_max", p.prog_max),
                    fmt::format("0 (no cap) or an integer >= prog_maxInit ({}) and actProg_maxInit ({})", p.prog_maxInit,
                                p.actProg_maxInit));
+    if (p.G_sbb > 0 && c.algorithm != Algorithm::kTpg)
+      fail(fmt::format(
+          "key 'G_sbb' = {} is not allowed with algorithm = \"{}\"; expected 0 (intermittent SBBr phases feed a "
+          "TPG population: TPGr+SBBr is algorithm = \"tpg\" with G_sbb > 0)",
+          p.G_sbb, to_string(c.algorithm)));
+    if (p.G_sbb > 0 && p.n_sbb > p.N)
+      out_of_range("n_sbb", shown("n_sbb", p.n_sbb),
+                   fmt::format("an integer in [1, N] (N = {}): the phase's best n_sbb of its N teams", p.N));
     if (c.algorithm == Algorithm::kSbb && p.act_atom != 1.0)
       fail(
           fmt::format("key 'act_atom' = {} is not allowed with algorithm = \"sbb\"; expected 1.0 (SBB has no team "
@@ -599,6 +613,11 @@ std::string to_toml(const RunConfig& c) {
   line("population", s(to_string(p.population)));
   line("reevaluate_survivors", p.reevaluate_survivors ? "true" : "false");
   line("g_hh", u(p.g_hh));
+
+  out += "\n# Intermittent SBBr phases (thesis 4.2, Algorithms 8-9); G_sbb = 0: none\n";
+  line("G_sbb", u(p.G_sbb));
+  line("g_fail", u(p.g_fail));
+  line("n_sbb", u(p.n_sbb));
 
   out += "\n# Team mutation (thesis 2.5.2, 2.6.2)\n";
   line("team_min", u(p.team_min));

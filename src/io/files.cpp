@@ -427,6 +427,16 @@ std::string checkpoint_json(const CheckpointData& c) {
   // Every random draw comes from a stream keyed by (seed, purpose, generation, index), so the only
   // RNG state a run carries between generations is its seed; recorded here for the reader.
   doc["rng"] = {{"scheme", "numpy-pcg64-seedsequence-keyed-v1"}, {"run_seed", c.config.seed}};
+  doc["tpg_generations"] = c.tpg_generations;
+  doc["sbb"] = {{"phase", c.sbb.phase},
+                {"active", c.sbb.active},
+                {"generation", c.sbb.generation},
+                {"best", number(c.sbb.best)},
+                {"stall", c.sbb.stall},
+                {"champion", c.sbb.champion == kNoId ? json(nullptr) : json(c.sbb.champion)},
+                {"uid_counter", c.sbb.population.uid_counter()},
+                {"teams", teams_json(c.sbb.population)},
+                {"learners", learners_json(c.sbb.population)}};
   doc["teams"] = teams_json(c.graph);
   doc["learners"] = learners_json(c.graph);
   return doc.dump(1) + "\n";
@@ -449,12 +459,28 @@ CheckpointData read_checkpoint(const std::filesystem::path& path) {
     c.hitchhikers_removed = doc.at("hitchhikers_removed").get<std::uint64_t>();
     graph_from(doc, c.graph, c.config.algorithm == Algorithm::kGp, file);
     c.graph.set_uid_counter(doc.at("uid_counter").get<std::uint64_t>());
+    c.tpg_generations = doc.at("tpg_generations").get<std::uint32_t>();
+    const json& sbb = doc.at("sbb");
+    c.sbb.phase = sbb.at("phase").get<std::uint32_t>();
+    c.sbb.active = sbb.at("active").get<bool>();
+    c.sbb.generation = sbb.at("generation").get<std::uint32_t>();
+    c.sbb.best = to_number(sbb.at("best"), file + ": sbb.best");
+    c.sbb.stall = sbb.at("stall").get<std::uint32_t>();
+    c.sbb.champion = sbb.at("champion").is_null() ? kNoId : sbb.at("champion").get<TeamId>();
+    graph_from(sbb, c.sbb.population, false, file + " (sbb)");
+    c.sbb.population.set_uid_counter(sbb.at("uid_counter").get<std::uint64_t>());
+    if (c.sbb.active && c.config.evo.G_sbb == 0)
+      throw FileError(file + ": sbb.active is true but the config has G_sbb = 0");
+    if (c.sbb.champion != kNoId && !c.graph.is_root(c.sbb.champion))
+      throw FileError(fmt::format("{}: sbb.champion {} is not a root team of the population", file, c.sbb.champion));
   } catch (const json::exception& e) {
     throw FileError(fmt::format("{}: malformed checkpoint: {}", file, e.what()));
   }
   const EnvInfo env = env_info(c.config.env);
   check_actions(c.graph, c.config, env, file);
   compile_all(c.graph, c.config, env);
+  check_actions(c.sbb.population, c.config, env, file + " (sbb)");
+  compile_all(c.sbb.population, c.config, env);
   return c;
 }
 

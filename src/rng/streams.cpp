@@ -18,4 +18,10 @@ std::uint64_t training_episode_seed(std::uint64_t run_seed, std::uint64_t genera
   return kTrainSeedBase + (rng.next_uint64() % kTrainSeedBase);
 }
 
+std::uint64_t sbb_episode_seed(std::uint64_t run_seed, std::uint64_t phase, std::uint64_t phase_generation,
+                               std::uint64_t slot, std::uint64_t e) {
+  Rng rng = make_stream(run_seed, Purpose::kSbbPhase, phase, phase_generation * e + slot);
+  return kTrainSeedBase + (rng.next_uint64() % kTrainSeedBase);
+}
+
 }  // namespace tpg

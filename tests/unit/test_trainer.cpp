@@ -207,7 +207,8 @@ TEST(Trainer, CorruptFilesAreRejectedWithClearErrors) {
   expect_error(good.substr(0, good.size() / 2), "not valid JSON");
   expect_error("{}", "not a tpg-checkpoint file");
   std::string v = good;
-  v.replace(v.find("\"version\": 1"), 12, "\"version\": 99");
+  const std::string version = "\"version\": " + std::to_string(kCheckpointFormatVersion);
+  v.replace(v.find(version), version.size(), "\"version\": 99");
   expect_error(v, "version 99");
   std::string bad_learner = good;
   const auto pos = bad_learner.find("\"learners\": [", bad_learner.find("\"teams\": ["));

@@ -1,6 +1,9 @@
 #pragma once
 // The root-team breeder loop (thesis Algorithm 1 on the root-team population, section 2.6.2):
-// evaluate, (hitchhiker removal), truncate, clean up, refill by clone + mutate (with rampancy).
+// evaluate, (hitchhiker removal), truncate, clean up, refill by clone + mutate (with rampancy);
+// with G_sbb > 0 interleaved with intermittent SBBr sub-populations (TPGr+SBBr, thesis 4.2,
+// Algorithms 8 and 9, tpg-semantics.md section 5): each generation evolves either the TPG population
+// or, while a phase runs, the phase's SBBr population (SBBr generations count toward G).
 
 #include <atomic>
 #include <filesystem>
@@ -27,6 +30,16 @@ struct GenerationStats {
   std::uint32_t roots = 0, teams = 0, learners = 0;
   std::uint32_t hitchhikers_removed = 0;
   std::uint32_t deleted = 0, children = 0;
+  // Intermittent SBBr phases. In an SBBr row, evaluated / fit_* / deleted / children are the SBBr
+  // population's; best_ever, champ_*, roots, teams and learners stay the TPG population's.
+  bool sbb_row = false;                ///< this generation evolved an SBBr phase's population
+  std::uint32_t phase = 0;             ///< current or last phase (0 = none yet)
+  std::uint32_t phase_generation = 0;  ///< generation inside the phase (SBBr rows)
+  std::uint32_t stall = 0;             ///< TPG generations without improvement, after this generation
+  double sbb_best = 0;                 ///< best fitness of the current / last phase (0 before any)
+  std::uint32_t sbb_teams = 0;         ///< SBBr-origin teams in the TPG population (Figure 6.5)
+  std::uint32_t sbb_learners = 0;      ///< SBBr-origin learners held by those or other TPG teams
+  std::uint32_t external_teams = 0;    ///< SBBr champions currently offered as pointer targets
 };
 
 class Trainer {
@@ -52,6 +65,12 @@ class Trainer {
   const EnvInfo& env() const { return env_; }
   const VariationContext& variation() const { return variation_; }
 
+  /// The SBBr phase state (phase count, the running phase's population and champion).
+  const SbbPhase& sbb_phase() const { return sbb_; }
+  /// The 5 best roots by training fitness as RUN/top/agent_{1..5}.json (rank 1 = champion.json);
+  /// written with every checkpoint, for the post-training selection (thesis 6.4.2).
+  void write_top_agents(std::size_t k = 5) const;
+
   /// Hitchhiker removal over every root's trace on the current generation's first training seed
   /// (run automatically every g_hh generations); returns the number of (team, learner) removals.
   std::uint32_t remove_hitchhikers();
@@ -65,8 +84,15 @@ class Trainer {
   Trainer(CheckpointData data, std::filesystem::path out_dir, int threads);
   void init_common(int threads);
   Policy policy_for(TeamId root) const;
-  void evaluate(std::vector<TeamId> agents, GenerationStats& st);
-  void refill(GenerationStats& st);
+  /// Evaluates `agents` of `g`, each on every job of `slots` (agent index and job id filled in here).
+  void evaluate(Graph& g, const std::vector<TeamId>& agents, const std::vector<EvalJob>& slots, GenerationStats& st);
+  void refill(Graph& g, const VariationContext& v, Purpose purpose, PopulationMode mode, GenerationStats& st);
+  void trace_champion(GenerationStats& st);
+  void count_sbb_material(GenerationStats& st) const;
+  GenerationStats run_tpg_generation();
+  GenerationStats run_sbb_generation();
+  void start_phase();
+  void end_phase();
   void append_log(const GenerationStats& st) const;
 
   RunConfig config_;
@@ -79,6 +105,9 @@ class Trainer {
   double best_ever_;
   std::uint32_t stall_ = 0;
   std::uint64_t hitchhikers_removed_ = 0;
+  std::uint32_t tpg_generations_ = 0;
+  VariationContext sbb_variation_;  ///< the TPGr parameters with act_atom = 1 (section 5)
+  SbbPhase sbb_;
 };
 
 /// The log.csv header (schema kLogSchemaVersion).

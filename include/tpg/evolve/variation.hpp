@@ -41,8 +41,11 @@ struct Pools {
 Learner random_learner(const VariationContext& v, Rng& rng, std::int64_t atomic_action, GenomeMeta meta);
 
 /// The initial population: N root teams of team_min..team_maxInit fresh learners; TPGd teams get at
-/// least two distinct atomic actions. Team i draws from stream (seed, kInitialPopulation, 0, i).
-void initial_population(Graph& g, const VariationContext& v, std::uint64_t seed);
+/// least two distinct atomic actions. Team i draws from stream (seed, purpose, stream_generation, i);
+/// every team and learner gets provenance `provenance` (an SBBr phase's population is tagged with it).
+void initial_population(Graph& g, const VariationContext& v, std::uint64_t seed,
+                        Purpose purpose = Purpose::kInitialPopulation, std::uint64_t stream_generation = 0,
+                        Provenance provenance = {}, std::uint32_t created_gen = 0);
 
 /// Counts of what one mutation round did (for tests and statistics).
 struct MutationStats {

@@ -63,6 +63,13 @@ struct EvolutionParams {
   PopulationMode population = PopulationMode::kRoots;
   bool reevaluate_survivors = false;
   std::uint32_t g_hh = 0;  ///< hitchhiker removal every g_hh generations; 0 = off
+  /// Intermittent SBBr sub-populations (TPGr+SBBr, thesis 4.2, Algorithms 8-9; tpg-semantics.md
+  /// section 5): at most G_sbb generations per phase (0 = no phases), started at generation 0 and when
+  /// the TPG best has not improved for more than g_fail generations; a phase stops early after more
+  /// than g_fail generations without improvement; its n_sbb best teams become pointer targets.
+  std::uint32_t G_sbb = 0;
+  std::uint32_t g_fail = 100;
+  std::uint32_t n_sbb = 20;
   bool operator==(const EvolutionParams&) const = default;
 };
 

@@ -3,6 +3,7 @@
 // RNG states as hex strings, +-inf as strings, instructions as compact [mode, op, dest, src] arrays).
 
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -21,8 +22,8 @@ class FileError : public std::runtime_error {
 };
 
 inline constexpr int kChampionFormatVersion = 1;
-inline constexpr int kCheckpointFormatVersion = 1;
-inline constexpr int kLogSchemaVersion = 1;
+inline constexpr int kCheckpointFormatVersion = 2;
+inline constexpr int kLogSchemaVersion = 2;
 
 /// One agent with everything needed to replay it: `tpg eval CHAMPION` needs nothing else.
 struct AgentFile {
@@ -33,6 +34,17 @@ struct AgentFile {
   std::string code_version;
 };
 
+/// The state of the intermittent SBBr phases (thesis 4.2, Algorithms 8-9; tpg-semantics.md section 5).
+struct SbbPhase {
+  std::uint32_t phase = 0;       ///< phases started so far (1-based number of the current / last one)
+  bool active = false;           ///< a phase is running: the next generation evolves `population`
+  std::uint32_t generation = 0;  ///< the next generation inside the active phase
+  double best = -std::numeric_limits<double>::infinity();  ///< best fitness of the current / last phase
+  std::uint32_t stall = 0;                                 ///< phase generations without improvement
+  TeamId champion = kNoId;  ///< the TPG champion fixed for the phase; kNoId: start at step 0 (first phase)
+  Graph population;         ///< the phase's SBBr population (empty between phases)
+};
+
 /// Trainer state at a generation boundary: resuming from it continues byte-identically.
 struct CheckpointData {
   RunConfig config;
@@ -41,6 +53,8 @@ struct CheckpointData {
   double best_ever = 0;          ///< -inf before the first generation
   std::uint32_t stall = 0;       ///< generations without improvement of best_ever
   std::uint64_t hitchhikers_removed = 0;
+  std::uint32_t tpg_generations = 0;  ///< generations that evolved the TPG population (not SBBr phases)
+  SbbPhase sbb;
   std::string code_version;
 };
 

@@ -18,10 +18,12 @@ enum class Purpose : std::uint32_t {
   kSelection = 3,  ///< parent choice during refill
   kMutation = 4,   ///< one stream per child (index = child number in the generation)
   kRampancy = 5,
-  kEvalSeeds = 6,  ///< post-training evaluation seeds
-  kSbbPhase = 7,
-  kHandover = 8,
-  kEnvAction = 9,  ///< random policies
+  kEvalSeeds = 6,              ///< post-training evaluation seeds
+  kSbbPhase = 7,               ///< SBBr phase episode seeds (generation = phase, index = phase generation * e + slot)
+  kHandover = 8,               ///< hand-over step of a mid-episode start (generation = phase, index as kSbbPhase)
+  kEnvAction = 9,              ///< random policies
+  kSbbInitialPopulation = 10,  ///< a phase's fresh SBBr population (generation = phase, index = team)
+  kSbbMutation = 11,           ///< SBBr refill (generation = run generation, index = child)
 };
 
 using Rng = NumpyGenerator;
@@ -36,5 +38,10 @@ inline constexpr std::uint64_t kTrainSeedBase = 1ull << 31;
 /// Episode seed for (generation, slot) of a run: the same for every agent of the generation
 /// (common random numbers), different every generation, always >= kTrainSeedBase.
 std::uint64_t training_episode_seed(std::uint64_t run_seed, std::uint64_t generation, std::uint64_t slot);
+
+/// Episode seed of slot `slot` in generation `phase_generation` of SBBr phase `phase` (section 5):
+/// the same for every SBBr agent of that generation, in [kTrainSeedBase, 2^32) like training seeds.
+std::uint64_t sbb_episode_seed(std::uint64_t run_seed, std::uint64_t phase, std::uint64_t phase_generation,
+                               std::uint64_t slot, std::uint64_t e);
 
 }  // namespace tpg
