@@ -5,7 +5,7 @@ The golden files (golden_{normal,hardcore}.json, about 5 MB) were recorded from 
 BipedalWalker-v3 on pybox2d 2.3.10 (seeds 0, 1, 2); see the bipedal-walker.md spec. This keeps, per
 seed: every RNG draw, the initial force, the terrain, the static bodies, the state after reset, the
 50-step fixed-action trace (traceA) and, of the heuristic episode (traceB), the observation, applied
-action, reward and heuristic state per step. Doubles are written with repr, so nothing is rounded.
+action, reward, hull pose and heuristic state per step. Doubles are written with repr, so nothing is rounded.
 
 Usage: extract_bipedal_golden.py SRC_DIR DST_DIR   (e.g. /work/shared/data/bipedal tests/data/bipedal)
 """
@@ -24,7 +24,7 @@ def main(src, dst):
         for seed, data in golden["seeds"].items():
             kept = {k: data[k] for k in KEEP}
             kept["traceB_heuristic"] = [{"a": s["a"], "obs": s["obs"], "r": s["r"], "state": s["state"],
-                                         "moving_leg": s["moving_leg"]} for s in data["traceB_heuristic"]]
+                                         "moving_leg": s["moving_leg"], "hull": s["hull"]} for s in data["traceB_heuristic"]]
             out["seeds"][seed] = kept
         with open(f"{dst}/golden_{mode}_subset.json", "w") as f:
             json.dump(out, f, separators=(",", ":"))

@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tpg/envs/bipedal/bipedal_walker.hpp"
+#include "tpg/envs/bipedal/heuristic.hpp"
 
 namespace {
 
@@ -49,19 +50,21 @@ struct Case {
   bool hardcore;
   int seed;
 };
-std::string name(const Case& c) { return std::string(c.hardcore ? "hardcore" : "normal") + " seed " + std::to_string(c.seed); }
+std::string name(const Case& c) {
+  return std::string(c.hardcore ? "hardcore" : "normal") + " seed " + std::to_string(c.seed);
+}
 const std::vector<Case> kCases{{false, 0}, {false, 1}, {false, 2}, {true, 0}, {true, 1}, {true, 2}};
 
 const json& seed_data(const Case& c) { return golden(c.hardcore).at("seeds").at(std::to_string(c.seed)); }
 
 tpg::BipedalBodyState body_from(const json& b) {
   // traceA layout: [x, y, angle, vx, vy, omega, awake]
-  return {b[0].get<double>(), b[1].get<double>(), b[2].get<double>(), b[3].get<double>(),
+  return {b[0].get<double>(), b[1].get<double>(), b[2].get<double>(),       b[3].get<double>(),
           b[4].get<double>(), b[5].get<double>(), b[6].get<double>() != 0.0};
 }
 
 tpg::BipedalBodyState body_from_reset(const json& b) {
-  return {b.at("position")[0], b.at("position")[1], b.at("angle"), b.at("linearVelocity")[0],
+  return {b.at("position")[0],       b.at("position")[1],     b.at("angle"), b.at("linearVelocity")[0],
           b.at("linearVelocity")[1], b.at("angularVelocity"), true};
 }
 
@@ -85,8 +88,8 @@ TEST(BipedalWalker, RngTerrainAndStaticBodiesMatchExactly) {
         EXPECT_EQ(draws[i].kind, tpg::BipedalRngDraw::Kind::kRandom);
         EXPECT_EQ(draws[i].value, d[1].get<double>());
       } else {
-        EXPECT_EQ(draws[i].kind, kind == "uniform" ? tpg::BipedalRngDraw::Kind::kUniform
-                                                   : tpg::BipedalRngDraw::Kind::kIntegers);
+        EXPECT_EQ(draws[i].kind,
+                  kind == "uniform" ? tpg::BipedalRngDraw::Kind::kUniform : tpg::BipedalRngDraw::Kind::kIntegers);
         EXPECT_EQ(draws[i].lo, d[1].get<double>());
         EXPECT_EQ(draws[i].hi, d[2].get<double>());
         EXPECT_EQ(draws[i].value, d[3].get<double>());
@@ -183,12 +186,53 @@ TEST(BipedalWalker, ObservationAfterResetIsClose) {
   }
 }
 
+// (3) Not only the observation: all five bodies (pose and velocities) and the four joints (angle and
+// speed) after the reset step equal the recorded ones. So both versions start the first real step
+// from the same state, including the residue of quirk 2 that the reset step leaves: the knee anchors
+// still about 0.2 m apart and the knees at -0.140 / -0.146 rad, just inside the -0.1 upper limit.
+// Measured: at most 1.9e-6 (positions, angles, velocities, joint angles and speeds) over the six
+// cases; the bound is 1e-5.
+TEST(BipedalWalker, BodiesAndJointsAfterResetMatch) {
+  std::vector<double> obs(24);
+  double worst = 0.0;
+  for (const Case& c : kCases) {
+    SCOPED_TRACE(name(c));
+    const json& g = seed_data(c);
+    auto env = make(c.hardcore);
+    env->reset(static_cast<std::uint64_t>(c.seed), obs);
+    for (std::size_t i = 0; i < 5; ++i) {
+      const tpg::BipedalBodyState want = body_from_reset(i == 0 ? g.at("bodies_after_reset").at("hull")
+                                                                : g.at("bodies_after_reset").at("legs")[i - 1]);
+      const tpg::BipedalBodyState got = env->body_state(i);
+      const double d =
+          std::max({std::fabs(got.x - want.x), std::fabs(got.y - want.y), std::fabs(got.angle - want.angle),
+                    std::fabs(got.vx - want.vx), std::fabs(got.vy - want.vy), std::fabs(got.omega - want.omega)});
+      worst = std::max(worst, d);
+      EXPECT_LT(d, 1e-5) << "body " << i;
+    }
+    for (std::size_t j = 0; j < 4; ++j) {
+      const std::array<double, 2> js = env->joint_state(j);
+      const json& want = g.at("joints_after_reset")[j];
+      const double d = std::max(std::fabs(js[0] - want.at("angle").get<double>()),
+                                std::fabs(js[1] - want.at("speed").get<double>()));
+      worst = std::max(worst, d);
+      EXPECT_LT(d, 1e-5) << "joint " << j;
+    }
+    // Both knees start strictly inside [-1.6, -0.1], which is what makes the first step version-dependent.
+    for (std::size_t j : {1u, 3u}) {
+      EXPECT_GT(env->joint_state(j)[0], -0.16);
+      EXPECT_LT(env->joint_state(j)[0], -0.13);
+    }
+  }
+  std::printf("[bipedal] bodies and joints after reset: max |diff| %.3g\n", worst);
+}
+
 // (3) The fixed-action trace, stepped with our physics: report how far it drifts from the original.
-// Measured: the very first step already differs by up to 1.5 in the joint-angle entries (knee at
-// -0.80 rad here, +0.72 rad past its -0.1 upper limit in the 2.3 recording: the two versions' limit
-// and edge-contact solvers resolve the knee push-off of step 1 differently, spec section 10), while
-// the hull stays within 0.03 m after 1 step, 0.06 m after 10 and 0.85 m after 50. The bounds below
-// are regression guards around those figures, not a claim of agreement.
+// Measured: the very first step already differs by up to 1.53 in the knee-angle entries (knee at
+// -0.80 rad here, +0.72 rad past its -0.1 upper limit in the 2.3 recording; the cause is pinned by
+// FirstStepKneeLimitIsVersionDependent below), while the hull stays within 0.031 m after 1 step,
+// 0.054 m after 10 and 0.85 m after 50. The bounds are regression guards around those figures, not a
+// claim of agreement.
 TEST(BipedalWalker, FixedActionTraceDrift) {
   std::vector<double> obs(24);
   for (const Case& c : kCases) {
@@ -208,7 +252,8 @@ TEST(BipedalWalker, FixedActionTraceDrift) {
       for (std::size_t k = 0; k < 24; ++k) worst = std::max(worst, std::fabs(obs[k] - s.at("obs")[k].get<double>()));
       drift.push_back(worst);
       const tpg::BipedalBodyState hull = env->body_state(0);
-      hull_drift.push_back(std::hypot(hull.x - s.at("hull_pos")[0].get<double>(), hull.y - s.at("hull_pos")[1].get<double>()));
+      hull_drift.push_back(
+          std::hypot(hull.x - s.at("hull_pos")[0].get<double>(), hull.y - s.at("hull_pos")[1].get<double>()));
     }
     std::size_t first_big = drift.size();
     for (std::size_t k = 0; k < drift.size(); ++k)
@@ -216,13 +261,102 @@ TEST(BipedalWalker, FixedActionTraceDrift) {
         first_big = k;
         break;
       }
-    std::printf("[bipedal] %s: traceA obs max|diff| after steps 1,2,5,10,25,50: %.3g %.3g %.3g %.3g %.3g %.3g; "
-                "hull position diff %.3g %.3g %.3g %.3g %.3g %.3g m; first step with obs diff > 0.1: %zu\n",
-                name(c).c_str(), drift[0], drift[1], drift[4], drift[9], drift[24], drift[49], hull_drift[0],
-                hull_drift[1], hull_drift[4], hull_drift[9], hull_drift[24], hull_drift[49], first_big + 1);
+    std::printf(
+        "[bipedal] %s: traceA obs max|diff| after steps 1,2,5,10,25,50: %.3g %.3g %.3g %.3g %.3g %.3g; "
+        "hull position diff %.3g %.3g %.3g %.3g %.3g %.3g m; first step with obs diff > 0.1: %zu\n",
+        name(c).c_str(), drift[0], drift[1], drift[4], drift[9], drift[24], drift[49], hull_drift[0], hull_drift[1],
+        hull_drift[4], hull_drift[9], hull_drift[24], hull_drift[49], first_big + 1);
     EXPECT_LT(hull_drift[0], 0.05);
     EXPECT_LT(hull_drift[9], 0.1);
     EXPECT_LT(hull_drift[49], 1.5);
+  }
+}
+
+// (3) Why traceA's first step differs (docs/fidelity.md, "Physics drift"). Its first action drives
+// both knee motors at +6 rad/s, towards the -0.1 upper limit that the knees start 0.04-0.05 rad
+// short of. Box2D 2.3 decides a revolute limit's state once per step, from the angle at the start
+// (b2RevoluteJoint::InitVelocityConstraints): inside the limits the state is inactive and neither
+// the velocity nor the position iterations enforce the limit during that step. So the knees spin at
+// the motor speed (recorded: 6.17 and 5.95 rad/s) and the position iterations, closing the 0.2 m knee
+// gap left by the reset step, carry them to +0.72 rad. Box2D 2.4.1's limit is stateless: the upper
+// limit's speculative term caps the knee speed at (upper - angle) / dt and every position iteration
+// clamps the angle, so the gap closes by bending the knee the other way (-0.80 rad). Pinned here: the
+// recorded speed is the motor's, ours is the speculative bound (1.98 and 2.30 rad/s, measured within
+// 1 %; asserted within 2 %), ours stays inside the limits and 2.3's does not.
+TEST(BipedalWalker, FirstStepKneeLimitIsVersionDependent) {
+  std::vector<double> obs(24);
+  for (const Case& c : kCases) {
+    SCOPED_TRACE(name(c));
+    const json& g = seed_data(c);
+    const json& step1 = g.at("traceA_fixed_actions")[0];
+    auto env = make(c.hardcore);
+    env->reset(static_cast<std::uint64_t>(c.seed), obs);
+    std::array<double, 2> knee_at_reset{env->joint_state(1)[0], env->joint_state(3)[0]};
+    std::vector<double> a(4);
+    for (std::size_t k = 0; k < 4; ++k) a[k] = step1.at("action")[k];
+    ASSERT_GT(a[1], 0.0);
+    ASSERT_GT(a[3], 0.0);
+    tpg::Action act;
+    act.continuous = a;
+    env->step(act, obs);
+    for (std::size_t side = 0; side < 2; ++side) {
+      const std::size_t j = 2 * side + 1;
+      const double golden_angle = step1.at("joints")[j][0];
+      const double golden_speed = step1.at("joints")[j][1];
+      const std::array<double, 2> ours = env->joint_state(j);
+      const double bound = (-0.1 - knee_at_reset[side]) * 50.0;
+      std::printf(
+          "[bipedal] %s knee%zu step 1: 2.3 angle %+.3f speed %.2f; 2.4.1 angle %+.3f speed %.3f "
+          "(speculative bound %.3f)\n",
+          name(c).c_str(), side, golden_angle, golden_speed, ours[0], ours[1], bound);
+      EXPECT_NEAR(golden_speed, 6.0, 0.25) << "2.3 knee runs at the motor speed";
+      EXPECT_GT(golden_angle, 0.5) << "2.3 knee far past its -0.1 upper limit";
+      EXPECT_NEAR(ours[1], bound, 0.02 * bound) << "2.4.1 knee speed capped by the speculative limit";
+      EXPECT_GT(ours[0], -1.6);
+      EXPECT_LT(ours[0], -0.1);
+    }
+  }
+}
+
+// (3) Where no limit is approached, the first step agrees: the heuristic episode starts with a zero
+// action (the knees fold forward: to -0.87 rad here, -0.88 in 2.3), and there the observation after
+// step 1 is within 0.036 and the hull within 1.9 mm. Fed back through the heuristic, our episode then
+// keeps the hull within 1 cm of the recorded one for 68 steps in all six cases (measured: more than
+// 1 cm first at step 69 or 70, more than 10 cm at steps 115..168), so the later divergence of returns
+// is the growth of these small differences, not a wrong start.
+TEST(BipedalWalker, HeuristicEpisodeStartIsClose) {
+  std::vector<double> obs(24);
+  for (const Case& c : kCases) {
+    SCOPED_TRACE(name(c));
+    const json& trace = seed_data(c).at("traceB_heuristic");
+    auto env = make(c.hardcore);
+    env->reset(static_cast<std::uint64_t>(c.seed), obs);
+    tpg::BipedalHeuristic h;
+    std::array<double, 4> a{};
+    double first_obs = 0.0, first_hull = 0.0, worst_hull = 0.0;
+    constexpr std::size_t kSteps = 68;
+    for (std::size_t k = 0; k < kSteps; ++k) {
+      tpg::Action act;
+      act.continuous = a;
+      env->step(act, obs);
+      const tpg::BipedalBodyState hull = env->body_state(0);
+      const double d =
+          std::hypot(hull.x - trace[k].at("hull")[0].get<double>(), hull.y - trace[k].at("hull")[1].get<double>());
+      worst_hull = std::max(worst_hull, d);
+      if (k == 0) {
+        first_hull = d;
+        for (std::size_t i = 0; i < 24; ++i)
+          first_obs = std::max(first_obs, std::fabs(obs[i] - trace[0].at("obs")[i].get<double>()));
+      }
+      a = h(obs);
+    }
+    std::printf(
+        "[bipedal] %s: heuristic episode step 1 obs max |diff| %.3g, hull %.3g m; hull max diff over %zu steps %.3g "
+        "m\n",
+        name(c).c_str(), first_obs, first_hull, kSteps, worst_hull);
+    EXPECT_LT(first_obs, 0.05);
+    EXPECT_LT(first_hull, 0.003);
+    EXPECT_LT(worst_hull, 0.01);
   }
 }
 
@@ -242,7 +376,8 @@ TEST(BipedalWalker, ObservationFromSyncedStatesMatches) {
     for (std::size_t i = 0; i < 4; ++i) bodies[i + 1] = body_from_reset(g.at("bodies_after_reset").at("legs")[i]);
     const std::array<double, 4> zero{};
     env->observe_synced(bodies, {g.at("obs_after_reset")[8] != 0.0, g.at("obs_after_reset")[13] != 0.0}, zero, obs);
-    for (std::size_t k = 0; k < 24; ++k) EXPECT_EQ(obs[k], g.at("obs_after_reset")[k].get<double>()) << "reset obs " << k;
+    for (std::size_t k = 0; k < 24; ++k)
+      EXPECT_EQ(obs[k], g.at("obs_after_reset")[k].get<double>()) << "reset obs " << k;
 
     std::size_t step = 0;
     double worst_reward = 0.0;
@@ -410,7 +545,6 @@ TEST(BipedalWalker, InfoTimeLimitsAndParams) {
 
 // The bundled heuristic fed the recorded observations reproduces the recorded actions exactly (spec
 // section 11.3): a[k + 1] = h(obs[k]), and the recorded gait state after each call.
-#include "tpg/envs/bipedal/heuristic.hpp"
 
 namespace {
 
