@@ -408,3 +408,59 @@ TEST(Config, ShippedStartingPoints) {
 }
 
 }  // namespace
+
+// The BipedalWalker study's configs carry Table 6.1 and the profile differences of tpg-semantics.md
+// section 9; the quick variants keep the operators and rates and only scale N, G, e and the phase keys.
+TEST(Config, StudyConfigsFollowTable61) {
+  const std::filesystem::path dir = std::filesystem::path(TPG_CONFIGS_DIR) / "bipedal";
+  for (const char* kind : {"gp", "sbbr", "tpgr", "tpgr-sbbr"})
+    for (const char* variant : {"pytpg", "thesis-text", "quick"}) {
+      const std::filesystem::path path = dir / (std::string(kind) + "_" + variant + ".toml");
+      SCOPED_TRACE(path.string());
+      const RunConfig c = tpg::load_config(path);
+      const bool quick = std::string(variant) == "quick";
+      const bool text = std::string(variant) == "thesis-text";
+      const std::string k = kind;
+      const tpg::EvolutionParams& p = c.evo;
+      EXPECT_EQ(c.env.id, "BipedalWalker-v3");
+      EXPECT_EQ(c.frames, 1600u);
+      EXPECT_EQ(c.action, tpg::ActionKind::kProgram);
+      EXPECT_EQ(c.profile, text ? tpg::Profile::kThesisText : tpg::Profile::kPytpg);
+      EXPECT_EQ(c.env.periodic_inputs, text ? tpg::PeriodicInputs::kText : tpg::PeriodicInputs::kHarness);
+      EXPECT_EQ(c.algorithm, k == "gp"     ? tpg::Algorithm::kGp
+                             : k == "sbbr" ? tpg::Algorithm::kSbb
+                                           : tpg::Algorithm::kTpg);
+      EXPECT_EQ(p.N, quick ? 60u : 360u);
+      EXPECT_EQ(p.G, quick ? 100u : 10000u);
+      EXPECT_EQ(p.e, quick ? 3u : 5u);
+      EXPECT_EQ(p.gap, 0.5);
+      EXPECT_EQ(p.rampancy, (tpg::Rampancy{5, 5, 5}));
+      EXPECT_EQ(p.actProg_regs, 8u);
+      for (double v : {p.inst_del, p.inst_add, p.inst_swp, p.inst_mut}) EXPECT_EQ(v, 0.5);
+      if (k == "gp") {
+        EXPECT_EQ(p.actProg_maxInit, 512u);
+      } else {
+        EXPECT_EQ(p.team_min, 2u);
+        EXPECT_EQ(p.team_max, 4u);
+        EXPECT_EQ(p.team_maxInit, 2u);
+        EXPECT_EQ(p.lrnr_del, 0.3);
+        EXPECT_EQ(p.lrnr_add, text ? 0.2 : 0.3);
+        EXPECT_EQ(p.lrnr_mut, 0.7);
+        EXPECT_EQ(p.prog_mut, 0.5);
+        EXPECT_EQ(p.act_mut, 0.7);
+        EXPECT_EQ(p.act_atom, k == "sbbr" ? 1.0 : 0.8);
+        EXPECT_EQ(p.prog_maxInit, text ? 64u : 128u);
+        EXPECT_EQ(p.actProg_maxInit, text ? 64u : 128u);
+        EXPECT_EQ(p.prog_regs, 8u);
+      }
+      if (k == "tpgr-sbbr") {
+        EXPECT_EQ(p.G_sbb, quick ? 15u : 500u);
+        EXPECT_EQ(p.g_fail, quick ? 10u : 100u);
+        EXPECT_EQ(p.g_hh, quick ? 10u : 100u);
+        EXPECT_EQ(p.n_sbb, quick ? 10u : 20u);
+      } else {
+        EXPECT_EQ(p.G_sbb, 0u);
+        EXPECT_EQ(p.g_hh, 0u);
+      }
+    }
+}

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# The BipedalWalker study's quick protocol (docs/results.md): the four run types of Table 6.1 at the
+# scale of configs/bipedal/*_quick.toml, seeds 1..3 each, one run after the other with all cores.
+# Runs land in results/bipedal/runs/<type>_seed<S>/ (log.csv, config.toml, champion.json, top/);
+# an interrupted run is resumed from its checkpoint, a finished one is skipped.
+#   scripts/run_quick_study.sh [TPG_BINARY] [SEEDS...]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+tpg=${1:-build/tpg}
+shift || true
+seeds=("$@")
+[ ${#seeds[@]} -gt 0 ] || seeds=(1 2 3)
+threads=$(nproc)
+for seed in "${seeds[@]}"; do
+  for kind in gp sbbr tpgr tpgr-sbbr; do
+    out=results/bipedal/runs/${kind}_seed${seed}
+    if [ -f "$out/done" ]; then echo "done: $out"; continue; fi
+    start=$(date +%s)
+    if [ -f "$out/checkpoint.json" ]; then
+      "$tpg" train --resume "$out" --threads "$threads"
+    else
+      rm -rf "$out"
+      "$tpg" train "configs/bipedal/${kind}_quick.toml" --out "$out" --seed "$seed" --threads "$threads"
+    fi
+    echo "$(( $(date +%s) - start )) s wall on $threads threads ($(uname -n))" > "$out/done"
+    echo "finished $out in $(cat "$out/done")"
+  done
+done
