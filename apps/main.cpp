@@ -1,4 +1,4 @@
-// The `tpg` command: train, eval, play, inspect.
+// The `tpg` command: train, eval, play, inspect, analyze (apps/analyze.cpp).
 #include <fmt/format.h>
 #include <unistd.h>
 #include <CLI/CLI.hpp>
@@ -18,6 +18,8 @@
 #include "tpg/io/files.hpp"
 #include "tpg/render/bipedal_render.hpp"
 #include "tpg/version.hpp"
+
+#include "analyze.hpp"
 
 namespace {
 
@@ -380,6 +382,9 @@ int main(int argc, char** argv) {
   inspect->add_option("--dot", dot, "Write a Graphviz DOT file");
   inspect->add_option("--seed", inspect_seed, "Seed of the traced episode");
 
+  tpg_app::AnalyzeArgs analyze_args;
+  auto* analyze = tpg_app::add_analyze_subcommand(app, analyze_args);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -415,6 +420,7 @@ int main(int argc, char** argv) {
       return play_agent(f, play_episodes, play_seed, play_json);
     }
     if (*inspect) return cmd_inspect(inspect_path, dot, inspect_seed);
+    if (*analyze) return tpg_app::cmd_analyze(analyze_args);
   } catch (const std::exception& e) {
     fmt::print(stderr, "tpg: error: {}\n", e.what());
     return 2;

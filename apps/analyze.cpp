@@ -1,0 +1,73 @@
+#include "analyze.hpp"
+
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <filesystem>
+
+#include "tpg/io/files.hpp"
+
+namespace tpg_app {
+
+CLI::App* add_analyze_subcommand(CLI::App& app, AnalyzeArgs& a) {
+  auto* sub = app.add_subcommand(
+      "analyze",
+      "Post-training analysis (thesis 6.4.2): select each run's champion among its top agents on held-out seeds, "
+      "score it on disjoint seeds, measure its complexity and actions");
+  sub->add_option("runs", a.runs, "Run folders written by `tpg train`")->required()->check(CLI::ExistingDirectory);
+  sub->add_option("--out", a.out, "Output folder (runs.json, runs.csv, returns.csv, <run>/analysis.json)")->required();
+  sub->add_option("--episodes", a.options.episodes, "Episodes per seed set")->check(CLI::PositiveNumber);
+  sub->add_option("--select-seed", a.options.select_seed, "First seed of the selection set");
+  sub->add_option("--test-seed", a.options.test_seed, "First seed of the disjoint test set");
+  sub->add_option("--top", a.options.top, "Candidates per run: top/agent_1.json .. agent_K.json")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--action-frames", a.options.action_frames, "Frames of the Figure 6.12 action record")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--threads", a.options.threads, "Evaluation threads (0 = all cores); results do not depend on it")
+      ->check(CLI::NonNegativeNumber);
+  return sub;
+}
+
+int cmd_analyze(const AnalyzeArgs& args) {
+  namespace fs = std::filesystem;
+  tpg::validate(args.options);
+  std::vector<fs::path> dirs(args.runs.begin(), args.runs.end());
+  const std::vector<std::string> names = tpg::unique_run_names(dirs);
+  // Read every folder first, so a bad one fails before hours of evaluation.
+  std::vector<tpg::RunFolder> folders;
+  for (const fs::path& d : dirs) folders.push_back(tpg::read_run_folder(d, args.options.top));
+  auto backend = tpg::make_tbb_backend(args.options.threads);
+  const fs::path out = args.out;
+  fs::create_directories(out);
+  std::vector<tpg::RunAnalysis> runs;
+  for (std::size_t i = 0; i < folders.size(); ++i) {
+    const tpg::RunFolder& f = folders[i];
+    if (f.top_from_champion)
+      fmt::print(stderr, "tpg analyze: warning: {} has no top/ folder; selecting among champion.json alone\n",
+                 f.dir.string());
+    else if (f.top.size() < args.options.top)
+      fmt::print(stderr, "tpg analyze: warning: {} has {} top agents, fewer than --top {}\n", f.dir.string(),
+                 f.top.size(), args.options.top);
+    fmt::print(stderr, "analyzing {} ({}, {} generations, {} candidates) ...\n", f.dir.string(), tpg::to_string(f.type),
+               f.generations(), f.top.size());
+    runs.push_back(tpg::analyze_run(f, names[i], args.options, *backend));
+    const tpg::RunAnalysis& a = runs.back();
+    for (const tpg::CandidateScore& c : a.candidates)
+      fmt::print(stderr, "  rank {}: select mean {:9.3f} median {:9.3f} sd {:8.3f}{}\n", c.rank, c.summary.mean,
+                 c.summary.median, c.summary.std, c.rank == a.champion().rank ? "  <- selected" : "");
+    fmt::print(stderr, "  test seeds {}..{}: mean {:9.3f} median {:9.3f} sd {:8.3f}\n", args.options.test_seed,
+               args.options.test_seed + args.options.episodes - 1, a.test.mean, a.test.median, a.test.std);
+    fs::create_directories(out / a.name);
+    tpg::write_file_atomic(out / a.name / "analysis.json", tpg::analysis_json(a) + "\n");
+  }
+  tpg::write_file_atomic(out / "runs.json", tpg::runs_json(runs));
+  tpg::write_file_atomic(out / "runs.csv", tpg::runs_csv(runs));
+  tpg::write_file_atomic(out / "returns.csv", tpg::returns_csv(runs));
+  fmt::print(stderr,
+             "wrote {} (runs.json, runs.csv, returns.csv, <run>/analysis.json); tables and figures: "
+             "/usr/bin/python3 scripts/study_report.py {}\n",
+             out.string(), out.string());
+  return 0;
+}
+
+}  // namespace tpg_app
