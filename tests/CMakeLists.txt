@@ -18,3 +18,11 @@ if(TPG_LEARNING_TESTS AND NOT TPG_SANITIZE)
   target_compile_definitions(tpg_learning_tests PRIVATE TPG_CONFIGS_DIR="${CMAKE_SOURCE_DIR}/configs")
   gtest_discover_tests(tpg_learning_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS learning TIMEOUT 300)
 endif()
+
+# scripts/study_report.py on a synthetic analysis folder; needs /usr/bin/python3 with numpy and matplotlib.
+execute_process(COMMAND /usr/bin/python3 -c "import numpy, matplotlib" RESULT_VARIABLE TPG_REPORT_PYTHON
+  OUTPUT_QUIET ERROR_QUIET)
+if(TPG_REPORT_PYTHON EQUAL 0)
+  add_test(NAME study_report COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_study_report.py)
+  set_tests_properties(study_report PROPERTIES LABELS unit)
+endif()
