@@ -58,12 +58,6 @@ def note(msg):
     print("study_report: " + msg, file=sys.stderr)
 
 
-def number(s):
-    if s in ("inf", "-inf", "nan"):
-        return float(s)
-    return float(s)
-
-
 def read_log(path):
     """log.csv as {column: numpy array} (text columns such as `population` stay lists of strings)."""
     with open(path, newline="") as f:
@@ -78,7 +72,7 @@ def read_log(path):
     for i, name in enumerate(header):
         cells = [r[i] for r in body]
         try:
-            cols[name] = np.array([number(c) for c in cells], dtype=float)
+            cols[name] = np.array([float(c) for c in cells], dtype=float)  # 'inf', 'nan' too
         except ValueError:
             cols[name] = cells
     cols["_schema"] = int(first.split()[-1])
@@ -147,14 +141,16 @@ def stats(r, which):
 
 def table_6_2(runs, out):
     """Thesis Table 6.2: mean, median, SD of each run's selected champion; per type the mean of each column."""
-    header = ["run", "name", "selected_rank", "select_mean", "select_median", "select_sd", "test_mean",
-              "test_median", "test_sd"]
+    header = ["run", "name", "best_of_type", "selected_rank", "select_mean", "select_median", "select_sd",
+              "test_mean", "test_median", "test_sd"]
     rows = []
     for t, rs in by_type(runs):
+        best = max(rs, key=lambda r: stats(r, "select")[0])
         for r in rs:
-            rows.append([r["label"], r["name"], r["selected"]["rank"], *stats(r, "select"), *stats(r, "test")])
+            rows.append([r["label"], r["name"], "yes" if r is best else "", r["selected"]["rank"],
+                         *stats(r, "select"), *stats(r, "test")])
         cols = np.array([[*stats(r, "select"), *stats(r, "test")] for r in rs])
-        rows.append([f"{LABEL[t]} Mean", "", "", *cols.mean(axis=0).tolist()])
+        rows.append([f"{LABEL[t]} Mean", "", "", "", *cols.mean(axis=0).tolist()])
     ep = runs[0]["protocol"]["episodes"]
     p = runs[0]["protocol"]
     write_table(out, "table_6_2", header, rows, "Table 6.2: selected champions (mean, median, SD of the returns)",
@@ -163,7 +159,8 @@ def table_6_2(runs, out):
                  "thesis).",
                  f"test: the same champion on the disjoint seeds {p['test_seed']}..{p['test_seed'] + ep - 1}.",
                  "SD is the population SD. `<Type> Mean` rows average each column over the runs of the type, as "
-                 "the thesis's Table 6.2 does."])
+                 "the thesis's Table 6.2 does. best_of_type: the run whose champion has the best selection mean "
+                 "(underlined in the thesis)."])
     return rows
 
 

@@ -351,6 +351,7 @@ TEST(RunAnalysis, SelectsTheBestMeanOfTheTopAgentsAndScoresItOnDisjointSeeds) {
 }
 
 TEST(RunAnalysis, CommandWritesTheFilesAndNamesBadFolders) {
+  EXPECT_EQ(run_cli("analyze --help").status, 0);
   const fs::path run = synthetic_run("cli", 2);
   const fs::path out = run.parent_path() / "analysis";
   Output o = run_cli("analyze " + run.string() + " --out " + out.string() + " --episodes 3 --threads 2");

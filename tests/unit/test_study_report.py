@@ -100,6 +100,8 @@ class StudyReport(unittest.TestCase):
         self.build(with_sbbr=True)
         rows = {r["run"]: r for r in read_csv(os.path.join(self.out, "table_6_2.csv"))}
         self.assertEqual(rows["GP 1"]["name"], "gp-a")
+        self.assertEqual(rows["GP 1"]["best_of_type"], "")
+        self.assertEqual(rows["GP 2"]["best_of_type"], "yes")
         self.assertAlmostEqual(float(rows["GP 1"]["select_mean"]), 250.0)
         self.assertAlmostEqual(float(rows["GP 1"]["select_median"]), 250.0)
         self.assertAlmostEqual(float(rows["GP 1"]["select_sd"]), statistics.pstdev([100, 200, 300, 400]))
