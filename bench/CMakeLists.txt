@@ -9,4 +9,8 @@ endforeach()
 add_executable(callgrind_workload callgrind_workload.cpp)
 target_link_libraries(callgrind_workload PRIVATE tpg_lib)
 
-add_custom_target(benchmarks DEPENDS ${TPG_BENCHMARKS} callgrind_workload)
+# Real generations at the thesis's scale with the time split (issue 4 item 5; docs/benchmarks.md).
+add_executable(bench_thesis_scale bench_thesis_scale.cpp)
+target_link_libraries(bench_thesis_scale PRIVATE tpg_lib nlohmann_json::nlohmann_json)
+
+add_custom_target(benchmarks DEPENDS ${TPG_BENCHMARKS} callgrind_workload bench_thesis_scale)

@@ -139,7 +139,9 @@ void Trainer::evaluate(Graph& g, const std::vector<TeamId>& agents, const std::v
       jobs.push_back(std::move(j));
     }
   std::vector<EvalResult> results(jobs.size());
+  const auto t0 = std::chrono::steady_clock::now();
   backend_->evaluate(policies, jobs, results);
+  st.eval_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   st.evaluated = static_cast<std::uint32_t>(agents.size());
   double sum = 0;
   st.fit_min = std::numeric_limits<double>::infinity();
@@ -286,6 +288,7 @@ GenerationStats Trainer::run_generation() {
 void Trainer::trace_champion(GenerationStats& st) {
   st.champion = champion();
   if (st.champion == kNoId) return;
+  const auto t0 = std::chrono::steady_clock::now();
   return_stats(graph_.team(st.champion), st.champ_mean, st.champ_sd);
   const Policy p = policy_for(st.champion);
   RecordingTracer tr;
@@ -295,6 +298,7 @@ void Trainer::trace_champion(GenerationStats& st) {
   job.max_steps = config_.frames;
   make_runner(config_.env)->run_traced(p, job, tr);
   st.champ = complexity(graph_, p, tr);
+  st.trace_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 GenerationStats Trainer::run_tpg_generation() {
@@ -321,7 +325,9 @@ GenerationStats Trainer::run_tpg_generation() {
 
   // Hitchhiker removal every g_hh TPG generations (SBBr generations do not count here).
   if (config_.evo.g_hh > 0 && tpg_generations_ > 0 && tpg_generations_ % config_.evo.g_hh == 0) {
+    const auto t0 = std::chrono::steady_clock::now();
     st.hitchhikers_removed = remove_hitchhikers();
+    st.trace_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     hitchhikers_removed_ += st.hitchhikers_removed;
   }
   trace_champion(st);
@@ -375,7 +381,9 @@ GenerationStats Trainer::run_sbb_generation() {
     }
     const std::vector<Policy> champion{policy_for(sbb_.champion)};
     std::vector<EvalResult> recorded(e);
+    const auto t0 = std::chrono::steady_clock::now();
     backend_->evaluate(champion, replays, recorded);
+    st.eval_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const std::size_t nv = action_values(env_.action);
     for (std::uint32_t k = 0; k < e; ++k) {
       const std::uint32_t L = recorded[k].length;

@@ -239,13 +239,15 @@ TEST(SbbPhases, InjectionReplacementAndAbsorptionKeepProvenance) {
       }
       EXPECT_EQ(fresh, cfg.evo.n_sbb);
       // Offers of the previous phase are gone unless TPG points at them.
-      if (phase > 1)
+      if (phase > 1) {
         for (TeamId id : t.graph().team_ids()) {
           const Team& T = t.graph().team(id);
           if (T.meta.provenance.origin == 1 && T.meta.provenance.phase < phase && !T.external &&
-              offered[T.meta.provenance.phase].count(T.meta.uid))
+              offered[T.meta.provenance.phase].count(T.meta.uid)) {
             EXPECT_TRUE(T.in_refs > 0 || t.graph().is_root(id));
+          }
         }
+      }
     }
     if (st.sbb_teams > 0) absorbed = true;
     // Uids stay unique over the run (the phase shares the run's counter).

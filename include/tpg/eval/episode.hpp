@@ -12,6 +12,7 @@
 #include "tpg/eval/output_mapping.hpp"
 #include "tpg/graph/policy.hpp"
 #include "tpg/graph/tracer.hpp"
+#include "tpg/util/step_profile.hpp"
 
 namespace tpg {
 
@@ -51,7 +52,22 @@ EvalResult run_episode(E& env, const Policy& policy, ExecutionContext& ctx, std:
   OutputMapping mapping(info.action, job.action_mask);
   EvalResult res;
   res.job_id = job.job_id;
-  env.reset(job.seed, obs);
+  const bool prof = step_profile::on();
+  std::uint64_t env_ns = 0, agent_ns = 0, t0 = 0, t1 = 0;
+  auto flush_profile = [&] {
+    if (!prof) return;
+    step_profile::Totals& tot = step_profile::totals();
+    tot.env_ns += env_ns;
+    tot.agent_ns += agent_ns;
+    tot.physics_ns += step_profile::pending_physics_ns;
+    step_profile::pending_physics_ns = 0;
+    tot.steps += res.length;
+    tot.decisions += ctx.decision_count();
+    tot.episodes += 1;
+  };
+  if (prof) t0 = step_profile::now_ns();
+  env.reset(job.seed, obs);  // a fresh world: part of the environment's time
+  if (prof) env_ns += step_profile::now_ns() - t0;
   on_step(std::as_const(env));
   ctx.bind(policy);
   const std::uint32_t cap = job.max_steps ? job.max_steps : info.max_episode_steps;
@@ -59,7 +75,9 @@ EvalResult run_episode(E& env, const Policy& policy, ExecutionContext& ctx, std:
   // Replay the recorded prefix (tpg-semantics.md section 5: a state is reached only by replay).
   for (std::uint32_t t = 0; t < job.handover_step && res.length < cap; ++t) {
     const Action a = action_from_values(info.action, job.prefix_actions.data() + t * nv);
+    if (prof) t0 = step_profile::now_ns();
     s = env.step(a, obs);
+    if (prof) env_ns += step_profile::now_ns() - t0;
     on_step(std::as_const(env));
     ++res.length;
     if (job.record_actions)
@@ -68,12 +86,15 @@ EvalResult run_episode(E& env, const Policy& policy, ExecutionContext& ctx, std:
     if (s.terminated || s.truncated) {
       res.terminated = s.terminated;
       res.truncated = s.truncated;
+      flush_profile();
       return res;
     }
   }
   while (res.length < cap) {
+    if (prof) t0 = step_profile::now_ns();
     const Decision d = ctx.decide(policy, obs.data(), tracer);
     const Action a = mapping.map(d);
+    if (prof) t1 = step_profile::now_ns();
     if (job.record_actions) {
       switch (info.action.kind) {
         case SpaceKind::kBox:
@@ -88,6 +109,11 @@ EvalResult run_episode(E& env, const Policy& policy, ExecutionContext& ctx, std:
       }
     }
     s = env.step(a, obs);
+    if (prof) {
+      const std::uint64_t t2 = step_profile::now_ns();
+      agent_ns += t1 - t0;
+      env_ns += t2 - t1;
+    }
     on_step(std::as_const(env));
     res.episode_return += s.reward;
     ++res.length;
@@ -96,6 +122,7 @@ EvalResult run_episode(E& env, const Policy& policy, ExecutionContext& ctx, std:
   res.terminated = s.terminated;
   res.truncated = s.truncated || (!s.terminated && res.length >= cap);
   res.decisions = ctx.decision_count();
+  flush_profile();
   return res;
 }
 

@@ -21,6 +21,9 @@ namespace tpg {
 struct GenerationStats {
   std::uint32_t generation = 0;
   double wall_s = 0, cpu_s = 0;
+  /// Not logged (benchmarks): wall seconds inside the evaluation backend (agents and, in SBBr rows,
+  /// the champion's replays) and in single-threaded traced episodes (champion complexity, hitchhikers).
+  double eval_wall_s = 0, trace_wall_s = 0;
   std::uint32_t evaluated = 0;
   double fit_min = 0, fit_mean = 0, fit_max = 0;
   double best_ever = 0;

@@ -3,6 +3,7 @@
 // Python's operation order kept wherever it changes a double's rounding.
 
 #include "tpg/envs/bipedal/bipedal_walker.hpp"
+#include "tpg/util/step_profile.hpp"
 
 #include <box2d/box2d.h>
 
@@ -107,7 +108,7 @@ struct BipedalWalkerBase::Impl {
   ContactDetector contacts;
   std::vector<b2Body*> static_bodies;  // creation order
   b2Body* hull = nullptr;
-  std::array<b2Body*, 4> legs{};  // upper0, lower0, upper1, lower1
+  std::array<b2Body*, 4> legs{};             // upper0, lower0, upper1, lower1
   std::array<b2RevoluteJoint*, 4> joints{};  // hip0, knee0, hip1, knee1
   std::array<LidarCallback, kLidarCount> lidar;
   std::array<double, kLidarCount> lidar_fraction{};
@@ -130,8 +131,8 @@ struct BipedalWalkerBase::Impl {
   }
   std::int64_t integers(std::int64_t lo, std::int64_t hi) {
     const std::int64_t v = rng.integers(lo, hi);
-    draws.push_back({BipedalRngDraw::Kind::kIntegers, static_cast<double>(lo), static_cast<double>(hi),
-                     static_cast<double>(v)});
+    draws.push_back(
+        {BipedalRngDraw::Kind::kIntegers, static_cast<double>(lo), static_cast<double>(hi), static_cast<double>(v)});
     return v;
   }
   double random() {
@@ -369,7 +370,8 @@ struct BipedalWalkerBase::Impl {
       l.p1 = pos;
       // math.sin(1.5 * i / 10.0) in the original: keep that expression (not 0.15 * i) for the rounding.
       const double ang = 1.5 * i / 10.0;
-      l.p2.Set(static_cast<float>(px + std::sin(ang) * kLidarRange), static_cast<float>(py - std::cos(ang) * kLidarRange));
+      l.p2.Set(static_cast<float>(px + std::sin(ang) * kLidarRange),
+               static_cast<float>(py - std::cos(ang) * kLidarRange));
       world->RayCast(&l, l.p1, l.p2);
     }
     const b2Vec2 vel = hull->GetLinearVelocity();
@@ -414,6 +416,13 @@ struct BipedalWalkerBase::Impl {
   void physics_step() {
     for (std::size_t i = 0; i < 5; ++i)
       if (!body(i)->IsAwake()) body(i)->SetAwake(true);
+    // Timed only when a benchmark switches step_profile on (one predictable branch otherwise).
+    if (step_profile::on()) {
+      const std::uint64_t t0 = step_profile::now_ns();
+      world->Step(static_cast<float>(1.0 / kFps), 6 * 30, 2 * 30);
+      step_profile::pending_physics_ns += step_profile::now_ns() - t0;
+      return;
+    }
     world->Step(static_cast<float>(1.0 / kFps), 6 * 30, 2 * 30);
   }
 };
@@ -511,7 +520,7 @@ BipedalMassData BipedalWalkerBase::mass_data(std::size_t i) const {
 
 BipedalBodyState BipedalWalkerBase::body_state(std::size_t i) const {
   const b2Body* b = impl_->body(i);
-  return {b->GetPosition().x,       b->GetPosition().y,       b->GetAngle(), b->GetLinearVelocity().x,
+  return {b->GetPosition().x,       b->GetPosition().y,      b->GetAngle(), b->GetLinearVelocity().x,
           b->GetLinearVelocity().y, b->GetAngularVelocity(), b->IsAwake()};
 }
 
