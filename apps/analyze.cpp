@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <filesystem>
+#include <limits>
 
 #include "tpg/io/files.hpp"
 
@@ -16,15 +17,16 @@ CLI::App* add_analyze_subcommand(CLI::App& app, AnalyzeArgs& a) {
       "score it on disjoint seeds, measure its complexity and actions");
   sub->add_option("runs", a.runs, "Run folders written by `tpg train`")->required()->check(CLI::ExistingDirectory);
   sub->add_option("--out", a.out, "Output folder (runs.json, runs.csv, returns.csv, <run>/analysis.json)")->required();
-  sub->add_option("--episodes", a.options.episodes, "Episodes per seed set")->check(CLI::PositiveNumber);
+  sub->add_option("--episodes", a.options.episodes, "Episodes per seed set")
+      ->check(CLI::Range(1u, std::numeric_limits<std::uint32_t>::max()));
   sub->add_option("--select-seed", a.options.select_seed, "First seed of the selection set");
   sub->add_option("--test-seed", a.options.test_seed, "First seed of the disjoint test set");
   sub->add_option("--top", a.options.top, "Candidates per run: top/agent_1.json .. agent_K.json")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1u, std::numeric_limits<std::uint32_t>::max()));
   sub->add_option("--action-frames", a.options.action_frames, "Frames of the Figure 6.12 action record")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1u, std::numeric_limits<std::uint32_t>::max()));
   sub->add_option("--threads", a.options.threads, "Evaluation threads (0 = all cores); results do not depend on it")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, 1024));
   return sub;
 }
 

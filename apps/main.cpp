@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "tpg/envs/bipedal/heuristic.hpp"
@@ -61,9 +62,13 @@ int cmd_train(const std::string& config_path, const std::string& resume_dir, std
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double done = s.generation + 1 - first;
     const double eta = el / done * (total - s.generation - 1);
-    const std::string line = fmt::format(
-        "gen {:>5}/{}  best {:>10.3f}  mean {:>10.3f}  champ {:>9.3f}  roots {:>4}  teams {:>5}  {:.2f}s/gen  ETA {}",
-        s.generation + 1, total, s.best_ever, s.fit_mean, s.champ_mean, s.roots, s.teams, s.wall_s, hms(eta));
+    // SBBr rows (TPGr+SBBr) show the phase and its sub-population's best instead of the TPG mean.
+    const std::string what =
+        s.sbb_row ? fmt::format("SBBr phase {} gen {:>3}  phase best {:>9.3f}", s.phase, s.phase_generation, s.sbb_best)
+                  : fmt::format("mean {:>10.3f}  champ {:>9.3f}", s.fit_mean, s.champ_mean);
+    const std::string line =
+        fmt::format("gen {:>5}/{}  best {:>10.3f}  {}  roots {:>4}  teams {:>5}  {:.2f}s/gen  ETA {}", s.generation + 1,
+                    total, s.best_ever, what, s.roots, s.teams, s.wall_s, hms(eta));
     if (tty) {
       const int width = 30;
       const int filled = static_cast<int>(width * (s.generation + 1) / static_cast<double>(total));
@@ -341,10 +346,10 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
   train->add_option("--out", out, "Output folder (default runs/<config>-s<seed>)");
   train->add_option("--threads", threads, "Evaluation threads (0 = all cores); results do not depend on it")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, 1024));
   train->add_option("--seed", seed, "Override the config's seed");
   train->add_option("--generations", generations, "Override G (with --resume: run until this generation)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(std::uint32_t{1}, std::numeric_limits<std::uint32_t>::max()));
   train->callback([&] {
     if (config_path.empty() == resume_dir.empty())
       throw CLI::ValidationError("train", "give either CONFIG or --resume DIR");
@@ -356,7 +361,8 @@ int main(int argc, char** argv) {
   std::uint64_t eval_seed = 0;
   bool json = false;
   eval->add_option("champion", champion, "champion.json (self-describing)")->required()->check(CLI::ExistingFile);
-  eval->add_option("--episodes", episodes, "Number of episodes")->check(CLI::PositiveNumber);
+  eval->add_option("--episodes", episodes, "Number of episodes")
+      ->check(CLI::Range(1u, std::numeric_limits<std::uint32_t>::max()));
   eval->add_option("--seed", eval_seed, "First Gymnasium seed");
   eval->add_flag("--json", json, "One JSON object: returns, lengths, mean, std, median, min, max");
 
@@ -367,7 +373,8 @@ int main(int argc, char** argv) {
   bool play_json = false;
   play->add_option("env", env_id, "Gymnasium id, e.g. CartPole-v1")->required();
   play->add_option("--policy", policy, "random | heuristic (BipedalWalker) | CHAMPION file");
-  play->add_option("--episodes", play_episodes, "Number of episodes")->check(CLI::PositiveNumber);
+  play->add_option("--episodes", play_episodes, "Number of episodes")
+      ->check(CLI::Range(1u, std::numeric_limits<std::uint32_t>::max()));
   play->add_option("--seed", play_seed, "First Gymnasium seed");
   play->add_flag("--json", play_json, "JSON output");
   std::string render_dir;
