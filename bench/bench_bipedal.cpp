@@ -98,6 +98,20 @@ void BM_BipedalBareWorldStep(benchmark::State& state) { play(state, false); }
 BENCHMARK(BM_BipedalEnvStep)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BipedalBareWorldStep)->Unit(benchmark::kMillisecond);
 
+// reset(seed): a fresh b2World with terrain, clouds, walker and lidar, plus the settling step. At the
+// start of training most episodes last ~100 steps, so reset's cost matters next to the steps'. Under
+// callgrind a reset is ~1.2 M instructions: 55 % the settling b2World::Step (its first contact search
+// over all 200 terrain edges), 38 % creating the terrain's fixtures (broad-phase proxy insertion).
+template <class Walker>
+void BM_BipedalReset(benchmark::State& state) {
+  Walker env;
+  std::vector<double> obs(24);
+  std::uint64_t seed = 0;
+  for (auto _ : state) env.reset(seed++ % 50, obs);
+}
+BENCHMARK(BM_BipedalReset<BipedalWalker>)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_BipedalReset<BipedalWalkerHardcore>)->Unit(benchmark::kMicrosecond);
+
 // A TPGr agent of the initial population (30-input shape is not needed: the env's 24 inputs) played
 // through the episode runner, as training does: decisions + output mapping + env steps.
 void BM_BipedalTpgrEpisodeLoop(benchmark::State& state) {
