@@ -145,7 +145,9 @@ RunAnalysis analyze_run(const RunFolder& run, const std::string& name, const Ana
   validate(o);
   RunAnalysis a;
   a.name = name;
-  a.dir = std::filesystem::absolute(run.dir).lexically_normal().string();
+  // Paths as given on the command line (normalised), so an output folder committed with its runs
+  // stays valid in any clone; run `tpg analyze` from the folder the paths are relative to.
+  a.dir = run.dir.lexically_normal().string();
   a.type = run.type;
   a.algorithm = to_string(run.config.algorithm);
   a.env = run.config.env.id;
@@ -166,7 +168,7 @@ RunAnalysis analyze_run(const RunFolder& run, const std::string& name, const Ana
                                   f.config.env.id, run.config.env.id));
     CandidateScore c;
     c.rank = static_cast<std::uint32_t>(k + 1);
-    c.file = std::filesystem::absolute(run.top[k]).lexically_normal();
+    c.file = run.top[k].lexically_normal();
     const Team& root = f.graph.team(f.root);
     c.training_fitness = root.fitness ? *root.fitness : std::numeric_limits<double>::quiet_NaN();
     c.returns = evaluate_returns(f, sel, backend);
