@@ -359,19 +359,32 @@ struct BipedalWalkerBase::Impl {
   }
 
   // Section 6, lidar, observation, reward and termination after the world step.
+  /// sin(ang) * LIDAR_RANGE and cos(ang) * LIDAR_RANGE of each ray.
+  struct LidarOffsets {
+    std::array<double, kLidarCount> dx{}, dy{};
+    LidarOffsets() {
+      for (int i = 0; i < kLidarCount; ++i) {
+        // math.sin(1.5 * i / 10.0) in the original: keep that expression (not 0.15 * i) for the rounding.
+        const double ang = 1.5 * i / 10.0;
+        dx[static_cast<std::size_t>(i)] = std::sin(ang) * kLidarRange;
+        dy[static_cast<std::size_t>(i)] = std::cos(ang) * kLidarRange;
+      }
+    }
+  };
+
   StepResult finish(std::span<const double> a, std::span<double> obs) {
     assert(obs.size() == kObsDim);
     const b2Vec2 pos = hull->GetPosition();
     const double px = pos.x;
     const double py = pos.y;
-    for (int i = 0; i < kLidarCount; ++i) {
-      LidarCallback& l = lidar[static_cast<std::size_t>(i)];
+    // The rays' offsets are the same every step: sin/cos computed once (the same doubles, so the
+    // endpoints are bit-identical to computing them here, as the original does every step).
+    static const LidarOffsets offsets;
+    for (std::size_t i = 0; i < kLidarCount; ++i) {
+      LidarCallback& l = lidar[i];
       l.fraction = 1.0f;
       l.p1 = pos;
-      // math.sin(1.5 * i / 10.0) in the original: keep that expression (not 0.15 * i) for the rounding.
-      const double ang = 1.5 * i / 10.0;
-      l.p2.Set(static_cast<float>(px + std::sin(ang) * kLidarRange),
-               static_cast<float>(py - std::cos(ang) * kLidarRange));
+      l.p2.Set(static_cast<float>(px + offsets.dx[i]), static_cast<float>(py - offsets.dy[i]));
       world->RayCast(&l, l.p1, l.p2);
     }
     const b2Vec2 vel = hull->GetLinearVelocity();
