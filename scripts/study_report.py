@@ -118,7 +118,8 @@ def write_table(out, stem, header, rows, title, notes=()):
         if isinstance(v, float):
             if math.isnan(v):
                 return "" if not md else "-"
-            return f"{v:.1f}" if md else repr(v)
+            # A value that rounds to zero prints as 0.0, never -0.0.
+            return (f"{v:.1f}" if round(v, 1) != 0 else "0.0") if md else repr(v)
         return str(v)
 
     with open(os.path.join(out, stem + ".csv"), "w", newline="") as f:
