@@ -24,6 +24,17 @@ double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC
 
 std::filesystem::path checkpoint_path(const std::filesystem::path& dir) { return dir / "checkpoint.json"; }
 
+// Algorithms 8 and 9, lines 10-14: an improvement is a generation best above the best so far; any
+// other generation (none evaluated included) adds one to the stall count.
+void track_best(const GenerationStats& st, double& best, std::uint32_t& stall) {
+  if (st.evaluated > 0 && st.fit_max > best) {
+    best = st.fit_max;
+    stall = 0;
+  } else {
+    ++stall;
+  }
+}
+
 }  // namespace
 
 void return_stats(const Team& t, double& mean, double& sd) {
@@ -315,12 +326,7 @@ GenerationStats Trainer::run_tpg_generation() {
     slots[k].max_steps = config_.frames;
   }
   evaluate(graph_, todo, slots, st);
-  if (st.evaluated > 0 && st.fit_max > best_ever_) {
-    best_ever_ = st.fit_max;
-    stall_ = 0;
-  } else {
-    ++stall_;
-  }
+  track_best(st, best_ever_, stall_);
   st.best_ever = best_ever_;
 
   // Hitchhiker removal every g_hh TPG generations (SBBr generations do not count here).
@@ -400,12 +406,7 @@ GenerationStats Trainer::run_sbb_generation() {
   evaluate(pop, todo, slots, st);
   // Algorithm 9: improvement is a best above the phase's best so far; stop after more than g_fail
   // generations without one, or after G_sbb generations.
-  if (st.evaluated > 0 && st.fit_max > sbb_.best) {
-    sbb_.best = st.fit_max;
-    sbb_.stall = 0;
-  } else {
-    ++sbb_.stall;
-  }
+  track_best(st, sbb_.best, sbb_.stall);
   st.best_ever = best_ever_;
   trace_champion(st);
   ++sbb_.generation;

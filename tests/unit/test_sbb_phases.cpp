@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 
+#include "test_util.hpp"
 #include "tpg/envs/bipedal/bipedal_walker.hpp"
 #include "tpg/envs/periodic_inputs.hpp"
 #include "tpg/eval/episode.hpp"
@@ -75,21 +76,7 @@ std::vector<Row> read_log(const fs::path& p) {
   return rows;
 }
 
-std::string log_without_timing(const fs::path& p) {
-  std::ifstream in(p);
-  std::string line, out;
-  while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    std::string cell;
-    int col = 0;
-    while (std::getline(ss, cell, ',')) {
-      if (col != 1 && col != 2) out += cell + ",";
-      ++col;
-    }
-    out += "\n";
-  }
-  return out;
-}
+using tpg::test::log_without_timing;
 
 double num(const Row& r, const std::string& k) { return std::stod(r.at(k)); }
 

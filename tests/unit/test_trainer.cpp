@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "test_util.hpp"
 #include "tpg/evolve/selection.hpp"
 #include "tpg/evolve/trainer.hpp"
 #include "tpg/io/files.hpp"
@@ -56,22 +57,7 @@ checkpoint_every = 2
 g_hh = 2
 )";
 
-// log.csv without the timing columns (wall_s, cpu_s: columns 1 and 2).
-std::string log_without_timing(const fs::path& p) {
-  std::ifstream in(p);
-  std::string line, out;
-  while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    std::string cell;
-    int col = 0;
-    while (std::getline(ss, cell, ',')) {
-      if (col != 1 && col != 2) out += cell + ",";
-      ++col;
-    }
-    out += "\n";
-  }
-  return out;
-}
+using tpg::test::log_without_timing;
 
 void run_to_end(const RunConfig& cfg, const fs::path& dir, int threads) {
   Trainer t(cfg, dir, threads);
