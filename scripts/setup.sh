@@ -7,6 +7,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libbox2d-dev libcairo2-dev libgif-dev
   python3-numpy python3-matplotlib graphviz valgrind
+  freedoom
 )
 missing=()
 for p in "${packages[@]}"; do
