@@ -189,7 +189,7 @@ Picture silhouette(SpriteId id, int rot, double squash) {
   const int top_cut = s.h - h;
   Picture p = blank(s.w, h, s.left, s.top - top_cut);
   // Marker position: rotation 1 faces the viewer (centre), 3 shows the side (to one edge), 5 the back (none).
-  const double side[] = {0.0, 0.0, 0.2, 0.38, 0.3, 0.0};
+  const double side[] = {0.0, 0.0, 0.1, 0.17, 0.12, 0.0};
   const bool marker = rot >= 1 && rot <= 4;
   const double mx = s.w * (0.5 + side[std::clamp(rot, 0, 5)]);
   switch (id) {
@@ -386,7 +386,7 @@ struct ArtBuilder {
     }
     a.default_texture_ = static_cast<int>(a.textures_.size());
     a.textures_.push_back(brick_texture(64, kGrey, 99));
-    const std::pair<const char*, FallbackRamp> flats[] = {{"FLOOR0_1", kFloor}, {"FLAT4", kCeiling}, {"FLOOR0_5", kTan},
+    const std::pair<const char*, FallbackRamp> flats[] = {{"FLOOR0_1", kFloor}, {"FLAT4", kCeiling}, {"FLOOR0_5", kFloor},
                                                  {"CEIL4_1", kCeiling}, {"CRATOP1", kCrate}};
     for (const auto& [name, ramp] : flats) {
       a.flat_index_[name] = static_cast<int>(a.flats_.size());

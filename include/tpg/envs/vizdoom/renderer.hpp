@@ -1,0 +1,128 @@
+#pragma once
+// A Doom-style 2.5D software renderer for the one-sector maps of the five scenarios
+// (vizdoom-scenarios.md section 1.5): wall columns and floor/ceiling spans with the vanilla light
+// tables (scalelight/zlight, fake contrast, extralight), billboard sprites with 8 rotations clipped
+// by the wall depth, the pistol psprite, the STBAR status bar and the PLAYPAL screen flashes.
+//
+// Projection (section 1.5): horizontal focal length W/2 (FOV 90 degrees), vertical focal length 1.2
+// times that (Doom's 320x200 pixel aspect), the horizon at the centre of the 3D view; with the HUD the
+// status bar takes the bottom floor(H * 32 / 200) rows. A renderer owns its frame buffer; the art is
+// shared read-only. render() allocates nothing once the map's tables are built (first call per map).
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "tpg/envs/vizdoom/art.hpp"
+#include "tpg/envs/vizdoom/scene.hpp"
+
+namespace tpg::vizdoom {
+
+class DoomRenderer {
+ public:
+  /// Any size from 16x16 to 4096x4096; the projection assumes 4:3 (160x120, 320x240, ...).
+  DoomRenderer(std::shared_ptr<const DoomArt> art, int width = 160, int height = 120);
+
+  /// Draws one tic's view. Throws std::invalid_argument if scene.map is null or names art the
+  /// DoomArt lacks (only when the map is first seen).
+  void render(const DoomScene& scene);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  /// Rows of the 3D view in the last frame (height(), or height() minus the status bar).
+  int view_height() const { return view_height_; }
+  /// Rows the status bar takes when the HUD is shown: floor(height * 32 / 200).
+  int status_bar_rows() const { return height_ * 32 / 200; }
+  const DoomArt& art() const { return *art_; }
+
+  /// width*height palette indices, row-major, after the colormaps, before the palette.
+  const std::uint8_t* indexed() const { return frame_.data(); }
+  /// One double per pixel, R<<16 | G<<8 | B through the scene's palette (the thesis's observation).
+  void packed(std::span<double> out) const;
+  /// Interleaved RGB, width*height*3 bytes.
+  void rgb(std::uint8_t* out) const;
+  /// Planar RGB (ViZDoom's CRCGCB): the R plane, then G, then B, each width*height bytes.
+  void planar(std::uint8_t* out) const;
+
+ private:
+  /// What render() needs of a map, resolved once per map (cached by pointer and contents).
+  struct MapTables {
+    DoomMap map;                        ///< a copy, to detect a changed map behind the same pointer
+    const DoomMap* source = nullptr;
+    const Picture* texture = nullptr;
+    std::array<const std::uint8_t*, 3> floor{};  ///< NUKAGE1..3 animate; otherwise all three equal
+    const std::uint8_t* ceiling = nullptr;
+    std::vector<int> contrast;  ///< fake contrast per wall: -1 along x, +1 along y, 0 diagonal (R_StoreWallRange)
+    std::vector<double> length;
+  };
+  /// A wall in camera space for the current frame.
+  struct WallView {
+    double f1, l1, f2, l2;  ///< forward depth and lateral (left positive) of a and b
+    int x_first, x_last;    ///< columns it may cover
+    bool visible;
+  };
+  struct SpriteOrder {
+    double depth;
+    std::uint32_t index;
+  };
+
+  void prepare_map(const DoomMap& map);
+  void draw_walls(const DoomScene& scene);
+  void draw_flats(const DoomScene& scene);
+  void draw_sprites(const DoomScene& scene);
+  void draw_weapon(const DoomScene& scene);
+  void draw_status_bar(const SceneHud& hud);
+  void compose_status_bar(const SceneHud& hud);
+  void draw_picture_320(const Picture* p, int x, int y);
+  void draw_number(int value, int x, int y, const std::array<const Picture*, 10>& font);
+
+  /// The named pictures, resolved once (nullptr where the art lacks one).
+  struct NamedPictures {
+    std::array<const Picture*, 5> gun{};  ///< PISGA0..E0
+    const Picture* flash = nullptr;       ///< PISFA0
+    const Picture* bar = nullptr;         ///< STBAR
+    const Picture* arms = nullptr;        ///< STARMS
+    const Picture* percent = nullptr;     ///< STTPRCNT
+    const Picture* minus = nullptr;       ///< STTMINUS
+    std::array<const Picture*, 10> tall{}, yellow{}, gray{};  ///< STTNUM, STYSNUM, STGNUM
+    std::array<std::array<const Picture*, 3>, 5> straight{};  ///< STFST<pain><look>
+    std::array<const Picture*, 5> ouch{};                     ///< STFOUCH<pain>
+    const Picture* dead = nullptr;                            ///< STFDEAD0
+  };
+
+  std::shared_ptr<const DoomArt> art_;
+  NamedPictures pics_;
+  int width_;
+  int height_;
+  int view_height_ = 0;
+  int palette_ = 0;
+  double focal_x_;  ///< W/2
+  double focal_y_;  ///< 1.2 * W/2
+  double center_y_ = 0.0;
+
+  std::vector<std::uint8_t> frame_;
+  std::vector<double> column_tan_;  ///< lateral/forward of each column's centre ray (left positive)
+  std::vector<double> ray_x_, ray_y_;  ///< per-column ray direction in world space (forward component 1)
+  std::vector<double> wall_depth_;     ///< forward depth of the wall seen in each column (sprite clipping)
+  std::vector<int> wall_index_;
+  std::vector<double> wall_u_;
+  std::vector<int> ceiling_end_;  ///< ceiling rows [0, ceiling_end) per column
+  std::vector<int> floor_start_;  ///< floor rows [floor_start, view height) per column
+  std::vector<int> span_start_;   ///< R_MakeSpans: the column where each row's open span began
+  std::vector<SpriteOrder> order_;
+
+  std::unique_ptr<MapTables> map_;
+  std::vector<WallView> walls_;
+
+  // The status bar composed at 320x32 and the nearest-neighbour maps that scale it to the frame.
+  std::vector<std::uint8_t> bar_;
+  std::vector<int> bar_x_, bar_y_;
+  bool bar_valid_ = false;
+  SceneHud bar_hud_{};
+  std::vector<std::uint8_t> bar_scaled_;
+};
+
+}  // namespace tpg::vizdoom

@@ -1,0 +1,520 @@
+#include "tpg/envs/vizdoom/renderer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace tpg::vizdoom {
+namespace {
+
+// Doom's light tables (r_main.c R_InitLightTables): 16 light levels, 32 colormaps, MAXLIGHTSCALE 48
+// wall/sprite scale steps (scale >> LIGHTSCALESHIFT 12) and MAXLIGHTZ 128 flat distance steps
+// (distance >> LIGHTZSHIFT 20, i.e. 16 map units).
+constexpr int kLightLevels = 16;
+constexpr int kLightSegShift = 4;
+constexpr int kMaxLightScale = 48;
+constexpr int kMaxLightZ = 128;
+constexpr int kNumColormaps = 32;
+constexpr int kDistMap = 2;
+
+/// startmap of a light level: the colormap used at the far end of the fade.
+constexpr int start_map(int lightnum) { return (kLightLevels - 1 - lightnum) * 2 * kNumColormaps / kLightLevels; }
+
+/// The colormap of a wall or sprite column at forward depth `depth` (scalelight[lightnum][scale]).
+/// Doom's scale is projection/depth in 16.16; the table is built for the 320-wide projection (160)
+/// and compensates other view widths (SCREENWIDTH / viewwidth), so the fade is the same at any size.
+int scale_light(int lightnum, double depth) {
+  const double scale = 160.0 * 16.0 / std::max(depth, 1e-6);  // (160 << 16) / depth >> LIGHTSCALESHIFT
+  const int j = scale >= kMaxLightScale - 1 ? kMaxLightScale - 1 : static_cast<int>(scale);
+  return std::clamp(start_map(std::clamp(lightnum, 0, kLightLevels - 1)) - j / kDistMap, 0, kNumColormaps - 1);
+}
+
+/// zlight[lightnum][distance >> LIGHTZSHIFT] for flats, computed with Doom's integer arithmetic.
+int z_light(int lightnum, double depth) {
+  const int j = std::min(kMaxLightZ - 1, static_cast<int>(std::max(depth, 0.0) / 16.0));
+  const std::int64_t num = std::int64_t{160} << 16 << 16;                  // FixedDiv((SCREENWIDTH/2) << 16, ...)
+  const std::int64_t scale = (num / (std::int64_t{j + 1} << 20)) >> 12;  // ... (j+1) << LIGHTZSHIFT) >> LIGHTSCALESHIFT
+  return std::clamp(start_map(std::clamp(lightnum, 0, kLightLevels - 1)) - static_cast<int>(scale) / kDistMap, 0,
+                    kNumColormaps - 1);
+}
+
+constexpr double kPi = 3.14159265358979323846;
+
+bool same_map(const DoomMap& a, const DoomMap& b) {
+  if (a.walls.size() != b.walls.size() || a.floor_z != b.floor_z || a.ceiling_z != b.ceiling_z ||
+      a.light != b.light || a.wall_texture != b.wall_texture || a.floor_flat != b.floor_flat ||
+      a.ceiling_flat != b.ceiling_flat) {
+    return false;
+  }
+  for (std::size_t i = 0; i < a.walls.size(); ++i) {
+    const DoomWall &p = a.walls[i], &q = b.walls[i];
+    if (p.a.x != q.a.x || p.a.y != q.a.y || p.b.x != q.b.x || p.b.y != q.b.y || p.x_offset != q.x_offset) return false;
+  }
+  return true;
+}
+
+bool same_hud(const SceneHud& a, const SceneHud& b) {
+  return a.ammo == b.ammo && a.health == b.health && a.armor == b.armor && std::equal(a.arms, a.arms + 6, b.arms) &&
+         a.face_pain == b.face_pain && a.face_look == b.face_look && a.face_ouch == b.face_ouch;
+}
+
+std::uint32_t to_fixed(double v) { return static_cast<std::uint32_t>(static_cast<std::int64_t>(std::floor(v * 65536.0))); }
+
+}  // namespace
+
+DoomRenderer::DoomRenderer(std::shared_ptr<const DoomArt> art, int width, int height)
+    : art_(std::move(art)), width_(width), height_(height), focal_x_(width / 2.0), focal_y_(1.2 * width / 2.0) {
+  if (!art_) throw std::invalid_argument("DoomRenderer: art is null");
+  if (width < 16 || height < 16 || width > 4096 || height > 4096) {
+    throw std::invalid_argument(fmt::format("DoomRenderer: size {}x{} outside 16..4096", width, height));
+  }
+  const std::size_t w = static_cast<std::size_t>(width), h = static_cast<std::size_t>(height);
+  frame_.assign(w * h, 0);
+  column_tan_.resize(w);
+  for (std::size_t x = 0; x < w; ++x) column_tan_[x] = (width / 2.0 - (static_cast<double>(x) + 0.5)) / focal_x_;
+  ray_x_.resize(w);
+  ray_y_.resize(w);
+  wall_depth_.resize(w);
+  wall_index_.resize(w);
+  wall_u_.resize(w);
+  ceiling_end_.resize(w);
+  floor_start_.resize(w);
+  span_start_.resize(h);
+  bar_.assign(320 * 32, 0);
+  const int rows = status_bar_rows();
+  bar_x_.resize(w);
+  for (std::size_t x = 0; x < w; ++x) bar_x_[x] = std::min(319, static_cast<int>((static_cast<double>(x) + 0.5) * 320.0 / width));
+  bar_y_.resize(static_cast<std::size_t>(std::max(rows, 0)));
+  for (int y = 0; y < rows; ++y) bar_y_[static_cast<std::size_t>(y)] = std::min(31, static_cast<int>((y + 0.5) * 32.0 / rows));
+  bar_scaled_.assign(w * static_cast<std::size_t>(std::max(rows, 0)), 0);
+  const DoomArt& a = *art_;
+  for (int i = 0; i < 5; ++i) pics_.gun[static_cast<std::size_t>(i)] = a.named_picture(fmt::format("PISG{}0", static_cast<char>('A' + i)));
+  pics_.flash = a.named_picture("PISFA0");
+  pics_.bar = a.named_picture("STBAR");
+  pics_.arms = a.named_picture("STARMS");
+  pics_.percent = a.named_picture("STTPRCNT");
+  pics_.minus = a.named_picture("STTMINUS");
+  for (std::size_t d = 0; d < 10; ++d) {
+    pics_.tall[d] = a.named_picture(fmt::format("STTNUM{}", d));
+    pics_.yellow[d] = a.named_picture(fmt::format("STYSNUM{}", d));
+    pics_.gray[d] = a.named_picture(fmt::format("STGNUM{}", d));
+  }
+  for (std::size_t p = 0; p < 5; ++p) {
+    for (std::size_t l = 0; l < 3; ++l) pics_.straight[p][l] = a.named_picture(fmt::format("STFST{}{}", p, l));
+    pics_.ouch[p] = a.named_picture(fmt::format("STFOUCH{}", p));
+  }
+  pics_.dead = a.named_picture("STFDEAD0");
+}
+
+void DoomRenderer::prepare_map(const DoomMap& map) {
+  if (map_ && map_->source == &map && same_map(map_->map, map)) return;
+  auto t = std::make_unique<MapTables>();
+  t->map = map;
+  t->source = &map;
+  const int tex = art_->find_texture(map.wall_texture);
+  if (tex < 0) throw std::invalid_argument(fmt::format("DoomRenderer: {} has no wall texture '{}'", art_->source(), map.wall_texture));
+  t->texture = &art_->texture(tex);
+  auto flat = [&](const std::string& name) {
+    const int i = art_->find_flat(name);
+    if (i < 0) throw std::invalid_argument(fmt::format("DoomRenderer: {} has no flat '{}'", art_->source(), name));
+    return art_->flat(i).data();
+  };
+  const bool nukage = map.floor_flat.size() == 7 && map.floor_flat.starts_with("NUKAGE") && map.floor_flat[6] >= '1' &&
+                      map.floor_flat[6] <= '3';
+  for (int k = 0; k < 3; ++k) {
+    // Doom's animated flats cycle NUKAGE1 -> 2 -> 3 every 8 tics (P_UpdateSpecials, anim speed 8).
+    t->floor[static_cast<std::size_t>(k)] =
+        nukage ? flat(fmt::format("NUKAGE{}", (map.floor_flat[6] - '1' + k) % 3 + 1)) : flat(map.floor_flat);
+  }
+  t->ceiling = flat(map.ceiling_flat);
+  for (const DoomWall& w : map.walls) {
+    // R_StoreWallRange: a wall along x (constant y) is one light level darker, along y one lighter.
+    t->contrast.push_back(w.a.y == w.b.y ? -1 : (w.a.x == w.b.x ? 1 : 0));
+    t->length.push_back(std::hypot(w.b.x - w.a.x, w.b.y - w.a.y));
+  }
+  walls_.assign(map.walls.size(), WallView{});
+  map_ = std::move(t);
+}
+
+void DoomRenderer::render(const DoomScene& scene) {
+  if (scene.map == nullptr) throw std::invalid_argument("DoomRenderer::render: scene.map is null");
+  prepare_map(*scene.map);
+  palette_ = std::clamp(scene.palette, 0, kPlaypalCount - 1);
+  view_height_ = scene.hud.visible ? height_ - status_bar_rows() : height_;
+  center_y_ = view_height_ / 2.0;
+  draw_walls(scene);
+  draw_flats(scene);
+  draw_sprites(scene);
+  if (scene.weapon.visible) draw_weapon(scene);
+  if (scene.hud.visible) draw_status_bar(scene.hud);
+}
+
+void DoomRenderer::draw_walls(const DoomScene& scene) {
+  const DoomMap& map = *scene.map;
+  const double c = std::cos(scene.view_angle), s = std::sin(scene.view_angle);
+  const int w = width_;
+  for (int x = 0; x < w; ++x) {
+    const double t = column_tan_[static_cast<std::size_t>(x)];
+    ray_x_[static_cast<std::size_t>(x)] = c - t * s;  // forward + t * left, left = (-s, c)
+    ray_y_[static_cast<std::size_t>(x)] = s + t * c;
+    wall_depth_[static_cast<std::size_t>(x)] = std::numeric_limits<double>::infinity();
+    wall_index_[static_cast<std::size_t>(x)] = -1;
+  }
+  // Camera space and the columns each wall can cover. The sector is on the right of a -> b, so a wall
+  // faces the viewer when the viewer is on its right (one-sided: back faces are never drawn).
+  constexpr double kNear = 1e-3;
+  for (std::size_t i = 0; i < map.walls.size(); ++i) {
+    const DoomWall& wl = map.walls[i];
+    WallView& v = walls_[i];
+    const double ax = wl.a.x - scene.view_x, ay = wl.a.y - scene.view_y;
+    const double bx = wl.b.x - scene.view_x, by = wl.b.y - scene.view_y;
+    v.f1 = ax * c + ay * s;
+    v.l1 = -ax * s + ay * c;
+    v.f2 = bx * c + by * s;
+    v.l2 = -bx * s + by * c;
+    const double cross = (wl.b.x - wl.a.x) * (-ay) - (wl.b.y - wl.a.y) * (-ax);  // (b - a) x (view - a)
+    v.visible = cross < 0.0 && (v.f1 > kNear || v.f2 > kNear);
+    if (!v.visible) continue;
+    // Clip to the near plane, then project both ends; one column of margin each side, the exact
+    // ray test below decides.
+    double f1 = v.f1, l1 = v.l1, f2 = v.f2, l2 = v.l2;
+    if (f1 < kNear) {
+      const double k = (kNear - f1) / (f2 - f1);
+      f1 = kNear;
+      l1 = l1 + k * (l2 - l1);
+    } else if (f2 < kNear) {
+      const double k = (kNear - f2) / (f1 - f2);
+      f2 = kNear;
+      l2 = l2 + k * (l1 - l2);
+    }
+    const double x1 = w / 2.0 - l1 / f1 * focal_x_, x2 = w / 2.0 - l2 / f2 * focal_x_;
+    const double lo = std::min(x1, x2), hi = std::max(x1, x2);
+    if (hi < -1.0 || lo > w + 1.0) {
+      v.visible = false;
+      continue;
+    }
+    v.x_first = std::max(0, static_cast<int>(std::floor(lo)) - 1);
+    v.x_last = std::min(w - 1, static_cast<int>(std::ceil(hi)) + 1);
+  }
+  // Per column the nearest wall the ray hits: the map need not be convex (Defend the Center).
+  for (std::size_t i = 0; i < map.walls.size(); ++i) {
+    const WallView& v = walls_[i];
+    if (!v.visible) continue;
+    const double df = v.f2 - v.f1, dl = v.l2 - v.l1;
+    for (int x = v.x_first; x <= v.x_last; ++x) {
+      const std::size_t xi = static_cast<std::size_t>(x);
+      const double t = column_tan_[xi];
+      const double den = dl - t * df;
+      if (den == 0.0) continue;
+      const double u = (t * v.f1 - v.l1) / den;  // ray l = t f meets a + u (b - a)
+      if (u < -1e-9 || u > 1.0 + 1e-9) continue;
+      const double depth = v.f1 + u * df;
+      if (depth > kNear && depth < wall_depth_[xi]) {
+        wall_depth_[xi] = depth;
+        wall_index_[xi] = static_cast<int>(i);
+        wall_u_[xi] = std::clamp(u, 0.0, 1.0) * map_->length[i] + map.walls[i].x_offset;
+      }
+    }
+  }
+  // Wall columns: top-aligned to the ceiling, 128-tall textures tiled vertically (section 1.5).
+  const Picture& tex = *map_->texture;
+  const int th = tex.height, tw = tex.width;
+  const bool pow2_h = (th & (th - 1)) == 0;
+  const int base_light = (map.light >> kLightSegShift) + scene.extralight;
+  const int vh = view_height_;
+  const double eye = scene.view_z, cy = center_y_;
+  std::uint8_t* frame = frame_.data();
+  for (int x = 0; x < w; ++x) {
+    const std::size_t xi = static_cast<std::size_t>(x);
+    const double depth = wall_depth_[xi];
+    if (wall_index_[xi] < 0) {  // nothing hit (view outside the map): flats meet at the horizon
+      const int h = std::clamp(static_cast<int>(std::ceil(cy - 0.5)), 0, vh);
+      ceiling_end_[xi] = h;
+      floor_start_[xi] = h;
+      continue;
+    }
+    const double top = cy - focal_y_ * (map.ceiling_z - eye) / depth;
+    const double bottom = cy - focal_y_ * (map.floor_z - eye) / depth;
+    // Rows whose centre lies in [top, bottom).
+    const int y0 = std::clamp(static_cast<int>(std::ceil(top - 0.5)), 0, vh);
+    const int y1 = std::clamp(static_cast<int>(std::ceil(bottom - 0.5)), y0, vh);
+    ceiling_end_[xi] = y0;
+    floor_start_[xi] = y1;
+    if (y1 <= y0) continue;
+    int col = static_cast<int>(std::floor(wall_u_[xi])) % tw;
+    if (col < 0) col += tw;
+    const std::uint8_t* texcol = tex.pixels.data() + static_cast<std::size_t>(col) * static_cast<std::size_t>(th);
+    const std::uint8_t* cmap =
+        art_->colormap(scale_light(base_light + map_->contrast[static_cast<std::size_t>(wall_index_[xi])], depth)).data();
+    const double step = depth / focal_y_;  // texels per row
+    const double v0 = (map.ceiling_z - eye) + (y0 + 0.5 - cy) * step;
+    std::uint32_t frac = to_fixed(v0);
+    const std::uint32_t dfrac = to_fixed(step);
+    std::uint8_t* dst = frame + static_cast<std::size_t>(y0) * static_cast<std::size_t>(w) + xi;
+    if (pow2_h) {
+      const std::uint32_t mask = static_cast<std::uint32_t>(th - 1);
+      for (int y = y0; y < y1; ++y, dst += w, frac += dfrac) *dst = cmap[texcol[(frac >> 16) & mask]];
+    } else {
+      for (int y = y0; y < y1; ++y, dst += w, frac += dfrac) {
+        *dst = cmap[texcol[(frac >> 16) % static_cast<std::uint32_t>(th)]];
+      }
+    }
+  }
+}
+
+void DoomRenderer::draw_flats(const DoomScene& scene) {
+  const DoomMap& map = *scene.map;
+  const int w = width_, vh = view_height_;
+  const double cy = center_y_, eye = scene.view_z;
+  const double c = std::cos(scene.view_angle), s = std::sin(scene.view_angle);
+  const int lightnum = (map.light >> kLightSegShift) + scene.extralight;
+  const std::uint8_t* floor_flat = map_->floor[(scene.level_tic / 8) % 3];
+  const std::uint8_t* ceiling_flat = map_->ceiling;
+  std::uint8_t* frame = frame_.data();
+  // One horizontal span of row y from column x1 to x2 (R_MapPlane): the row's depth is constant, so
+  // the light is too and the world position steps linearly across the row.
+  auto span = [&](int y, int x1, int x2, bool floor) {
+    const double rel = floor ? (y + 0.5 - cy) : (cy - (y + 0.5));
+    const double height = floor ? eye - map.floor_z : map.ceiling_z - eye;
+    const double depth = height * focal_y_ / std::max(rel, 0.25);
+    const std::uint8_t* cmap = art_->colormap(z_light(lightnum, depth)).data();
+    const std::uint8_t* flat = floor ? floor_flat : ceiling_flat;
+    // Flats are world-aligned: column = x & 63, row = -y & 63 (ds_xfrac = viewx + ..., ds_yfrac = -viewy - ...).
+    std::uint32_t xf = to_fixed(scene.view_x + depth * ray_x_[static_cast<std::size_t>(x1)]);
+    std::uint32_t yf = to_fixed(-(scene.view_y + depth * ray_y_[static_cast<std::size_t>(x1)]));
+    const std::uint32_t xs = to_fixed(depth * s / focal_x_);  // d(ray_x)/dx = s / focal_x
+    const std::uint32_t ys = to_fixed(depth * c / focal_x_);  // -d(ray_y)/dx = c / focal_x
+    std::uint8_t* dst = frame + static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
+    for (int x = x1; x <= x2; ++x, xf += xs, yf += ys) dst[x] = cmap[flat[((yf >> 10) & (63 * 64)) | ((xf >> 16) & 63)]];
+  };
+  // R_MakeSpans over the columns: a row's span opens where the plane starts covering it and closes
+  // where it stops, which handles the non-convex map's uneven wall heights.
+  int prev = vh;  // floor rows [prev, vh) of the previous column
+  for (int x = 0; x <= w; ++x) {
+    const int cur = x < w ? floor_start_[static_cast<std::size_t>(x)] : vh;
+    for (int y = prev; y < cur; ++y) span(y, span_start_[static_cast<std::size_t>(y)], x - 1, true);
+    for (int y = cur; y < prev; ++y) span_start_[static_cast<std::size_t>(y)] = x;
+    prev = cur;
+  }
+  prev = 0;  // ceiling rows [0, prev)
+  for (int x = 0; x <= w; ++x) {
+    const int cur = x < w ? ceiling_end_[static_cast<std::size_t>(x)] : 0;
+    for (int y = cur; y < prev; ++y) span(y, span_start_[static_cast<std::size_t>(y)], x - 1, false);
+    for (int y = prev; y < cur; ++y) span_start_[static_cast<std::size_t>(y)] = x;
+    prev = cur;
+  }
+}
+
+void DoomRenderer::draw_sprites(const DoomScene& scene) {
+  const double c = std::cos(scene.view_angle), s = std::sin(scene.view_angle);
+  order_.clear();
+  constexpr double kMinZ = 4.0;  // Doom's MINZ: things closer than this are not drawn
+  for (std::size_t i = 0; i < scene.things.size(); ++i) {
+    const SceneThing& t = scene.things[i];
+    const double depth = (t.x - scene.view_x) * c + (t.y - scene.view_y) * s;
+    if (depth >= kMinZ) order_.push_back({depth, static_cast<std::uint32_t>(i)});
+  }
+  // Far to near (R_SortVisSprites); equal depths keep the scene's order.
+  std::sort(order_.begin(), order_.end(), [](const SpriteOrder& a, const SpriteOrder& b) {
+    return a.depth != b.depth ? a.depth > b.depth : a.index < b.index;
+  });
+  const int w = width_, vh = view_height_;
+  const double cy = center_y_;
+  const int lightnum = (scene.map->light >> kLightSegShift) + scene.extralight;
+  std::uint8_t* frame = frame_.data();
+  for (const SpriteOrder& o : order_) {
+    const SceneThing& t = scene.things[o.index];
+    const SpriteFrame* fr = art_->sprite_frame(t.sprite, t.frame);
+    if (fr == nullptr) fr = art_->sprite_frame(t.sprite, 0);
+    if (fr == nullptr) continue;
+    const double dx = t.x - scene.view_x, dy = t.y - scene.view_y;
+    int rot = 0;
+    if (fr->rotates) {
+      // R_ProjectSprite: rot = (angle(viewer -> thing) - facing + 22.5 deg * 9) >> 29, i.e. the
+      // 45-degree sector of the thing's facing relative to the line of sight (0 = rotation 1, front).
+      double a = std::atan2(dy, dx) - t.angle + 9.0 * kPi / 8.0;
+      a -= 2.0 * kPi * std::floor(a / (2.0 * kPi));
+      rot = std::min(7, static_cast<int>(a / (kPi / 4.0)));
+    }
+    const Picture& p = art_->picture(fr->picture[static_cast<std::size_t>(rot)]);
+    const bool flip = fr->flip[static_cast<std::size_t>(rot)];
+    const double depth = o.depth;
+    const double lateral = -dx * s + dy * c;
+    const double xscale = focal_x_ / depth, yscale = focal_y_ / depth;
+    const double xc = w / 2.0 - lateral * xscale;
+    // The picture's origin (left offset) sits on the thing; mirrored, the offset counts from the right.
+    const double x_left = xc - (flip ? p.width - p.left_offset : p.left_offset) * xscale;
+    const double top = cy - (t.z + p.top_offset - scene.view_z) * yscale;
+    const int x0 = std::max(0, static_cast<int>(std::ceil(x_left - 0.5)));
+    const int x1 = std::min(w, static_cast<int>(std::ceil(x_left + p.width * xscale - 0.5)));
+    if (x0 >= x1) continue;
+    const std::uint8_t* cmap = art_->colormap(t.fullbright ? 0 : scale_light(lightnum, depth)).data();
+    const double inv_x = 1.0 / xscale;
+    const std::uint32_t dfrac = to_fixed(1.0 / yscale);
+    const std::size_t ph = static_cast<std::size_t>(p.height);
+    for (int x = x0; x < x1; ++x) {
+      if (depth >= wall_depth_[static_cast<std::size_t>(x)]) continue;  // behind the wall in this column
+      int col = static_cast<int>((x + 0.5 - x_left) * inv_x);
+      col = std::clamp(col, 0, p.width - 1);
+      if (flip) col = p.width - 1 - col;
+      const int ct = p.col_top[static_cast<std::size_t>(col)], cb = p.col_bottom[static_cast<std::size_t>(col)];
+      if (ct >= cb) continue;
+      const int y0 = std::max(0, static_cast<int>(std::ceil(top + ct * yscale - 0.5)));
+      const int y1 = std::min(vh, static_cast<int>(std::ceil(top + cb * yscale - 0.5)));
+      const std::uint8_t* pix = p.pixels.data() + static_cast<std::size_t>(col) * ph;
+      const std::uint8_t* opq = p.opaque.data() + static_cast<std::size_t>(col) * ph;
+      std::uint32_t frac = to_fixed((y0 + 0.5 - top) / yscale);
+      std::uint8_t* dst = frame + static_cast<std::size_t>(y0) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+      for (int y = y0; y < y1; ++y, dst += w, frac += dfrac) {
+        const std::size_t r = std::min<std::size_t>(frac >> 16, ph - 1);
+        if (opq[r]) *dst = cmap[pix[r]];
+      }
+    }
+  }
+}
+
+void DoomRenderer::draw_weapon(const DoomScene& scene) {
+  const SceneWeapon& wp = scene.weapon;
+  const Picture* gun = pics_.gun[std::min<std::size_t>(wp.frame, 4)];
+  const Picture* flash = wp.flash ? pics_.flash : nullptr;
+  // psprites are lit by the brightest scale step of the sector light (spritelights[MAXLIGHTSCALE-1]);
+  // the flash is fullbright.
+  const int lightnum = std::clamp((scene.map->light >> kLightSegShift) + scene.extralight, 0, kLightLevels - 1);
+  const int gun_map = std::clamp(start_map(lightnum) - (kMaxLightScale - 1) / kDistMap, 0, kNumColormaps - 1);
+  // R_DrawPSprite in the 320x200 system scaled to the frame: x1 = centerx + (sx - 160 - leftoffset)
+  // * W/320, top = centery + (sy - topoffset - BASEYCENTER 100) * 1.2 W/320.
+  const double xs = width_ / 320.0, ys = 1.2 * width_ / 320.0;
+  const int w = width_, vh = view_height_;
+  for (int layer = 0; layer < 2; ++layer) {
+    const Picture* p = layer == 0 ? gun : flash;
+    if (p == nullptr) continue;
+    const std::uint8_t* cmap = art_->colormap(layer == 0 ? gun_map : 0).data();
+    const double x_left = w / 2.0 + (wp.sx - 160.0 - p->left_offset) * xs;
+    const double top = center_y_ + (wp.sy - p->top_offset - 100.0) * ys;
+    const int x0 = std::max(0, static_cast<int>(std::ceil(x_left - 0.5)));
+    const int x1 = std::min(w, static_cast<int>(std::ceil(x_left + p->width * xs - 0.5)));
+    const int y0 = std::max(0, static_cast<int>(std::ceil(top - 0.5)));
+    const int y1 = std::min(vh, static_cast<int>(std::ceil(top + p->height * ys - 0.5)));
+    const std::size_t ph = static_cast<std::size_t>(p->height);
+    for (int x = x0; x < x1; ++x) {
+      const int col = std::clamp(static_cast<int>((x + 0.5 - x_left) / xs), 0, p->width - 1);
+      const std::uint8_t* pix = p->pixels.data() + static_cast<std::size_t>(col) * ph;
+      const std::uint8_t* opq = p->opaque.data() + static_cast<std::size_t>(col) * ph;
+      for (int y = y0; y < y1; ++y) {
+        const std::size_t r = std::min<std::size_t>(static_cast<std::size_t>(std::max(0.0, (y + 0.5 - top) / ys)), ph - 1);
+        if (opq[r]) frame_[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)] = cmap[pix[r]];
+      }
+    }
+  }
+}
+
+void DoomRenderer::draw_picture_320(const Picture* p, int x, int y) {
+  // V_DrawPatch into the 320x32 status-bar buffer (y in 320x200 screen rows, ST_Y = 168).
+  if (p == nullptr) return;
+  const int x0 = x - p->left_offset, y0 = y - p->top_offset - 168;
+  for (int cx = 0; cx < p->width; ++cx) {
+    const int sx = x0 + cx;
+    if (sx < 0 || sx >= 320) continue;
+    for (int cy = p->col_top[static_cast<std::size_t>(cx)]; cy < p->col_bottom[static_cast<std::size_t>(cx)]; ++cy) {
+      const int sy = y0 + cy;
+      const std::size_t i = static_cast<std::size_t>(cx) * static_cast<std::size_t>(p->height) + static_cast<std::size_t>(cy);
+      if (sy < 0 || sy >= 32 || !p->opaque[i]) continue;
+      bar_[static_cast<std::size_t>(sy) * 320 + static_cast<std::size_t>(sx)] = p->pixels[i];
+    }
+  }
+}
+
+void DoomRenderer::draw_number(int value, int x, int y, const std::array<const Picture*, 10>& font) {
+  // STlib_drawNum (3 digits): right-aligned so the last digit ends at x; a minus 8 px left of them.
+  if (font[0] == nullptr) return;
+  const int dw = font[0]->width;
+  const bool neg = value < 0;
+  int num = neg ? std::min(-value, 99) : std::min(value, 999);
+  if (num == 0) draw_picture_320(font[0], x - dw, y);
+  for (int digits = 3; num != 0 && digits > 0; --digits, num /= 10) {
+    x -= dw;
+    draw_picture_320(font[static_cast<std::size_t>(num % 10)], x, y);
+  }
+  if (neg) draw_picture_320(pics_.minus, x - 8, y);
+}
+
+void DoomRenderer::compose_status_bar(const SceneHud& hud) {
+  std::fill(bar_.begin(), bar_.end(), 0);
+  draw_picture_320(pics_.bar, 0, 168);
+  // st_stuff.c widget positions: ST_AMMOX 44, ST_HEALTHX 90, ST_ARMSBGX 104, ST_ARMSX 111 (+12, +10),
+  // ST_FACESX 143, ST_ARMORX 221, the ammo counts at 288 / maxima at 314, rows 173/179/185/191.
+  draw_number(hud.ammo, 44, 171, pics_.tall);
+  draw_number(hud.health, 90, 171, pics_.tall);
+  draw_picture_320(pics_.percent, 90, 171);
+  draw_picture_320(pics_.arms, 104, 168);
+  for (std::size_t i = 0; i < 6; ++i) {
+    const auto& font = hud.arms[i] ? pics_.yellow : pics_.gray;  // owned weapons in yellow
+    draw_picture_320(font[i + 2 < 10 ? i + 2 : 0], 111 + static_cast<int>(i % 3) * 12, 172 + static_cast<int>(i / 3) * 10);
+  }
+  const std::size_t pain = static_cast<std::size_t>(std::clamp(hud.face_pain, 0, 4));
+  const Picture* face = hud.health <= 0 ? pics_.dead
+                        : hud.face_ouch ? pics_.ouch[pain]
+                                        : pics_.straight[pain][static_cast<std::size_t>(std::clamp(hud.face_look, 0, 2))];
+  draw_picture_320(face, 143, 168);
+  draw_number(hud.armor, 221, 171, pics_.tall);
+  draw_picture_320(pics_.percent, 221, 171);
+  // Ammo of the four types and their maxima (no backpack): bullets, shells, rockets, cells.
+  constexpr int kRows[] = {173, 179, 185, 191};
+  constexpr int kMax[] = {200, 50, 50, 300};
+  for (int k = 0; k < 4; ++k) {
+    draw_number(k == 0 ? hud.ammo : 0, 288, kRows[k], pics_.yellow);
+    draw_number(kMax[k], 314, kRows[k], pics_.yellow);
+  }
+  // Scale the 320x32 bar to the frame's width and bar rows once per change of the values.
+  const int rows = status_bar_rows();
+  for (int y = 0; y < rows; ++y) {
+    const std::uint8_t* src = bar_.data() + static_cast<std::size_t>(bar_y_[static_cast<std::size_t>(y)]) * 320;
+    std::uint8_t* dst = bar_scaled_.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(width_);
+    for (int x = 0; x < width_; ++x) dst[x] = src[bar_x_[static_cast<std::size_t>(x)]];
+  }
+  bar_hud_ = hud;
+  bar_valid_ = true;
+}
+
+void DoomRenderer::draw_status_bar(const SceneHud& hud) {
+  if (!bar_valid_ || !same_hud(bar_hud_, hud)) compose_status_bar(hud);
+  std::memcpy(frame_.data() + static_cast<std::size_t>(view_height_) * static_cast<std::size_t>(width_), bar_scaled_.data(),
+              bar_scaled_.size());
+}
+
+void DoomRenderer::packed(std::span<double> out) const {
+  if (out.size() < frame_.size()) {
+    throw std::invalid_argument(fmt::format("DoomRenderer::packed: {} doubles for {} pixels", out.size(), frame_.size()));
+  }
+  const std::array<double, 256>& lut = art_->packed_palette(palette_);
+  const std::uint8_t* src = frame_.data();
+  double* dst = out.data();
+  for (std::size_t i = 0, n = frame_.size(); i < n; ++i) dst[i] = lut[src[i]];
+}
+
+void DoomRenderer::rgb(std::uint8_t* out) const {
+  const Palette& pal = art_->palette(palette_);
+  for (std::size_t i = 0, n = frame_.size(); i < n; ++i) {
+    const std::size_t p = 3 * std::size_t{frame_[i]};
+    out[3 * i] = pal[p];
+    out[3 * i + 1] = pal[p + 1];
+    out[3 * i + 2] = pal[p + 2];
+  }
+}
+
+void DoomRenderer::planar(std::uint8_t* out) const {
+  const Palette& pal = art_->palette(palette_);
+  const std::size_t n = frame_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t p = 3 * std::size_t{frame_[i]};
+    out[i] = pal[p];
+    out[n + i] = pal[p + 1];
+    out[2 * n + i] = pal[p + 2];
+  }
+}
+
+}  // namespace tpg::vizdoom
