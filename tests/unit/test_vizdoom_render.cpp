@@ -584,8 +584,8 @@ TEST(VizdoomRender, GoldenFramesInFallbackArt) {
   const std::uint64_t big_hash = fnv1a(big);
 
   // Pinned from this renderer; a deliberate change of the drawing updates them (and says so).
-  EXPECT_EQ(basic_hash, 3302975769554131428u);
-  EXPECT_EQ(fire_hash, 5463378900120040759u);
+  EXPECT_EQ(basic_hash, 9574925924128627827u);
+  EXPECT_EQ(fire_hash, 16461144452067690395u);
   EXPECT_EQ(dtc_hash, 16640994857376451306u);
   EXPECT_EQ(big_hash, 12726148364149626879u);
 }

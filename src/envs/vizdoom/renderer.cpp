@@ -404,9 +404,12 @@ void DoomRenderer::draw_weapon(const DoomScene& scene) {
       const int col = std::clamp(static_cast<int>((x + 0.5 - x_left) / xs), 0, p->width - 1);
       const std::uint8_t* pix = p->pixels.data() + static_cast<std::size_t>(col) * ph;
       const std::uint8_t* opq = p->opaque.data() + static_cast<std::size_t>(col) * ph;
-      for (int y = y0; y < y1; ++y) {
-        const std::size_t r = std::min<std::size_t>(static_cast<std::size_t>(std::max(0.0, (y + 0.5 - top) / ys)), ph - 1);
-        if (opq[r]) frame_[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)] = cmap[pix[r]];
+      std::uint32_t frac = to_fixed(std::max(0.0, (y0 + 0.5 - top) / ys));
+      const std::uint32_t dfrac = to_fixed(1.0 / ys);
+      std::uint8_t* dst = frame_.data() + static_cast<std::size_t>(y0) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+      for (int y = y0; y < y1; ++y, dst += w, frac += dfrac) {
+        const std::size_t r = std::min<std::size_t>(frac >> 16, ph - 1);
+        if (opq[r]) *dst = cmap[pix[r]];
       }
     }
   }
