@@ -309,6 +309,15 @@ TEST(VizdoomRules, StrafeDistancesAndTopSpeeds) {
   }
   EXPECT_NEAR(c.player().y - yr, 77.0, 1.0);
   EXPECT_NEAR(coast, 49, 1);
+  // Both strafe keys cancel: the same as holding no key (no thrust, and the stop rule applies).
+  for (int i = 0; i < 10; ++i) c.tic(kR);
+  DoomGame none = c;
+  for (int i = 0; i < 60; ++i) {
+    c.tic(kL | kR);
+    none.tic(0);
+    ASSERT_EQ(c.player().y, none.player().y) << i;
+  }
+  EXPECT_EQ(c.player().vy, 0.0);
   // Top speeds: the per-tic step after n tics is v_max (1 - 0.90625^n), v_max = thrust / (1 - 0.90625):
   // 8.333 forward, 8.0 strafing.
   DoomGame f(Scenario::kHealthGathering);

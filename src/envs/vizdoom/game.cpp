@@ -106,7 +106,8 @@ void DoomGame::run_tic(std::uint32_t buttons) {
   const std::uint32_t first_new = next_serial_;
   player_think(buttons);
   if (!player_.dead) {
-    const bool move_keys = held(buttons, kMoveForward) || held(buttons, kMoveLeft) || held(buttons, kMoveRight);
+    // "No move key" means forwardmove == sidemove == 0: MOVE_LEFT with MOVE_RIGHT cancel to none.
+    const bool move_keys = held(buttons, kMoveForward) || held(buttons, kMoveLeft) != held(buttons, kMoveRight);
     player_xy_movement(move_keys);
   }
   for (std::size_t i = 0; i < mobj_end_; ++i) {
