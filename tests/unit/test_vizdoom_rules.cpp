@@ -750,6 +750,73 @@ TEST(VizdoomRules, MonstersAttackThePlayer) {
   EXPECT_LE(sc.palette, 8);
 }
 
+TEST(VizdoomRules, AttackCycles) {
+  // Demon: a bite every 24 tics (8 + 8 + 8) while in range; chainsaw marine: a saw every 4 tics.
+  // The player shoots the nearest monster (so the demons die first and the marines get close).
+  std::map<std::uint32_t, std::vector<std::uint32_t>> bites;
+  std::map<std::uint32_t, std::vector<std::uint32_t>> saws;
+  for (std::uint64_t seed = 0; seed < 4; ++seed) {
+    DoomGame g(Scenario::kDefendCenter);
+    g.new_episode(seed);
+    std::map<std::uint32_t, StateId> last;
+    while (!g.finished()) {
+      g.tic(aim_and_fire(g));
+      for (const Mobj& m : g.mobjs()) {
+        if (!m.active) continue;
+        const std::uint32_t key = static_cast<std::uint32_t>(seed << 24) + m.serial;
+        if (m.state != last[key] || m.tics == kStates[m.state].tics) {
+          if (m.state == kSSargAtk3 && m.tics == 8) bites[key].push_back(g.level_tic());
+          if (m.state == kSPlaySaw2 && m.tics == 4) saws[key].push_back(g.level_tic());
+        }
+        last[key] = m.state;
+      }
+    }
+  }
+  int demon_24 = 0;
+  for (const auto& [serial, t] : bites) {
+    for (std::size_t i = 1; i < t.size(); ++i) {
+      EXPECT_GE(t[i] - t[i - 1], 24u);
+      demon_24 += t[i] - t[i - 1] == 24;
+    }
+  }
+  EXPECT_GT(demon_24, 0);
+  int saw_4 = 0;
+  for (const auto& [serial, t] : saws) {
+    for (std::size_t i = 1; i < t.size(); ++i) {
+      EXPECT_GE(t[i] - t[i - 1], 4u);
+      saw_4 += t[i] - t[i - 1] == 4;
+    }
+  }
+  EXPECT_GT(saw_4, 0);
+
+  // Imp: the throw comes 16 tics (8 + 8 of A_FaceTarget) after the attack starts, facing the player.
+  DoomGame tc(Scenario::kTakeCover);
+  tc.new_episode(4);
+  std::map<std::uint32_t, std::uint32_t> atk_start;
+  int throws = 0;
+  while (!tc.finished()) {
+    std::uint32_t newest = 0;
+    for (const Mobj& m : tc.mobjs()) newest = std::max(newest, m.active ? m.serial : 0u);
+    tc.tic(0);
+    for (const Mobj& m : tc.mobjs()) {
+      if (!m.active) continue;
+      if (m.kind == MobjKind::kImp && m.state == kSTrooAtk1 && m.tics == 8) atk_start[m.serial] = tc.level_tic();
+      if (m.kind == MobjKind::kImpBall && m.serial > newest && m.missile) {
+        // The shooter: the imp in its throw frame at the ball's spawn point.
+        for (const Mobj& imp : tc.mobjs()) {
+          if (!imp.active || imp.kind != MobjKind::kImp || imp.state != kSTrooAtk3) continue;
+          if (imp.serial != m.source_serial) continue;
+          EXPECT_EQ(tc.level_tic() - atk_start[imp.serial], 16u);
+          EXPECT_EQ(imp.angle_bam, m.angle_bam);
+          EXPECT_NEAR(m.y - imp.y, 5.0 * std::sin(m.angle), 1e-9);  // moved half a step on at once
+          ++throws;
+        }
+      }
+    }
+  }
+  EXPECT_GE(throws, 3);
+}
+
 TEST(VizdoomRules, MapsAreClosedAndWoundClockwise) {
   for (std::size_t i = 0; i < kScenarioCount; ++i) {
     DoomGame g(static_cast<Scenario>(i));
