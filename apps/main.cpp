@@ -18,6 +18,10 @@
 #include "tpg/graph/complexity.hpp"
 #include "tpg/io/files.hpp"
 #include "tpg/render/bipedal_render.hpp"
+#include "tpg/render/vizdoom_render.hpp"
+#include "tpg/envs/vizdoom/renderer.hpp"
+#include "tpg/envs/vizdoom/scripted_policies.hpp"
+#include "tpg/envs/vizdoom/vizdoom_env.hpp"
 #include "tpg/version.hpp"
 
 #include "analyze.hpp"
@@ -81,7 +85,13 @@ int cmd_train(const std::string& config_path, const std::string& resume_dir, std
   if (g_stop)
     fmt::print(stderr, "stopped by signal; checkpoint written, resume with: tpg train --resume {}\n",
                trainer->out_dir().string());
-  fmt::print(stderr, "champion: {}\n", (trainer->out_dir() / "champion.json").string());
+  const std::filesystem::path champion = trainer->out_dir() / "champion.json";
+  // During the first SBBr phase of TPGr+SBBr no TPG generation has run yet, so there is no champion.
+  if (std::filesystem::exists(champion))
+    fmt::print(stderr, "champion: {}\n", champion.string());
+  else
+    fmt::print(stderr, "no champion yet (no TPG generation has run; the SBBr phase's best agents are in {})\n",
+               (trainer->out_dir() / "top").string());
   return g_stop ? 130 : 0;
 }
 
@@ -238,6 +248,115 @@ int render_champion_on(const tpg::AgentFile& f, std::uint32_t episodes, std::uin
   return render_champion(Walker(spec.params), f, episodes, seed, json, dir);
 }
 
+bool is_vizdoom(const std::string& env_id) { return env_id.rfind("Vizdoom", 0) == 0 && tpg::is_env_id(env_id); }
+
+tpg::vizdoom::Scenario vizdoom_scenario(const std::string& env_id) {
+  for (const tpg::vizdoom::ScenarioConfig& c : tpg::vizdoom::kScenarioConfigs)
+    if (c.id == env_id) return c.scenario;
+  throw std::invalid_argument("not a ViZDoom scenario: " + env_id);
+}
+
+// Draws a ViZDoom episode frame by frame (after reset and after every step) when `dir` is set.
+class VizdoomFrames {
+ public:
+  VizdoomFrames(const std::string& dir, std::uint32_t episodes, std::uint64_t episode_seed, std::uint32_t frame_skip)
+      : dir_(episodes == 1 || dir.empty() ? dir
+                                          : (std::filesystem::path(dir) / fmt::format("episode_{}", episode_seed)).string()),
+        frame_skip_(frame_skip) {}
+  void operator()(const tpg::VizdoomEnv& env) {
+    if (dir_.empty()) return;
+    const tpg::vizdoom::DoomRenderer& r = env.renderer();
+    if (!rec_) {
+      tpg::VizdoomRenderOptions opt;
+      opt.fps = 35.0 / frame_skip_;
+      opt.scale = r.width() >= 320 ? 1 : 2;
+      rec_ = std::make_unique<tpg::VizdoomEpisodeRecorder>(dir_, r.width(), r.height(), opt);
+      rgb_.resize(static_cast<std::size_t>(r.width()) * r.height() * 3);
+    }
+    r.rgb(rgb_.data());
+    rec_->record(rgb_.data());
+  }
+  void finish() {
+    if (!rec_) return;
+    rec_->finish();
+    fmt::print(stderr, "rendered {} frames into {}\n", rec_->frames(), dir_);
+  }
+
+ private:
+  std::string dir_;
+  std::uint32_t frame_skip_;
+  std::unique_ptr<tpg::VizdoomEpisodeRecorder> rec_;
+  std::vector<std::uint8_t> rgb_;
+};
+
+// A ViZDoom scenario with a built-in policy: idle (no button), random (each of the task's buttons
+// pressed with probability 1/2 per step, from the stream (seed, kEnvAction)), scripted
+// (tpg/envs/vizdoom/scripted_policies.hpp). The summary adds the kill count and the final health.
+int play_vizdoom(const std::string& env_id, const std::string& policy, std::uint32_t episodes, std::uint64_t seed,
+                 bool json, const std::string& dir) {
+  if (policy != "idle" && policy != "random" && policy != "scripted")
+    throw std::invalid_argument("--policy for " + env_id + " is idle, random, scripted or a CHAMPION file, not '" +
+                                policy + "'");
+  tpg::VizdoomEnv env(vizdoom_scenario(env_id), {});
+  const tpg::vizdoom::ScriptedPolicy scripted(env.scenario());
+  std::vector<double> obs(env.info().observation.dim);
+  std::vector<double> returns;
+  std::vector<std::uint32_t> lengths;
+  for (std::uint32_t k = 0; k < episodes; ++k) {
+    tpg::Rng rng = tpg::make_stream(seed + k, tpg::Purpose::kEnvAction, 0, 0);
+    VizdoomFrames frames(dir, episodes, seed + k, env.frame_skip());
+    env.reset(seed + k, obs);
+    frames(env);
+    double ret = 0;
+    std::uint32_t len = 0;
+    while (len < env.info().max_episode_steps) {
+      tpg::Action a;
+      if (policy == "random")
+        a.buttons = rng.next_uint64() & env.config().buttons;
+      else if (policy == "scripted")
+        a.buttons = scripted(env.game());
+      const tpg::StepResult s = env.step(a, obs);
+      frames(env);
+      ret += s.reward;
+      ++len;
+      if (s.terminated || s.truncated) break;
+    }
+    frames.finish();
+    returns.push_back(ret);
+    lengths.push_back(len);
+  }
+  print_summary(returns, lengths, json);
+  return 0;
+}
+
+// A champion trained on a ViZDoom scenario, played by run_episode (as `tpg eval` scores it) with the
+// frames drawn by the step hook.
+int render_vizdoom_champion(const tpg::AgentFile& f, std::uint32_t episodes, std::uint64_t seed, bool json,
+                            const std::string& dir) {
+  if (f.config.env.periodic_inputs != tpg::PeriodicInputs::kNone)
+    throw std::invalid_argument("--render of a ViZDoom champion with periodic inputs is not supported");
+  tpg::VizdoomEnv env(vizdoom_scenario(f.config.env.id), f.config.env.params);
+  const tpg::Policy p = tpg::agent_policy(f.graph, f.root, f.config);
+  tpg::ExecutionContext ctx;
+  std::vector<double> obs(env.info().observation.dim);
+  std::vector<double> returns;
+  std::vector<std::uint32_t> lengths;
+  for (std::uint32_t k = 0; k < episodes; ++k) {
+    tpg::EvalJob job;
+    job.env = f.config.env;
+    job.seed = seed + k;
+    job.max_steps = f.config.frames;
+    VizdoomFrames frames(dir, episodes, seed + k, env.frame_skip());
+    tpg::NullTracer tracer;
+    const tpg::EvalResult r = tpg::run_episode(env, p, ctx, obs, job, tracer, std::ref(frames));
+    frames.finish();
+    returns.push_back(r.episode_return);
+    lengths.push_back(r.length);
+  }
+  print_summary(returns, lengths, json);
+  return 0;
+}
+
 // Uniform random actions from the stream (seed, kEnvAction) of each episode's seed.
 auto random_policy(std::uint64_t episode_seed) {
   return [rng = tpg::make_stream(episode_seed, tpg::Purpose::kEnvAction, 0, 0)](
@@ -372,14 +491,15 @@ int main(int argc, char** argv) {
   std::uint64_t play_seed = 0;
   bool play_json = false;
   play->add_option("env", env_id, "Gymnasium id, e.g. CartPole-v1")->required();
-  play->add_option("--policy", policy, "random | heuristic (BipedalWalker) | CHAMPION file");
+  play->add_option("--policy", policy,
+                   "random | heuristic (BipedalWalker) | idle, scripted (Vizdoom*) | CHAMPION file");
   play->add_option("--episodes", play_episodes, "Number of episodes")
       ->check(CLI::Range(1u, std::numeric_limits<std::uint32_t>::max()));
   play->add_option("--seed", play_seed, "First Gymnasium seed");
   play->add_flag("--json", play_json, "JSON output");
   std::string render_dir;
   play->add_option("--render", render_dir,
-                   "BipedalWalker only: write frame PNGs, strip.png and episode.gif into DIR "
+                   "BipedalWalker and Vizdoom*: write frame PNGs, strip.png or sheet.png, and episode.gif into DIR "
                    "(DIR/episode_<seed>/ for several episodes)");
 
   auto* inspect = app.add_subcommand("inspect", "Complexity of a champion and a Graphviz drawing");
@@ -405,8 +525,18 @@ int main(int argc, char** argv) {
     }
     if (*play) {
       const bool render = !render_dir.empty();
+      if (is_vizdoom(env_id)) {
+        if (policy == "idle" || policy == "random" || policy == "scripted")
+          return play_vizdoom(env_id, policy, play_episodes, play_seed, play_json, render_dir);
+        const tpg::AgentFile f = tpg::read_agent_file(policy);
+        if (f.config.env.id != env_id)
+          throw std::invalid_argument(fmt::format("{} was trained on {}, not {}", policy, f.config.env.id, env_id));
+        return render ? render_vizdoom_champion(f, play_episodes, play_seed, play_json, render_dir)
+                      : play_agent(f, play_episodes, play_seed, play_json);
+      }
       if (render && env_id != tpg::BipedalWalker::kId && env_id != tpg::BipedalWalkerHardcore::kId)
-        throw std::invalid_argument("--render draws BipedalWalker-v3 and BipedalWalkerHardcore-v3 only, not " + env_id);
+        throw std::invalid_argument("--render draws BipedalWalker-v3, BipedalWalkerHardcore-v3 and Vizdoom*, not " +
+                                    env_id);
       if (policy == "random")
         return render ? play_rendered(env_id, play_episodes, play_seed, play_json, render_dir, random_policy)
                       : play_builtin(env_id, play_episodes, play_seed, play_json, random_policy);

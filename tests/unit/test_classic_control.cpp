@@ -415,8 +415,17 @@ std::string error_of(const tpg::EnvSpec& spec) {
 }
 
 TEST(EnvRegistry, IdsInfoAndSpaces) {
-  const std::vector<std::string> expected{"Acrobot-v1",  "BipedalWalker-v3",         "BipedalWalkerHardcore-v3",
-                                          "CartPole-v1", "MountainCarContinuous-v0", "Pendulum-v1"};
+  const std::vector<std::string> expected{"Acrobot-v1",
+                                          "BipedalWalker-v3",
+                                          "BipedalWalkerHardcore-v3",
+                                          "CartPole-v1",
+                                          "MountainCarContinuous-v0",
+                                          "Pendulum-v1",
+                                          "VizdoomBasic-v0",
+                                          "VizdoomDefendCenter-v0",
+                                          "VizdoomDefendLine-v0",
+                                          "VizdoomHealthGathering-v0",
+                                          "VizdoomTakeCover-v0"};
   EXPECT_EQ(tpg::env_ids(), expected);
   for (const std::string& id : expected) {
     EXPECT_TRUE(tpg::is_env_id(id));

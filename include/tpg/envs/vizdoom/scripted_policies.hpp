@@ -1,0 +1,29 @@
+#pragma once
+// Reference policies for the five scenarios (issue 5 item 3): simple hand-written controllers that
+// read the game state directly (privileged information). They are yardsticks for the simulator's
+// rules, not agents: their mean scores over 100 seeds are recorded in docs/fidelity.md next to the
+// spec's expected values. Each returns the buttons to hold for the next step.
+
+#include <cstdint>
+
+#include "tpg/envs/vizdoom/scenario.hpp"
+
+namespace tpg::vizdoom {
+
+class DoomGame;
+
+/// Basic: strafe until the Cacodemon is in line (allowing for the coasting distance), then fire.
+/// Defend the Center / Defend the Line: turn toward the nearest monster (Defend the Line: walking
+/// demons first), fire when the shot would hit it. Health Gathering: walk forward, turning toward
+/// the nearest medikit. Take Cover: strafe away from the fireball that will pass closest.
+class ScriptedPolicy {
+ public:
+  explicit ScriptedPolicy(Scenario s) : scenario_(s) {}
+  /// Buttons (bits of Button) for the next step of `game`.
+  std::uint32_t operator()(const DoomGame& game) const;
+
+ private:
+  Scenario scenario_;
+};
+
+}  // namespace tpg::vizdoom

@@ -1,0 +1,88 @@
+// The ViZDoom scenarios as environments: frame skip, rewards and episode ends of ViZDoom's
+// make_action (vizdoom-scenarios.md 1.1), the observation packing of thesis section 5.1.
+
+#include "tpg/envs/vizdoom/vizdoom_env.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "tpg/envs/vizdoom/art.hpp"
+#include "tpg/envs/vizdoom/game.hpp"
+#include "tpg/envs/vizdoom/renderer.hpp"
+
+namespace tpg {
+namespace {
+
+/// An integer parameter in [lo, hi]; throws naming the parameter, the environment and the range.
+std::uint32_t integer_param(const std::map<std::string, double>& params, const std::string& key, std::uint32_t dflt,
+                            std::uint32_t lo, std::uint32_t hi, std::string_view env_id) {
+  const auto it = params.find(key);
+  if (it == params.end()) return dflt;
+  const double v = it->second;
+  if (!std::isfinite(v) || v != std::floor(v) || v < lo || v > hi)
+    throw std::invalid_argument(
+        fmt::format("{}: parameter '{}' = {} must be an integer in [{}, {}]", env_id, key, v, lo, hi));
+  return static_cast<std::uint32_t>(v);
+}
+
+}  // namespace
+
+VizdoomEnv::VizdoomEnv(vizdoom::Scenario scenario, const std::map<std::string, double>& params)
+    : scenario_(scenario) {
+  const vizdoom::ScenarioConfig& cfg = vizdoom::scenario_config(scenario);
+  for (const auto& [key, value] : params)
+    if (key != "frame_skip" && key != "timeout" && key != "width")
+      throw std::invalid_argument(fmt::format(
+          "{}: unknown parameter '{}' (= {}); accepted: frame_skip, timeout, width", cfg.id, key, value));
+  frame_skip_ = integer_param(params, "frame_skip", kDefaultFrameSkip, 1, 1000, cfg.id);
+  const std::uint32_t timeout = integer_param(params, "timeout", 0, 0, 1u << 30, cfg.id);
+  const std::uint32_t width = integer_param(params, "width", 160, 160, 320, cfg.id);
+  if (width != 160 && width != 320)
+    throw std::invalid_argument(fmt::format("{}: parameter 'width' = {} must be 160 or 320", cfg.id, width));
+  const std::uint32_t height = width * 3 / 4;
+
+  vizdoom::GameOptions opt;
+  opt.timeout = timeout;
+  game_ = std::make_unique<vizdoom::DoomGame>(scenario, opt);
+  renderer_ = std::make_unique<vizdoom::DoomRenderer>(vizdoom::default_art(), static_cast<int>(width),
+                                                      static_cast<int>(height));
+
+  const std::uint32_t cap = timeout != 0 ? timeout : cfg.default_cap;
+  info_.id = std::string(cfg.id);
+  info_.observation.dim = static_cast<std::size_t>(width) * height;
+  info_.observation.low.assign(info_.observation.dim, 0.0);
+  info_.observation.high.assign(info_.observation.dim, 16777215.0);
+  info_.action = ActionSpace::multi_button(vizdoom::kButtonCount);
+  // ceil(T / k) decisions give exactly T tics of control (1.1).
+  info_.max_episode_steps = (cap + frame_skip_ - 1) / frame_skip_;
+}
+
+VizdoomEnv::~VizdoomEnv() = default;
+VizdoomEnv::VizdoomEnv(VizdoomEnv&&) noexcept = default;
+VizdoomEnv& VizdoomEnv::operator=(VizdoomEnv&&) noexcept = default;
+
+void VizdoomEnv::observe(std::span<double> obs) {
+  game_->scene(scene_);
+  renderer_->render(scene_);
+  renderer_->packed(obs);
+}
+
+void VizdoomEnv::reset(std::uint64_t seed, std::span<double> obs) {
+  game_->new_episode(seed);
+  observe(obs);
+}
+
+StepResult VizdoomEnv::step(const Action& a, std::span<double> obs) {
+  const std::uint32_t buttons = static_cast<std::uint32_t>(a.buttons) & config().buttons;
+  StepResult r;
+  for (std::uint32_t k = 0; k < frame_skip_ && !game_->finished(); ++k) r.reward += game_->tic(buttons);
+  if (game_->player_dead()) r.reward -= config().death_penalty;
+  r.terminated = game_->finished() && !game_->timed_out();
+  r.truncated = game_->timed_out() && !r.terminated;
+  observe(obs);
+  return r;
+}
+
+}  // namespace tpg

@@ -1,0 +1,178 @@
+// The ViZDoom scenarios as environments: spaces, parameters, frame skip, rewards and episode ends
+// of make_action (vizdoom-scenarios.md 1.1), the packed observation (thesis 5.1), masks, determinism.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "tpg/envs/registry.hpp"
+#include "tpg/envs/vizdoom/game.hpp"
+#include "tpg/envs/vizdoom/renderer.hpp"
+#include "tpg/envs/vizdoom/scripted_policies.hpp"
+#include "tpg/envs/vizdoom/vizdoom_env.hpp"
+
+namespace tpg {
+namespace {
+
+using vizdoom::Scenario;
+
+struct Episode {
+  double ret = 0.0;
+  std::uint32_t steps = 0;
+  StepResult last;
+  std::vector<double> final_obs;
+  std::uint64_t frames_hash = 1469598103934665603ull;  ///< FNV-1a over every observation of the episode
+};
+
+void hash_into(std::uint64_t& h, const std::vector<double>& obs) {
+  for (double v : obs) h = (h ^ static_cast<std::uint64_t>(v)) * 1099511628211ull;
+}
+
+/// Plays with a fixed button mask (or a per-step function) until the episode ends.
+template <class Buttons>
+Episode play(VizdoomEnv& env, std::uint64_t seed, Buttons buttons) {
+  Episode e;
+  std::vector<double> obs(env.info().observation.dim);
+  env.reset(seed, obs);
+  hash_into(e.frames_hash, obs);
+  while (e.steps < env.info().max_episode_steps) {
+    Action a;
+    a.buttons = buttons(env, e.steps);
+    e.last = env.step(a, obs);
+    e.ret += e.last.reward;
+    hash_into(e.frames_hash, obs);
+    ++e.steps;
+    if (e.last.terminated || e.last.truncated) break;
+  }
+  e.final_obs = obs;
+  return e;
+}
+
+auto idle = [](const VizdoomEnv&, std::uint32_t) -> std::uint64_t { return 0; };
+
+TEST(VizdoomEnv, RegisteredWithTheSpacesOfSection0) {
+  for (const vizdoom::ScenarioConfig& c : vizdoom::kScenarioConfigs) {
+    ASSERT_TRUE(is_env_id(std::string(c.id))) << c.id;
+    const EnvInfo info = env_info(EnvSpec{std::string(c.id), {}});
+    EXPECT_EQ(info.observation.dim, 160u * 120u);
+    EXPECT_EQ(info.observation.high[0], 16777215.0);
+    EXPECT_EQ(info.action.kind, SpaceKind::kMultiButton);
+    EXPECT_EQ(info.action.dim, 6u);
+    // ceil(T / 4) decisions: Basic 300 tics -> 75, the others 2100 (cfg or cap) -> 525.
+    EXPECT_EQ(info.max_episode_steps, c.scenario == Scenario::kBasic ? 75u : 525u) << c.id;
+  }
+}
+
+TEST(VizdoomEnv, ParametersAreCheckedByName) {
+  EXPECT_EQ(VizdoomBasic({{"width", 320}}).info().observation.dim, 320u * 240u);
+  EXPECT_EQ(VizdoomTakeCover({{"timeout", 1000}, {"frame_skip", 1}}).info().max_episode_steps, 1000u);
+  try {
+    VizdoomBasic({{"frameskip", 4}});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'frameskip'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("frame_skip"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(VizdoomBasic({{"frame_skip", 0}}), std::invalid_argument);
+  EXPECT_THROW(VizdoomBasic({{"frame_skip", 2.5}}), std::invalid_argument);
+  EXPECT_THROW(VizdoomBasic({{"width", 200}}), std::invalid_argument);
+}
+
+TEST(VizdoomEnv, BasicIdleIsMinus300OverExactly300Tics) {
+  for (std::uint32_t k : {1u, 4u, 7u}) {
+    VizdoomBasic env({{"frame_skip", k}});
+    const Episode e = play(env, 3, idle);
+    EXPECT_DOUBLE_EQ(e.ret, -300.0) << "frame skip " << k;
+    EXPECT_EQ(e.steps, (300 + k - 1) / k);
+    EXPECT_TRUE(e.last.truncated);
+    EXPECT_FALSE(e.last.terminated);
+    EXPECT_EQ(env.game().tics(), 300u);
+  }
+}
+
+TEST(VizdoomEnv, FrameSkipSumsTheRewardsOfTheTicsHeld) {
+  // Strafing and firing with frame skip 4 equals frame skip 1 with every action held 4 times.
+  auto pattern = [](std::uint32_t tic) -> std::uint64_t {
+    const std::uint32_t phase = (tic / 12) % 4;
+    return phase == 0 ? vizdoom::button_bit(vizdoom::kMoveLeft)
+           : phase == 1 ? vizdoom::button_bit(vizdoom::kAttack)
+           : phase == 2 ? vizdoom::button_bit(vizdoom::kMoveRight) | vizdoom::button_bit(vizdoom::kAttack)
+                        : 0;
+  };
+  for (std::uint64_t seed : {1u, 2u, 5u}) {
+    VizdoomBasic skip4({{"frame_skip", 4}}), skip1({{"frame_skip", 1}});
+    const Episode a = play(skip4, seed, [&](const VizdoomEnv&, std::uint32_t s) { return pattern(4 * s); });
+    const Episode b = play(skip1, seed, [&](const VizdoomEnv&, std::uint32_t s) { return pattern(s - s % 4); });
+    EXPECT_DOUBLE_EQ(a.ret, b.ret) << seed;
+    EXPECT_EQ(skip4.game().tics(), skip1.game().tics()) << seed;
+    EXPECT_EQ(a.last.terminated, b.last.terminated) << seed;
+    // A kill ends the episode before the last tic of the step when it lands mid-step; the frames
+    // then differ only if the step stopped at another tic, which the equal tic counts exclude.
+    EXPECT_EQ(a.final_obs, b.final_obs) << seed;
+  }
+}
+
+TEST(VizdoomEnv, DeathPenaltyIsChargedOnTheLastStep) {
+  // Health Gathering idle: +1 per tic lived, -100 at death (vizdoom-scenarios.md 2.4).
+  VizdoomHealthGathering env;
+  const Episode e = play(env, 11, idle);
+  EXPECT_TRUE(e.last.terminated);
+  EXPECT_TRUE(env.game().player_dead());
+  EXPECT_DOUBLE_EQ(e.ret, static_cast<double>(env.game().tics()) - 100.0);
+  EXPECT_LT(e.last.reward, 0.0);
+}
+
+TEST(VizdoomEnv, ButtonsOutsideTheTaskAreIgnored) {
+  // Basic has MOVE_LEFT, MOVE_RIGHT, ATTACK: turning and walking forward change nothing.
+  VizdoomBasic a, b;
+  const Episode idle_ep = play(a, 4, idle);
+  const Episode masked = play(b, 4, [](const VizdoomEnv&, std::uint32_t) -> std::uint64_t {
+    return vizdoom::button_bit(vizdoom::kTurnLeft) | vizdoom::button_bit(vizdoom::kMoveForward) | (1u << 9);
+  });
+  EXPECT_EQ(idle_ep.ret, masked.ret);
+  EXPECT_EQ(idle_ep.final_obs, masked.final_obs);
+}
+
+TEST(VizdoomEnv, ObservationIsThePackedRgbFrame) {
+  VizdoomDefendCenter env;
+  std::vector<double> obs(env.info().observation.dim);
+  env.reset(0, obs);
+  std::vector<std::uint8_t> rgb(obs.size() * 3);
+  env.renderer().rgb(rgb.data());
+  for (std::size_t i = 0; i < obs.size(); i += 97)
+    ASSERT_EQ(obs[i], static_cast<double>((rgb[3 * i] << 16) | (rgb[3 * i + 1] << 8) | rgb[3 * i + 2])) << i;
+  std::size_t distinct = 0;
+  for (std::size_t i = 1; i < obs.size(); ++i) distinct += obs[i] != obs[i - 1];
+  EXPECT_GT(distinct, 500u);  // a picture, not a blank screen
+}
+
+TEST(VizdoomEnv, EpisodesArePureFunctionsOfSeedAndActions) {
+  for (const vizdoom::ScenarioConfig& c : vizdoom::kScenarioConfigs) {
+    VizdoomEnv x(c.scenario, {{"timeout", 400}}), y(c.scenario, {{"timeout", 400}}), z(c.scenario, {{"timeout", 400}});
+    auto rnd = [](const VizdoomEnv& env, std::uint32_t s) -> std::uint64_t { return (s * 2654435761u >> 7) & env.config().buttons; };
+    const Episode a = play(x, 21, rnd), b = play(y, 21, rnd), d = play(z, 22, rnd);
+    EXPECT_EQ(a.ret, b.ret) << c.id;
+    EXPECT_EQ(a.final_obs, b.final_obs) << c.id;
+    EXPECT_EQ(a.frames_hash, b.frames_hash) << c.id;
+    EXPECT_NE(a.frames_hash, d.frames_hash) << c.id << ": seeds 21 and 22 gave the same frames";
+  }
+}
+
+TEST(VizdoomEnv, ScriptedPoliciesBeatIdle) {
+  for (const vizdoom::ScenarioConfig& c : vizdoom::kScenarioConfigs) {
+    double idle_sum = 0, scripted_sum = 0;
+    for (std::uint64_t seed = 0; seed < 5; ++seed) {
+      VizdoomEnv a(c.scenario, {}), b(c.scenario, {});
+      const vizdoom::ScriptedPolicy policy(c.scenario);
+      idle_sum += play(a, seed, idle).ret;
+      scripted_sum += play(b, seed, [&](const VizdoomEnv& env, std::uint32_t) -> std::uint64_t {
+                        return policy(env.game());
+                      }).ret;
+    }
+    EXPECT_GT(scripted_sum, idle_sum) << c.id;
+  }
+}
+
+}  // namespace
+}  // namespace tpg
