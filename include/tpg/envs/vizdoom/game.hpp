@@ -14,6 +14,28 @@
 // NumpyGenerator per episode, seeded by new_episode(seed); there is no global or static mutable
 // state, so games run in parallel threads and an episode is a pure function of
 // (scenario, seed, buttons per tic). No allocation happens per tic: things live in a fixed array.
+// The generator is not Doom's P_Random table, so no episode matches a ViZDoom recording draw for
+// draw; the distributions (P_Random in 0..255, U(lo, hi) spawns) are the same.
+//
+// Order within a tic (P_Ticker): the player thinks (turn, thrust, view bob, the acid floor, the
+// weapon psprites, the flash counters), the player moves, every other thing thinks in slot order
+// (things spawned during the tic start next tic), then the scenario scripts run, then the map
+// time advances.
+//
+// Where the spec is silent and this file had to choose (each is also noted where it is coded):
+// - The weapon's first A_Raise runs on map tic 0 (the ENTER script's re-raise), so the pistol is
+//   ready on map tic 15, the 16th tic; in Basic the first possible shot lands on control tic 6.
+// - The player's slide along walls keeps the velocity along the wall in full (vanilla P_SlideMove
+//   also scales it by the unused fraction of the move); it stops 1e-7 units short of a wall.
+// - Against monsters the player does not slide, it falls back to P_SlideMove's stairstep.
+// - No infighting: monsters target only the player; a monster hit by another's fireball or saw
+//   takes the damage (and may die, which pays the kill script's reward) but does not retaliate.
+// - Things have no z collision (every body spans the fireballs' flight height of 32..40).
+// - A medikit is picked up only when the player moves onto it (P_TryMove touches specials).
+// - The ScriptedMarine's Pain state returns to See (ZDoom: Idle); with health 1 it never flinches.
+// - Palettes follow the brief: red = min((damagecount + 7) >> 3, 8), gold = min(8 + ((bonuscount
+//   + 7) >> 3), 12) (vanilla is one higher for both); the HUD's "ouch" face shows while the red
+//   flash of a hit of more than 20 lasts.
 
 #include <array>
 #include <cstdint>
