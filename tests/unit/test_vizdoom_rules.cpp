@@ -243,8 +243,16 @@ TEST(VizdoomRules, ShotWithoutHitLeavesPuffAndFlash) {
     }
   }
   EXPECT_TRUE(puff);
-  for (int i = 0; i < 8; ++i) g.tic(0);
-  g.scene(sc);
+  // PISF A lasts 7 tics from the shot, counted down once already on the shot's tic (the flash
+  // layer follows the weapon layer in P_MovePsprites): lit in 6 rendered frames in all.
+  int lit = 1;
+  for (int i = 0; i < 10; ++i) {
+    g.tic(0);
+    g.scene(sc);
+    EXPECT_EQ(sc.extralight == 1, sc.weapon.flash);
+    lit += sc.extralight;
+  }
+  EXPECT_EQ(lit, 6);
   EXPECT_EQ(sc.extralight, 0);
   EXPECT_FALSE(sc.weapon.flash);
 }
