@@ -525,9 +525,14 @@ int main(int argc, char** argv) {
     }
     if (*play) {
       const bool render = !render_dir.empty();
+      if (!tpg::is_env_id(env_id)) tpg::make_env(tpg::EnvSpec{env_id, {}});  // throws: known ids, did-you-mean
       if (is_vizdoom(env_id)) {
         if (policy == "idle" || policy == "random" || policy == "scripted")
           return play_vizdoom(env_id, policy, play_episodes, play_seed, play_json, render_dir);
+        if (!std::filesystem::exists(policy))
+          throw std::invalid_argument("--policy for " + env_id +
+                                      " is idle, random, scripted or a CHAMPION file; there is no file '" + policy +
+                                      "'");
         const tpg::AgentFile f = tpg::read_agent_file(policy);
         if (f.config.env.id != env_id)
           throw std::invalid_argument(fmt::format("{} was trained on {}, not {}", policy, f.config.env.id, env_id));

@@ -164,3 +164,25 @@ TEST(Cli, SigintCheckpointsAndResumeMatchesAnUninterruptedRun) {
   EXPECT_EQ(read(run_dir / "checkpoint.json"), read(dir / "whole" / "checkpoint.json"));
   fs::remove_all(dir);
 }
+
+TEST(Cli, PlayVizdoomScenarios) {
+  // Built-in policies print the usual summary; --render writes frames, the contact sheet and the GIF.
+  const fs::path dir = temp("vizdoom");
+  Output o = run("play VizdoomBasic-v0 --policy idle --episodes 3 --seed 0 --json");
+  ASSERT_EQ(o.status, 0) << o.text;
+  auto j = nlohmann::json::parse(o.text);
+  EXPECT_EQ(j["returns"], nlohmann::json::array({-300.0, -300.0, -300.0}));
+  EXPECT_EQ(j["lengths"], nlohmann::json::array({75, 75, 75}));
+  o = run("play VizdoomBasic-v0 --policy scripted --episodes 2 --seed 0 --render " + dir.string());
+  ASSERT_EQ(o.status, 0) << o.text;
+  for (const char* ep : {"episode_0", "episode_1"})
+    for (const char* f : {"frame_00000.png", "frame_00001.png", "sheet.png", "episode.gif"})
+      EXPECT_TRUE(fs::exists(dir / ep / f)) << ep << "/" << f;
+  o = run("play VizdoomTakeCover-v0 --policy heuristic");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.text.find("idle, random, scripted or a CHAMPION"), std::string::npos) << o.text;
+  o = run("play VizdoomDefendLine --policy idle");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.text.find("did you mean 'VizdoomDefendLine-v0'"), std::string::npos) << o.text;
+  fs::remove_all(dir);
+}
