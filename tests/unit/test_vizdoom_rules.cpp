@@ -459,9 +459,8 @@ TEST(VizdoomRules, MedikitPickup) {
   EXPECT_GT(g.player().bonuscount, 0);
   DoomScene sc;
   g.scene(sc);
-  if (g.player().damagecount == 0) {
-    EXPECT_GE(sc.palette, 9);  // gold flash
-    EXPECT_LE(sc.palette, 12);
+  if (g.player().damagecount == 0) {  // gold flash: ST_doPaletteStuff, 9 + min((bonuscount + 7) >> 3, 3)
+    EXPECT_EQ(sc.palette, 9 + std::min((g.player().bonuscount + 7) >> 3, 3));
   }
 
   // Capped at 100, and at 100 a medikit stays where it is.
@@ -754,8 +753,10 @@ TEST(VizdoomRules, MonstersAttackThePlayer) {
   EXPECT_TRUE(sc.hud.visible);
   EXPECT_EQ(sc.hud.health, 0);
   EXPECT_EQ(sc.hud.face_pain, 4);
-  EXPECT_GE(sc.palette, 1);
-  EXPECT_LE(sc.palette, 8);
+  // Red flash: 1 + min((damagecount + 7) >> 3, 7), so 2..8 after any hit.
+  EXPECT_GT(g.player().damagecount, 0);
+  EXPECT_EQ(sc.palette, 1 + std::min((g.player().damagecount + 7) >> 3, 7));
+  EXPECT_GE(sc.palette, 2);
 }
 
 TEST(VizdoomRules, AttackCycles) {

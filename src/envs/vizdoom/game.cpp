@@ -453,9 +453,12 @@ void DoomGame::scene(DoomScene& out) const {
   out.extralight = extralight_;
   // ST_doPaletteStuff: red for damage, else gold for a pickup.
   if (p.damagecount > 0) {
-    out.palette = std::min((p.damagecount + 7) >> 3, 8);
+    // ST_doPaletteStuff: STARTREDPALS + min((damagecount + 7) >> 3, NUMREDPALS - 1), i.e. 2..8 for
+    // any hit (palette 1 is never chosen by vanilla's formula).
+    out.palette = 1 + std::min((p.damagecount + 7) >> 3, 7);
   } else if (p.bonuscount > 0) {
-    out.palette = std::min(9 + ((p.bonuscount + 7) >> 3) - 1, 12);
+    // STARTBONUSPALS + min((bonuscount + 7) >> 3, NUMBONUSPALS - 1): 10..12.
+    out.palette = 9 + std::min((p.bonuscount + 7) >> 3, 3);
   } else {
     out.palette = 0;
   }
