@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "tpg/envs/registry.hpp"
+#include "tpg/envs/vizdoom/art.hpp"
 #include "tpg/envs/vizdoom/game.hpp"
 #include "tpg/envs/vizdoom/renderer.hpp"
 #include "tpg/envs/vizdoom/scripted_policies.hpp"
@@ -171,6 +172,37 @@ TEST(VizdoomEnv, ScriptedPoliciesBeatIdle) {
                       }).ret;
     }
     EXPECT_GT(scripted_sum, idle_sum) << c.id;
+  }
+}
+
+}  // namespace
+}  // namespace tpg
+
+namespace tpg {
+namespace {
+
+/// FNV-1a over a frame's palette indices.
+std::uint64_t fnv1a(const std::uint8_t* p, std::size_t n) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (std::size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 1099511628211ull;
+  return h;
+}
+
+TEST(VizdoomEnv, GoldenFirstFramesInFallbackArt) {
+  // The whole pipeline (map, spawns of seed 0, scene, renderer) pinned by the hash of the first
+  // frame each scenario shows, drawn with the built-in flat colours so that the WAD does not matter.
+  // A change of any rule that moves the start, or of the renderer, must update these on purpose.
+  const std::uint64_t golden[] = {0xdac37e31ac0b8643ull, 0xafcb546a222e8a71ull, 0x65ce0ae0368653d7ull,
+                                  0x03380cb7292f75feull, 0x72294fcd79800fadull};
+  for (const vizdoom::ScenarioConfig& c : vizdoom::kScenarioConfigs) {
+    vizdoom::DoomGame game(c.scenario);
+    game.new_episode(0);
+    vizdoom::DoomScene scene;
+    game.scene(scene);
+    vizdoom::DoomRenderer r(vizdoom::fallback_art(), 160, 120);
+    r.render(scene);
+    const std::uint64_t h = fnv1a(r.indexed(), 160 * 120);
+    EXPECT_EQ(h, golden[static_cast<int>(c.scenario)]) << c.id << ": 0x" << std::hex << h;
   }
 }
 
