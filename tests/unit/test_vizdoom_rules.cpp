@@ -12,6 +12,27 @@
 #include "tpg/envs/vizdoom/game_states.hpp"
 
 namespace tpg::vizdoom {
+
+// Stages fights in a game: empties the room of monsters, places things, throws fireballs and deals
+// hits as the game's own actions do (a friend of DoomGame).
+struct DoomGameTestAccess {
+  static void clear_monsters(DoomGame& g) {
+    for (Mobj& m : g.mobjs_) m.active = false;
+    for (auto& sl : g.slots_) sl.respawn_at = -1;
+  }
+  static Mobj& spawn(DoomGame& g, MobjKind kind, double x, double y, int hp, double speed) {
+    Mobj* m = g.spawn_monster(kind, x, y, kAng180, hp, speed);
+    EXPECT_NE(m, nullptr);
+    return *m;
+  }
+  static void throw_fireball(DoomGame& g, Mobj& imp) { g.spawn_missile(imp); }
+  static void hit(DoomGame& g, Mobj& target, int damage, Mobj* source, bool by_player) {
+    const double x = by_player ? g.player_.x : source->x;
+    const double y = by_player ? g.player_.y : source->y;
+    g.damage_monster(target, damage, true, x, y, by_player, source);
+  }
+};
+
 namespace {
 
 constexpr std::uint32_t kA = button_bit(kAttack);
@@ -850,6 +871,211 @@ TEST(VizdoomRules, MapsAreClosedAndWoundClockwise) {
   EXPECT_EQ(DoomGame(Scenario::kDefendCenter).map().ceiling_z, 300.0);
 }
 
+bool targets(const Mobj& m, const Mobj& other) {
+  return m.has_target && m.target_index >= 0 && m.target_serial == other.serial;
+}
+bool targets_player(const Mobj& m) { return m.has_target && m.target_index < 0; }
+bool is_demon_run(StateId s) { return s >= kSSargRun1 && s <= kSSargRun8; }
+
+TEST(VizdoomRules, ImpFireballsSpareImpsAndDrawOthers) {
+  // An imp's fireball bursts on another imp without harm; on a demon it deals 3 x (1..8) and the
+  // demon (threshold 0) turns on the imp with threshold BASETHRESHOLD = 100.
+  using A = DoomGameTestAccess;
+  for (MobjKind kind : {MobjKind::kImp, MobjKind::kDemon}) {
+    DoomGame g(Scenario::kDefendLine);
+    g.new_episode(5);
+    A::clear_monsters(g);
+    Mobj& shooter = A::spawn(g, MobjKind::kImp, 64, 288, 60, 0.0);
+    const int hp = 100;
+    Mobj& victim = A::spawn(g, kind, -100, 288, hp, 0.0);  // on the line of fire, standing still
+    A::throw_fireball(g, shooter);
+    const Mobj* ball = nullptr;
+    for (const Mobj& m : g.mobjs()) {
+      if (m.active && m.kind == MobjKind::kImpBall) ball = &m;
+    }
+    ASSERT_NE(ball, nullptr);
+    EXPECT_EQ(ball->source_serial, shooter.serial);
+    int t = 0;
+    while (ball->missile && t < 40) {
+      g.tic(0);
+      ++t;
+      if (ball->missile) continue;
+      EXPECT_NEAR(ball->x, victim.x + victim.radius + ball->radius, 10.0);  // burst on the victim
+    }
+    // From x = 59 (the spawn's half step) at 10 per tic until it would enter the victim's box.
+    EXPECT_EQ(t, kind == MobjKind::kImp ? 14 : 13);
+    EXPECT_EQ(g.health(), 100);
+    if (kind == MobjKind::kImp) {
+      EXPECT_EQ(victim.health, hp);
+      EXPECT_TRUE(targets_player(victim));  // woke by sight of the player, not by the ball
+      EXPECT_EQ(victim.threshold, 0);
+    } else {
+      EXPECT_LT(victim.health, hp);
+      EXPECT_GE(victim.health, hp - 24);
+      EXPECT_EQ((hp - victim.health) % 3, 0);
+      EXPECT_TRUE(targets(victim, shooter));
+      EXPECT_GE(victim.threshold, 99);  // 100, less its A_Chase of this tic if it came after the hit
+    }
+  }
+}
+
+TEST(VizdoomRules, InfightingThresholdAndRetaliation) {
+  // A demon on an imp's trail ignores the player's hits while threshold lasts, a hit from its own
+  // target renews threshold, it bites the imp (4 x (1..10)), the imp fights back, and the survivor
+  // goes back to the player once the other dies; the death pays the script's +1 (no player kill).
+  using A = DoomGameTestAccess;
+  DoomGame g(Scenario::kDefendLine);
+  g.new_episode(8);
+  A::clear_monsters(g);
+  Mobj& imp = A::spawn(g, MobjKind::kImp, 64, 288, 300, 0.0);
+  Mobj& demon = A::spawn(g, MobjKind::kDemon, -100, 288, 300, 10.0);
+  for (int i = 0; i < 12; ++i) g.tic(0);
+  EXPECT_TRUE(targets_player(demon));  // awake (A_Look saw the player), threshold 0
+  EXPECT_EQ(demon.threshold, 0);
+  A::hit(g, demon, 3, &imp, false);
+  ASSERT_TRUE(targets(demon, imp));
+  EXPECT_EQ(demon.threshold, 100);
+  A::hit(g, demon, 1, nullptr, true);  // the player: ignored while threshold > 0
+  EXPECT_TRUE(targets(demon, imp));
+  EXPECT_EQ(demon.threshold, 100);
+  // Threshold counts down once per A_Chase call (every 2 tics for a demon) while the imp lives.
+  StateId last = demon.state;
+  int chases = 0;
+  for (int i = 0; i < 20; ++i) {
+    g.tic(0);
+    if (demon.state != last && (is_demon_run(demon.state) || (demon.state == kSSargAtk1 && is_demon_run(last)))) {
+      ++chases;
+    }
+    last = demon.state;
+  }
+  EXPECT_GE(chases, 9);
+  EXPECT_EQ(demon.threshold, 100 - chases);
+  A::hit(g, demon, 1, &imp, false);  // its target hits it again: threshold renewed
+  EXPECT_EQ(demon.threshold, 100);
+  EXPECT_TRUE(targets(demon, imp));
+
+  const double acs = g.acs_reward();
+  int bites = 0;
+  int claws = 0;
+  bool imp_turned = false;
+  for (int i = 0; i < 2000 && imp.active && demon.active && !g.finished(); ++i) {
+    const int imp_hp = imp.health;
+    const int demon_hp = demon.health;
+    const int player_hp = g.health();
+    g.tic(0);
+    if (imp.health < imp_hp) {
+      ++bites;
+      EXPECT_EQ(demon.state, kSSargAtk3);
+      EXPECT_EQ((imp_hp - imp.health) % 4, 0);
+      EXPECT_LE(imp_hp - imp.health, 40);
+    }
+    if (demon.active && demon.health < demon_hp) {
+      ++claws;
+      EXPECT_EQ((demon_hp - demon.health) % 3, 0);
+    }
+    EXPECT_EQ(g.health(), std::min(player_hp, g.health()));
+    imp_turned = imp_turned || targets(imp, demon);
+    if (demon.active) {
+      EXPECT_TRUE(targets(demon, imp));
+    }
+  }
+  EXPECT_GT(bites, 0);
+  EXPECT_TRUE(imp_turned);  // bitten while threshold 0 (A_Look cleared it): it turns on the demon
+  EXPECT_GT(claws, 0);
+  ASSERT_NE(imp.active, demon.active);  // one of them died
+  EXPECT_EQ(g.acs_reward(), acs + 1.0);
+  EXPECT_EQ(g.kill_count(), 0);
+  Mobj& survivor = imp.active ? imp : demon;
+  for (int i = 0; i < 8 && !targets_player(survivor); ++i) g.tic(0);
+  EXPECT_TRUE(targets_player(survivor));
+  EXPECT_EQ(survivor.threshold, 0);
+}
+
+TEST(VizdoomRules, DefendTheLineDemonsTurnOnImps) {
+  // Idle Defend the Line: a respawned demon (HP 5, 9, ...) that survives an imp's fireball chases
+  // that imp, bites it to death (+1 from the death script, no player kill) and then comes back for
+  // the player; threshold drops by one per A_Chase call.
+  struct Seen {
+    int health;
+    int target_index;
+    std::uint32_t target_serial;
+    int threshold;
+    StateId state;
+  };
+  int switches = 0;
+  int imp_kills = 0;
+  int returns = 0;
+  int countdowns = 0;
+  for (std::uint64_t seed = 0; seed < 60; ++seed) {
+    DoomGame g(Scenario::kDefendLine);
+    g.new_episode(seed);
+    std::map<std::uint32_t, Seen> seen;
+    std::map<std::uint32_t, int> imp_hp;
+    while (!g.finished()) {
+      std::set<std::uint32_t> before;
+      for (const Mobj& m : g.mobjs()) {
+        if (m.active && m.script_slot >= 0) before.insert(m.serial);
+      }
+      const double r = g.tic(0);
+      std::set<std::uint32_t> after;
+      for (const Mobj& m : g.mobjs()) {
+        if (m.active && m.script_slot >= 0) after.insert(m.serial);
+      }
+      int deaths = 0;
+      for (std::uint32_t s : before) deaths += !after.count(s);
+      EXPECT_EQ(r, static_cast<double>(deaths));  // every death pays +1, whoever the killer
+      EXPECT_EQ(g.kill_count(), 0);
+      auto present = [&](std::uint32_t serial) { return after.count(serial) > 0; };
+      for (const Mobj& m : g.mobjs()) {
+        if (!m.active || m.kind != MobjKind::kDemon) continue;
+        const auto it = seen.find(m.serial);
+        if (it != seen.end()) {
+          const Seen& p = it->second;
+          const bool hurt = m.health < p.health;
+          const bool chased = m.state != p.state && (is_demon_run(m.state) || (m.state == kSSargAtk1 && is_demon_run(p.state)));
+          if (m.target_index >= 0 && (p.target_index < 0 || p.target_serial != m.target_serial)) {
+            // A switch: hit this tic by an imp's fireball that it survived.
+            ++switches;
+            EXPECT_TRUE(hurt);
+            EXPECT_GT(m.health, 0);
+            EXPECT_GE(m.threshold, 99);
+            const Mobj& t = g.mobjs()[static_cast<std::size_t>(m.target_index)];
+            EXPECT_EQ(t.kind, MobjKind::kImp);
+            EXPECT_EQ(t.serial, m.target_serial);
+            bool burst = false;
+            for (const Mobj& b : g.mobjs()) {
+              burst = burst || (b.active && b.kind == MobjKind::kImpBall && !b.missile && b.source_serial == t.serial);
+            }
+            EXPECT_TRUE(burst);
+          } else if (m.target_index >= 0) {
+            if (!hurt) {
+              EXPECT_EQ(m.threshold, chased ? std::max(0, p.threshold - 1) : p.threshold);
+            }
+            countdowns += chased && !hurt && p.threshold > 0;
+            if (m.state == kSSargAtk3 && p.state != kSSargAtk3 && !present(m.target_serial)) {
+              ++imp_kills;  // the bite killed the imp: the corpse went at once
+              EXPECT_LT(imp_hp[m.target_serial], 40 + 1);
+            }
+          } else if (p.target_index >= 0) {
+            ++returns;  // back to the player: the imp it chased is gone
+            EXPECT_FALSE(present(p.target_serial));
+            EXPECT_EQ(m.threshold, 0);
+            EXPECT_TRUE(chased);
+          }
+        }
+        seen[m.serial] = {m.health, m.target_index, m.target_serial, m.threshold, m.state};
+      }
+      for (const Mobj& m : g.mobjs()) {
+        if (m.active && m.kind == MobjKind::kImp) imp_hp[m.serial] = m.health;
+      }
+    }
+  }
+  EXPECT_GE(switches, 3);
+  EXPECT_GE(imp_kills, 1);
+  EXPECT_GE(returns, 1);
+  EXPECT_GT(countdowns, 20);
+}
+
 void expect_same(const DoomGame& a, const DoomGame& b) {
   EXPECT_EQ(a.tics(), b.tics());
   EXPECT_EQ(a.level_tic(), b.level_tic());
@@ -868,6 +1094,9 @@ void expect_same(const DoomGame& a, const DoomGame& b) {
     EXPECT_EQ(m.y, n.y);
     EXPECT_EQ(m.state, n.state);
     EXPECT_EQ(m.health, n.health);
+    EXPECT_EQ(m.target_index, n.target_index);
+    EXPECT_EQ(m.target_serial, n.target_serial);
+    EXPECT_EQ(m.threshold, n.threshold);
   }
 }
 

@@ -265,7 +265,7 @@ void DoomGame::gun_shot(bool accurate) {
   if (hit >= 0) {
     Mobj& target = mobjs_[static_cast<std::size_t>(hit)];
     spawn_blood(player_.x + c * (dist - 10), player_.y + s * (dist - 10), shootz, damage);
-    damage_monster(target, damage, true, player_.x, player_.y, true);
+    damage_monster(target, damage, true, player_.x, player_.y, true, nullptr);
   } else if (dist < 8192.0) {
     spawn_puff(player_.x + c * (dist - 4), player_.y + s * (dist - 4), shootz);
   }

@@ -1,12 +1,13 @@
 // Things and monsters (vizdoom-scenarios.md 1.3 and 1.4): spawning, the state machine
 // (P_SetMobjState, P_MobjThinker), vanilla Doom's A_Look / A_Chase / P_NewChaseDir / P_Move,
-// P_CheckMeleeRange / P_CheckMissileRange, the attacks, imp fireballs and P_DamageMobj on monsters.
+// P_CheckMeleeRange / P_CheckMissileRange, the attacks, imp fireballs and P_DamageMobj on monsters,
+// with infighting: a monster hurt by another turns on it (ZDoom 2.8's P_DamageMobj, BASETHRESHOLD)
+// and every action works against a monster target as against the player.
 //
-// Known simplifications: monsters only ever target the player (a monster hurt by another's
-// fireball takes the damage but does not turn on it: no infighting); things have no z collision
-// (every body spans the fireballs' flight height).
+// Known simplification: things have no z collision (every body spans the fireballs' flight height).
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "tpg/envs/vizdoom/game.hpp"
 #include "tpg/envs/vizdoom/game_states.hpp"
@@ -18,6 +19,9 @@ namespace {
 constexpr double kStopSpeed = 1.0 / 16.0;
 constexpr double kFriction = 0xE800 / 65536.0;
 constexpr double kMeleeRange = 64.0;
+// BASETHRESHOLD: A_Chase calls during which a monster that has just switched target (or been hit by
+// its target) ignores hits from anyone else.
+constexpr int kBaseThreshold = 100;
 // P_Move's xspeed / yspeed: vanilla uses 47000/65536 for the diagonals.
 constexpr double kDiag = 47000.0 / 65536.0;
 constexpr double kXSpeed[8] = {1, kDiag, 0, -kDiag, -1, -kDiag, 0, kDiag};
@@ -167,7 +171,12 @@ bool DoomGame::missile_try_move(Mobj& m, double x, double y) {
     if (o.kind == m.source_kind) return false;
     if (!o.shootable) return false;
     const int damage = (p_random() % 8 + 1) * hit_dice;
-    damage_monster(o, damage, true, m.x, m.y, false);
+    Mobj* shooter = nullptr;
+    if (m.source_index >= 0) {
+      Mobj& s = mobjs_[static_cast<std::size_t>(m.source_index)];
+      if (s.active && s.serial == m.source_serial) shooter = &s;
+    }
+    damage_monster(o, damage, true, m.x, m.y, false, shooter);
     return false;
   }
   if (box_hits_wall(x, y, m.radius)) return false;
@@ -184,9 +193,13 @@ void DoomGame::explode_missile(Mobj& m) {
 }
 
 void DoomGame::spawn_missile(Mobj& source) {
-  // P_SpawnMissile: at the shooter's centre, 32 up, aimed at the player's position (no lead),
+  // P_SpawnMissile: at the shooter's centre, 32 up, aimed at its target's position (no lead),
   // speed 10; P_CheckMissileSpawn then moves it half a step on (5 units) and explodes it if blocked.
-  const std::uint32_t an = point_to_angle(player_.x - source.x, player_.y - source.y);
+  double tx = 0.0;
+  double ty = 0.0;
+  double tr = 0.0;
+  target_of(source, tx, ty, tr);
+  const std::uint32_t an = point_to_angle(tx - source.x, ty - source.y);
   Mobj* th = spawn_mobj(MobjKind::kImpBall, source.x, source.y, source.z + 32.0, an);
   if (th == nullptr) return;
   const double speed = cfg_.doom_skill == 5 ? 20.0 : 10.0;
@@ -198,6 +211,7 @@ void DoomGame::spawn_missile(Mobj& source) {
   th->vz = 0.0;  // vanilla: (target z - shooter z) / flight tics, both on the floor
   th->missile = true;
   th->source_serial = source.serial;
+  th->source_index = static_cast<std::int16_t>(&source - mobjs_.data());
   th->source_kind = source.kind;
   th->tics = std::max(1, th->tics - (p_random() & 3));
   if (!missile_try_move(*th, th->x + th->vx / 2, th->y + th->vy / 2)) explode_missile(*th);
@@ -221,15 +235,61 @@ bool DoomGame::look_for_player(Mobj& m, bool allaround) {
       if (aprox_distance(player_.x - m.x, player_.y - m.y) > kMeleeRange) return false;
     }
   }
-  m.has_target = true;
+  set_target_player(m);
   return true;
 }
 
+void DoomGame::set_target_player(Mobj& m) {
+  m.has_target = true;
+  m.target_index = -1;
+  m.target_serial = 0;
+}
+
+const Mobj* DoomGame::target_monster(const Mobj& m) const {
+  // The slot still holds the same monster (its serial), alive: corpses are removed at once.
+  if (!m.has_target || m.target_index < 0) return nullptr;
+  const Mobj& t = mobjs_[static_cast<std::size_t>(m.target_index)];
+  return t.active && t.serial == m.target_serial && t.shootable && t.health > 0 ? &t : nullptr;
+}
+
+Mobj* DoomGame::target_monster(const Mobj& m) {
+  const Mobj* t = std::as_const(*this).target_monster(m);
+  return t == nullptr ? nullptr : &mobjs_[static_cast<std::size_t>(t - mobjs_.data())];
+}
+
+bool DoomGame::has_target_thing(const Mobj& m) const {
+  // ZDoom nulls a pointer to a removed actor: a monster whose monster target is gone has none.
+  return m.has_target && (m.target_index < 0 || target_monster(m) != nullptr);
+}
+
+bool DoomGame::target_of(const Mobj& m, double& x, double& y, double& radius) const {
+  if (const Mobj* t = target_monster(m)) {
+    x = t->x;
+    y = t->y;
+    radius = t->radius;
+    return true;
+  }
+  x = player_.x;
+  y = player_.y;
+  radius = player_.radius;
+  // A monster target that died (its corpse is removed at once) leaves the monster with none.
+  return m.has_target && m.target_index < 0 && !player_.dead;
+}
+
+void DoomGame::melee_hit(Mobj& m, int damage) {
+  if (Mobj* t = target_monster(m)) {
+    damage_monster(*t, damage, true, m.x, m.y, false, &m);
+  } else if (m.has_target && m.target_index < 0) {
+    damage_player(damage, &m);
+  }
+}
+
 void DoomGame::a_look(Mobj& m) {
-  // A_Look: a heard shot, or sight of the player, switches to the See state.
+  // A_Look: a heard shot, or sight of the player, switches to the See state; any hit wakes it.
+  m.threshold = 0;
   if (m.kind == MobjKind::kCacodemon) return;  // Basic's caco hates a thing that does not exist
   if (m.heard && !player_.dead) {
-    m.has_target = true;
+    set_target_player(m);
   } else if (!look_for_player(m, false)) {
     return;
   }
@@ -237,28 +297,40 @@ void DoomGame::a_look(Mobj& m) {
 }
 
 void DoomGame::a_face_target(Mobj& m) {
-  if (!m.has_target) return;
-  set_angle(m, point_to_angle(player_.x - m.x, player_.y - m.y));
+  if (!has_target_thing(m)) return;
+  double tx = 0.0;
+  double ty = 0.0;
+  double tr = 0.0;
+  target_of(m, tx, ty, tr);
+  set_angle(m, point_to_angle(tx - m.x, ty - m.y));
 }
 
 bool DoomGame::check_melee_range(const Mobj& m) const {
-  // P_CheckMeleeRange: AproxDistance < MELEERANGE - 20 + target radius (= 60), and sight.
-  if (!m.has_target || player_.dead) return false;
-  const double dist = aprox_distance(player_.x - m.x, player_.y - m.y);
-  if (dist >= kMeleeRange - 20.0 + player_.radius) return false;
-  return check_sight(m.x, m.y, player_.x, player_.y);
+  // P_CheckMeleeRange: AproxDistance < MELEERANGE - 20 + the target's radius (60 for the player,
+  // 64 for an imp, 74 for a demon), and sight.
+  double tx = 0.0;
+  double ty = 0.0;
+  double tr = 0.0;
+  if (!target_of(m, tx, ty, tr)) return false;
+  const double dist = aprox_distance(tx - m.x, ty - m.y);
+  if (dist >= kMeleeRange - 20.0 + tr) return false;
+  return check_sight(m.x, m.y, tx, ty);
 }
 
 bool DoomGame::check_missile_range(Mobj& m) {
   // P_CheckMissileRange: sight; fight back at once when just hit; not before reactiontime runs out;
   // then fire unless P_Random < min(distance - 64, 200).
-  if (!check_sight(m.x, m.y, player_.x, player_.y)) return false;
+  double tx = 0.0;
+  double ty = 0.0;
+  double tr = 0.0;
+  target_of(m, tx, ty, tr);
+  if (!check_sight(m.x, m.y, tx, ty)) return false;
   if (m.just_hit) {
     m.just_hit = false;
     return true;
   }
   if (m.reactiontime) return false;
-  double dist = aprox_distance(player_.x - m.x, player_.y - m.y) - 64.0;
+  double dist = aprox_distance(tx - m.x, ty - m.y) - 64.0;
   if (kind_info(m.kind).melee == kSNull) dist -= 128.0;
   int d = static_cast<int>(std::floor(dist));
   d = std::min(d, 200);
@@ -284,8 +356,12 @@ void DoomGame::new_chase_dir(Mobj& m) {
   // around last.
   const std::uint8_t olddir = m.movedir;
   const std::uint8_t turnaround = kOpposite[olddir];
-  const double dx = player_.x - m.x;
-  const double dy = player_.y - m.y;
+  double tx = 0.0;
+  double ty = 0.0;
+  double tr = 0.0;
+  target_of(m, tx, ty, tr);
+  const double dx = tx - m.x;
+  const double dy = ty - m.y;
   std::uint8_t d1 = dx > 10.0 ? kEast : dx < -10.0 ? kWest : kNoDir;
   std::uint8_t d2 = dy < -10.0 ? kSouth : dy > 10.0 ? kNorth : kNoDir;
   if (d1 != kNoDir && d2 != kNoDir) {
@@ -331,6 +407,17 @@ void DoomGame::a_chase(Mobj& m) {
   // A_Chase, vanilla order.
   const KindInfo info = kind_info(m.kind);
   if (m.reactiontime) --m.reactiontime;
+  double tx = 0.0;
+  double ty = 0.0;
+  double tr = 0.0;
+  const bool target_alive = target_of(m, tx, ty, tr);
+  if (m.threshold) {
+    if (target_alive) {
+      --m.threshold;
+    } else {
+      m.threshold = 0;
+    }
+  }
   if (m.movedir < 8) {
     // Turn 45 degrees toward the movement direction.
     std::uint32_t a = m.angle_bam & (7u << 29);
@@ -342,7 +429,8 @@ void DoomGame::a_chase(Mobj& m) {
     }
     set_angle(m, a);
   }
-  if (!m.has_target || player_.dead) {
+  if (!target_alive) {
+    // The target is gone (a dead monster's corpse is removed at once): back to the player.
     if (look_for_player(m, true)) return;
     m.has_target = false;
     set_mobj_state(m, info.spawn);
@@ -367,10 +455,10 @@ void DoomGame::a_chase(Mobj& m) {
 
 void DoomGame::a_troop_attack(Mobj& m) {
   // A_TroopAttack: the claw, 3 x (1..8), in melee range, else a fireball.
-  if (!m.has_target) return;
+  if (!has_target_thing(m)) return;
   a_face_target(m);
   if (check_melee_range(m)) {
-    damage_player((p_random() % 8 + 1) * 3, &m);
+    melee_hit(m, (p_random() % 8 + 1) * 3);
     return;
   }
   spawn_missile(m);
@@ -378,15 +466,15 @@ void DoomGame::a_troop_attack(Mobj& m) {
 
 void DoomGame::a_sarg_attack(Mobj& m) {
   // A_SargAttack: the bite, 4 x (1..10), when still in melee range.
-  if (!m.has_target) return;
+  if (!has_target_thing(m)) return;
   a_face_target(m);
-  if (check_melee_range(m)) damage_player((p_random() % 10 + 1) * 4, &m);
+  if (check_melee_range(m)) melee_hit(m, (p_random() % 10 + 1) * 4);
 }
 
 void DoomGame::a_saw(Mobj& m) {
   // A_M_Saw: face the target; in melee range, a line attack of range MELEERANGE + 1 with a spread
   // of (P_Random - P_Random) << 18, damage 2 x (1..10).
-  if (!m.has_target) return;
+  if (!has_target_thing(m)) return;
   a_face_target(m);
   if (!check_melee_range(m)) return;
   const int r1 = p_random();
@@ -398,19 +486,19 @@ void DoomGame::a_saw(Mobj& m) {
   if (hit == kHitPlayer) {
     damage_player(damage, &m);
   } else if (hit >= 0) {
-    damage_monster(mobjs_[static_cast<std::size_t>(hit)], damage, true, m.x, m.y, false);
+    damage_monster(mobjs_[static_cast<std::size_t>(hit)], damage, true, m.x, m.y, false, &m);
   }
 }
 
 void DoomGame::a_saw_refire(Mobj& m) {
   // A_M_SawRefire: back to the See state once the target is dead or out of melee range.
-  if (!m.has_target || player_.dead || !check_melee_range(m)) set_mobj_state(m, kind_info(m.kind).see);
+  if (!check_melee_range(m)) set_mobj_state(m, kind_info(m.kind).see);
 }
 
-void DoomGame::damage_monster(Mobj& target, int damage, bool kick, double from_x, double from_y, bool by_player) {
+void DoomGame::damage_monster(Mobj& target, int damage, bool kick, double from_x, double from_y, bool by_player,
+                              Mobj* source) {
   // P_DamageMobj on a monster: the kick (damage * 100 / (8 * mass) away from the inflictor), the
-  // health, death, pain with probability painchance / 256, reactiontime 0, and waking toward the
-  // player when the player is the source.
+  // health, death, pain with probability painchance / 256, reactiontime 0, then the retaliation.
   if (!target.active || !target.shootable || target.invulnerable || damage <= 0) return;
   if (kick) {
     const std::uint32_t ang = point_to_angle(target.x - from_x, target.y - from_y);
@@ -433,10 +521,26 @@ void DoomGame::damage_monster(Mobj& target, int damage, bool kick, double from_x
     if (!target.active) return;
   }
   target.reactiontime = 0;
-  if (by_player && !player_.dead) {
-    target.has_target = true;
-    if (target.state == info.spawn && info.see != kSNull) set_mobj_state(target, info.see);
+  // ZDoom 2.8: a hit from its current target renews threshold; a hit from anyone else (the player
+  // or another monster, never itself) makes it the target only once threshold has run out (vanilla
+  // switches whenever threshold is 0). Either way a monster still in its spawn state wakes.
+  const bool from_player = by_player && !player_.dead;
+  const bool from_monster = !by_player && source != nullptr && source != &target && source->active &&
+                            source->shootable && source->health > 0;
+  if (!from_player && !from_monster) return;
+  const bool is_target = from_player ? target.has_target && target.target_index < 0 : target_monster(target) == source;
+  if (!is_target) {
+    if (target.threshold != 0) return;
+    if (from_player) {
+      set_target_player(target);
+    } else {
+      target.has_target = true;
+      target.target_index = static_cast<std::int16_t>(source - mobjs_.data());
+      target.target_serial = source->serial;
+    }
   }
+  target.threshold = kBaseThreshold;
+  if (target.state == info.spawn && info.see != kSNull) set_mobj_state(target, info.see);
 }
 
 }  // namespace tpg::vizdoom

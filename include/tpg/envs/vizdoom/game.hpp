@@ -17,6 +17,23 @@
 // The generator is not Doom's P_Random table, so no episode matches a ViZDoom recording draw for
 // draw; the distributions (P_Random in 0..255, U(lo, hi) spawns) are the same.
 //
+// Infighting (vanilla Doom as ZDoom 2.8 keeps it): a monster's target is the player or another
+// monster (Mobj::target_index / target_serial). P_DamageMobj: a monster that survives a hit from
+// its own target sets threshold = BASETHRESHOLD (100) and wakes; a hit from anyone else (the player,
+// or a monster other than itself: the fireball's shooter, the biter, the sawyer) makes that one its
+// target, with threshold 100, only when threshold is 0 (vanilla would also not renew it on a hit by
+// the current target), and a monster still in its spawn state goes to its See state. A_Look clears
+// threshold; A_Chase counts it down once per call (to 0 at once if the target is gone), and a
+// target that died (the scripts remove corpses at once) sends the monster back to P_LookForPlayers
+// (all around), else to its spawn state. While the target lives the monster stays on it when
+// threshold reaches 0 (only the next hit can switch it), as in single-player vanilla. Melee range
+// (44 + the target's radius), the missile decision, A_FaceTarget, P_NewChaseDir, the imp's claw and
+// fireball aim, the bite and the saw all use the target. An imp's fireball bursts harmlessly on any
+// imp (same species) and hurts other kinds; a monster's kill pays the scenario's death-script reward but is not a player kill. Where it shows:
+// Defend the Line, where a respawned demon (HP 5, 9, ...) that survives a fireball goes back and
+// bites its imp. Defend the Center's monsters have health 1 (a stray saw kills, nobody survives to
+// retaliate); Take Cover's imps take no damage; Basic has one monster.
+//
 // Order within a tic (P_Ticker): the player thinks (turn, thrust, view bob, the acid floor, the
 // weapon psprites, the flash counters), the player moves, every other thing thinks in slot order
 // (things spawned during the tic start next tic), then the scenario scripts run, then the map
@@ -28,9 +45,10 @@
 // - The player's slide along walls keeps the velocity along the wall in full (vanilla P_SlideMove
 //   also scales it by the unused fraction of the move); it stops 1e-7 units short of a wall.
 // - Against monsters the player does not slide, it falls back to P_SlideMove's stairstep.
-// - No infighting: monsters target only the player; a monster hit by another's fireball or saw
-//   takes the damage (and may die, which pays the kill script's reward) but does not retaliate.
 // - Things have no z collision (every body spans the fireballs' flight height of 32..40).
+// - An imp's fireball still spares imps after its shooter has died (vanilla reads the freed
+//   shooter's type; in ZDoom the shooter pointer reads null then, which would let it hurt them);
+//   a victim of such a ball has no one to turn on.
 // - A medikit is picked up only when the player moves onto it (P_TryMove touches specials).
 // - The ScriptedMarine's Pain state returns to See (ZDoom: Idle); with health 1 it never flinches.
 // - Palettes follow the brief: red = min((damagecount + 7) >> 3, 8), gold = min(8 + ((bonuscount
@@ -82,13 +100,17 @@ struct Mobj {
   bool shootable = false;       ///< a monster that takes damage (Doom MF_SHOOTABLE)
   bool solid = false;           ///< blocks movement (MF_SOLID)
   bool invulnerable = false;    ///< DamageFactor 0 (Take Cover's imps)
-  bool has_target = false;      ///< chasing the player (monsters have no other targets here)
+  bool has_target = false;      ///< has a target: the player, or another monster (target_index >= 0)
+  std::int16_t target_index = -1;  ///< infighting: slot of the monster it is after; -1 = the player
+  std::uint32_t target_serial = 0; ///< that monster's serial (its slot is reused after it dies)
+  int threshold = 0;            ///< A_Chase calls before another attacker can draw it away (BASETHRESHOLD)
   bool heard = false;           ///< LastHeard is the player: heard a shot (1.3)
   bool just_attacked = false;   ///< MF_JUSTATTACKED
   bool just_hit = false;        ///< MF_JUSTHIT
   bool missile = false;         ///< a flying projectile (MF_MISSILE)
   std::uint32_t serial = 0;     ///< spawn number, unique within an episode
   std::uint32_t source_serial = 0;  ///< projectiles: serial of the shooter
+  std::int16_t source_index = -1;   ///< projectiles: slot of the shooter (valid while its serial matches)
   MobjKind source_kind = MobjKind::kImp;  ///< projectiles: kind of the shooter (same species is not hurt)
   int script_slot = -1;         ///< the scenario spawn slot that owns this monster, -1 = none
 };
@@ -177,6 +199,8 @@ class DoomGame {
   void scene(DoomScene& out) const;
 
  private:
+  friend struct DoomGameTestAccess;  // the rule tests (test_vizdoom_rules.cpp) stage fights directly
+
   // A scenario spawn slot: which monster the scripts keep (re)spawning and when.
   struct SpawnSlot {
     MobjKind kind = MobjKind::kImp;
@@ -229,8 +253,22 @@ class DoomGame {
   void spawn_missile(Mobj& source);
   void explode_missile(Mobj& m);
   void mobj_xy_movement(Mobj& m);
-  /// P_DamageMobj on a monster; the kick pushes it away from (from_x, from_y) when `kick`.
-  void damage_monster(Mobj& target, int damage, bool kick, double from_x, double from_y, bool by_player);
+  /// P_DamageMobj on a monster; the kick pushes it away from (from_x, from_y) when `kick`. The
+  /// source it may turn on is the player (by_player) or `source` (another monster, or nullptr when
+  /// the shooter of a fireball is gone).
+  void damage_monster(Mobj& target, int damage, bool kick, double from_x, double from_y, bool by_player,
+                      Mobj* source);
+  /// The monster that m is after, if its target is another monster still in play; else nullptr.
+  Mobj* target_monster(const Mobj& m);
+  const Mobj* target_monster(const Mobj& m) const;
+  /// Whether m has a target still in play (the player, even dead, or a monster not yet removed).
+  bool has_target_thing(const Mobj& m) const;
+  /// Whether m's target is alive (the player, or a monster still in play), and its position and
+  /// radius; the player's when it has none.
+  bool target_of(const Mobj& m, double& x, double& y, double& radius) const;
+  void set_target_player(Mobj& m);
+  /// A melee hit of m on its target (P_DamageMobj(target, m, m, damage)).
+  void melee_hit(Mobj& m, int damage);
   void noise_alert();
 
   // game_physics.cpp: collision, movement, hitscan.
