@@ -51,8 +51,8 @@
 //   a victim of such a ball has no one to turn on.
 // - A medikit is picked up only when the player moves onto it (P_TryMove touches specials).
 // - The ScriptedMarine's Pain state returns to See (ZDoom: Idle); with health 1 it never flinches.
-// - Palettes follow the brief: red = min((damagecount + 7) >> 3, 8), gold = min(8 + ((bonuscount
-//   + 7) >> 3), 12) (vanilla is one higher for both); the HUD's "ouch" face shows while the red
+// - Palettes are vanilla ST_doPaletteStuff's: red = 1 + min((damagecount + 7) >> 3, 7) (2..8),
+//   gold = 9 + min((bonuscount + 7) >> 3, 3) (10..12); the HUD's "ouch" face shows while the red
 //   flash of a hit of more than 20 lasts.
 
 #include <array>
@@ -141,8 +141,8 @@ struct Player {
   int turnheld = 0;        ///< consecutive tics with a turn key held (two-stage turning)
   double bob = 0.0;        ///< P_CalcHeight's bob amplitude, min((vx^2+vy^2)/4, 16)
   double viewz = 41.0;     ///< eye z with the view bob
-  int damagecount = 0;     ///< red screen flash (palettes 1..8)
-  int bonuscount = 0;      ///< gold screen flash (palettes 9..12)
+  int damagecount = 0;     ///< red screen flash (palettes 2..8)
+  int bonuscount = 0;      ///< gold screen flash (palettes 10..12)
   int last_damage = 0;     ///< size of the last hit taken (HUD face)
   double damage_factor = 1.0;  ///< DamageFactor (7 in Take Cover)
   PlayerWeapon weapon;
