@@ -25,6 +25,7 @@ ActionSpace ActionSpace::multi_button(std::size_t buttons) {
   ActionSpace s;
   s.kind = SpaceKind::kMultiButton;
   s.dim = buttons;
+  s.n = static_cast<std::int64_t>(buttons) + 1;  // TPGd: no-op or one button (OutputMapping)
   return s;
 }
 

@@ -17,10 +17,10 @@ VariationContext make_variation_context(const RunConfig& config, const EnvInfo& 
   const std::vector<Op> ops = resolve_ops(config.ops);
 
   if (v.action == ActionKind::kDiscrete) {
-    if (env.action.kind != SpaceKind::kDiscrete)
+    if (env.action.kind != SpaceKind::kDiscrete && env.action.kind != SpaceKind::kMultiButton)
       throw ConfigError(
-          fmt::format("action = \"discrete\" (TPGd atomic actions) needs a Discrete action space, but {} has {}; use "
-                      "action = \"program\"",
+          fmt::format("action = \"discrete\" (TPGd atomic actions) needs a Discrete or MultiButton action space, but "
+                      "{} has {}; use action = \"program\"",
                       env.id, env.action.describe()));
     v.num_atomic = env.action.n;
   }

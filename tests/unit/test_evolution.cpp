@@ -228,6 +228,12 @@ TEST(OutputMapping, MultiButtonPressesPositiveRegistersUnderTheTaskMask) {
   EXPECT_EQ(m.map(Decision{0, none, 0}).buttons, 0u);
   const double third[] = {0.0, 0.0, 1.0, 0.0};
   EXPECT_EQ(m.map(Decision{0, third, 0}).buttons, 0u);  // button 2 is masked out
+  // TPGd: atomic 0 is the no-op, a >= 1 presses button a - 1 alone, under the same mask.
+  EXPECT_EQ(ActionSpace::multi_button(4).n, 5);
+  EXPECT_EQ(m.map(Decision{0, nullptr, 0}).buttons, 0u);
+  EXPECT_EQ(m.map(Decision{0, nullptr, 1}).buttons, 0b0001u);
+  EXPECT_EQ(m.map(Decision{0, nullptr, 4}).buttons, 0b1000u);
+  EXPECT_EQ(m.map(Decision{0, nullptr, 3}).buttons, 0u);  // button 2 is masked out
 }
 
 TEST(Episode, HandOverReplaysThePrefixExactly) {

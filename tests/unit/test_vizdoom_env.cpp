@@ -7,6 +7,11 @@
 #include <vector>
 
 #include "tpg/envs/registry.hpp"
+#include "tpg/eval/episode.hpp"
+#include "tpg/eval/summary.hpp"
+#include "tpg/evolve/trainer.hpp"
+#include "tpg/evolve/variation.hpp"
+#include "tpg/io/files.hpp"
 #include "tpg/envs/vizdoom/art.hpp"
 #include "tpg/envs/vizdoom/game.hpp"
 #include "tpg/envs/vizdoom/renderer.hpp"
@@ -203,6 +208,51 @@ TEST(VizdoomEnv, GoldenFirstFramesInFallbackArt) {
     r.render(scene);
     const std::uint64_t h = fnv1a(r.indexed(), 160 * 120);
     EXPECT_EQ(h, golden[static_cast<int>(c.scenario)]) << c.id << ": 0x" << std::hex << h;
+  }
+}
+
+}  // namespace
+}  // namespace tpg
+
+namespace tpg {
+namespace {
+
+TEST(VizdoomEnv, TpgdAndTpgrAgentsPlayTheScenarios) {
+  // TPGd (one button per decision or none, section 0) and TPGr (button i when action register
+  // i > 0) agents of a fresh population play Basic; TPGd's recorded actions are single buttons.
+  for (const char* action : {"discrete", "program"}) {
+    const RunConfig cfg = parse_config(std::string("env = \"VizdoomBasic-v0\"\naction = \"") + action +
+                                           "\"\nN = 6\nframes = 75\n",
+                                       "t.toml");
+    const EnvInfo info = env_info(cfg.env);
+    const VariationContext v = make_variation_context(cfg, info);
+    const bool tpgd = std::string(action) == "discrete";
+    if (tpgd) {
+      EXPECT_EQ(v.num_atomic, 7);
+    }
+    Graph g;
+    initial_population(g, v, 3);
+    auto runner = make_runner(cfg.env);
+    std::uint64_t pressed = 0;
+    for (TeamId root : g.roots()) {
+      EvalJob job;
+      job.env = cfg.env;
+      job.seed = 5;
+      job.max_steps = cfg.frames;
+      job.record_actions = true;
+      const EvalResult r = runner->run(agent_policy(g, root, cfg), job);
+      EXPECT_GE(r.episode_return, -410.0);
+      EXPECT_LE(r.episode_return, 95.0);
+      ASSERT_EQ(r.actions.size(), r.length);
+      for (double a : r.actions) {
+        const auto b = static_cast<std::uint64_t>(a);
+        pressed |= b;
+        if (tpgd) {
+          EXPECT_LE(__builtin_popcountll(b), 1) << b;
+        }
+      }
+    }
+    EXPECT_NE(pressed, 0u) << action << ": no agent pressed any button";
   }
 }
 

@@ -15,7 +15,7 @@ enum class SpaceKind : std::uint8_t { kBox, kDiscrete, kMultiButton };
 struct ActionSpace {
   SpaceKind kind = SpaceKind::kDiscrete;
   std::size_t dim = 1;      ///< Box: vector length; Discrete: 1; MultiButton: number of buttons
-  std::int64_t n = 0;       ///< Discrete: number of actions
+  std::int64_t n = 0;       ///< Discrete: number of actions; MultiButton: dim + 1 atomic actions (TPGd)
   std::vector<double> low;  ///< Box bounds (size dim)
   std::vector<double> high;
 
