@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The BipedalWalker study's quick protocol (docs/results.md): the four run types of Table 6.1 at the
-# scale of configs/bipedal/*_quick.toml, seeds 1..3 each, one run after the other with all cores.
+# scale of configs/bipedal/*_quick.toml, seeds 1..5 each (the thesis ran five), one run after the other with all cores.
 # Runs land in results/bipedal/runs/<type>_seed<S>/ (log.csv, config.toml, champion.json, top/);
 # an interrupted run is resumed from its checkpoint, a finished one is skipped.
 #   scripts/run_quick_study.sh [TPG_BINARY] [SEEDS...]
@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 tpg=${1:-build/tpg}
 shift || true
 seeds=("$@")
-[ ${#seeds[@]} -gt 0 ] || seeds=(1 2 3)
+[ ${#seeds[@]} -gt 0 ] || seeds=(1 2 3 4 5)
 threads=$(nproc)
 for seed in "${seeds[@]}"; do
   for kind in gp sbbr tpgr tpgr-sbbr; do
