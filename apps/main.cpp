@@ -206,11 +206,31 @@ const tpg::BipedalWalkerBase& walker_of(const E& env) {
     return env;
 }
 
+// Draws a BipedalWalker episode (after reset and after every step) into `dir`.
+class BipedalFrames {
+ public:
+  explicit BipedalFrames(std::string dir) : dir_(std::move(dir)) {}
+  template <class E>
+  void operator()(const E& env) {
+    if (!rec_) rec_ = std::make_unique<tpg::BipedalEpisodeRecorder>(dir_, walker_of(env));
+    rec_->record(walker_of(env).scene());
+  }
+  void finish() {
+    rec_->finish();
+    fmt::print(stderr, "rendered {} frames into {}\n", rec_->frames(), dir_);
+  }
+
+ private:
+  std::string dir_;
+  std::unique_ptr<tpg::BipedalEpisodeRecorder> rec_;
+};
+
 // A champion's episodes, played by run_episode itself (so the rendered episode is the one `tpg eval`
-// scores, prefix conventions and frame cap included) with a step hook drawing every frame.
-template <class E>
+// scores, prefix conventions and frame cap included) with a step hook drawing every frame:
+// `make_frames(episode_seed)` gives the hook of one episode (operator()(const E&), finish()).
+template <class E, class MakeFrames>
 int render_champion(E env, const tpg::AgentFile& f, std::uint32_t episodes, std::uint64_t seed, bool json,
-                    const std::string& dir) {
+                    MakeFrames&& make_frames) {
   const tpg::Policy p = tpg::agent_policy(f.graph, f.root, f.config);
   tpg::ExecutionContext ctx;
   std::vector<double> obs(env.info().observation.dim);
@@ -221,16 +241,10 @@ int render_champion(E env, const tpg::AgentFile& f, std::uint32_t episodes, std:
     job.env = f.config.env;
     job.seed = seed + k;
     job.max_steps = f.config.frames;
-    const std::string ep_dir =
-        episodes == 1 ? dir : (std::filesystem::path(dir) / fmt::format("episode_{}", seed + k)).string();
-    std::unique_ptr<tpg::BipedalEpisodeRecorder> rec;
+    auto frames = make_frames(seed + k);
     tpg::NullTracer tracer;
-    const tpg::EvalResult r = tpg::run_episode(env, p, ctx, obs, job, tracer, [&](const E& e) {
-      if (!rec) rec = std::make_unique<tpg::BipedalEpisodeRecorder>(ep_dir, walker_of(e));
-      rec->record(walker_of(e).scene());
-    });
-    rec->finish();
-    fmt::print(stderr, "rendered {} frames into {}\n", rec->frames(), ep_dir);
+    const tpg::EvalResult r = tpg::run_episode(env, p, ctx, obs, job, tracer, std::ref(frames));
+    frames.finish();
     returns.push_back(r.episode_return);
     lengths.push_back(r.length);
   }
@@ -238,14 +252,21 @@ int render_champion(E env, const tpg::AgentFile& f, std::uint32_t episodes, std:
   return 0;
 }
 
+/// The folder of one episode: `dir` itself for a single episode, dir/episode_<seed>/ for several.
+std::string episode_dir(const std::string& dir, std::uint32_t episodes, std::uint64_t episode_seed) {
+  return episodes == 1 || dir.empty() ? dir
+                                      : (std::filesystem::path(dir) / fmt::format("episode_{}", episode_seed)).string();
+}
+
 template <class Walker>
 int render_champion_on(const tpg::AgentFile& f, std::uint32_t episodes, std::uint64_t seed, bool json,
                        const std::string& dir) {
   const tpg::EnvSpec& spec = f.config.env;
+  auto frames = [&](std::uint64_t episode_seed) { return BipedalFrames(episode_dir(dir, episodes, episode_seed)); };
   if (spec.periodic_inputs != tpg::PeriodicInputs::kNone)
     return render_champion(tpg::WithPeriodicInputs<Walker>(spec.periodic_inputs, spec.params), f, episodes, seed, json,
-                           dir);
-  return render_champion(Walker(spec.params), f, episodes, seed, json, dir);
+                           frames);
+  return render_champion(Walker(spec.params), f, episodes, seed, json, frames);
 }
 
 bool is_vizdoom(const std::string& env_id) { return env_id.rfind("Vizdoom", 0) == 0 && tpg::is_env_id(env_id); }
@@ -260,9 +281,7 @@ tpg::vizdoom::Scenario vizdoom_scenario(const std::string& env_id) {
 class VizdoomFrames {
  public:
   VizdoomFrames(const std::string& dir, std::uint32_t episodes, std::uint64_t episode_seed, std::uint32_t frame_skip)
-      : dir_(episodes == 1 || dir.empty() ? dir
-                                          : (std::filesystem::path(dir) / fmt::format("episode_{}", episode_seed)).string()),
-        frame_skip_(frame_skip) {}
+      : dir_(episode_dir(dir, episodes, episode_seed)), frame_skip_(frame_skip) {}
   void operator()(const tpg::VizdoomEnv& env) {
     if (dir_.empty()) return;
     const tpg::vizdoom::DoomRenderer& r = env.renderer();
@@ -329,32 +348,16 @@ int play_vizdoom(const std::string& env_id, const std::string& policy, std::uint
   return 0;
 }
 
-// A champion trained on a ViZDoom scenario, played by run_episode (as `tpg eval` scores it) with the
-// frames drawn by the step hook.
+// A champion trained on a ViZDoom scenario, rendered as render_champion does for the walker.
 int render_vizdoom_champion(const tpg::AgentFile& f, std::uint32_t episodes, std::uint64_t seed, bool json,
                             const std::string& dir) {
   if (f.config.env.periodic_inputs != tpg::PeriodicInputs::kNone)
     throw std::invalid_argument("--render of a ViZDoom champion with periodic inputs is not supported");
   tpg::VizdoomEnv env(vizdoom_scenario(f.config.env.id), f.config.env.params);
-  const tpg::Policy p = tpg::agent_policy(f.graph, f.root, f.config);
-  tpg::ExecutionContext ctx;
-  std::vector<double> obs(env.info().observation.dim);
-  std::vector<double> returns;
-  std::vector<std::uint32_t> lengths;
-  for (std::uint32_t k = 0; k < episodes; ++k) {
-    tpg::EvalJob job;
-    job.env = f.config.env;
-    job.seed = seed + k;
-    job.max_steps = f.config.frames;
-    VizdoomFrames frames(dir, episodes, seed + k, env.frame_skip());
-    tpg::NullTracer tracer;
-    const tpg::EvalResult r = tpg::run_episode(env, p, ctx, obs, job, tracer, std::ref(frames));
-    frames.finish();
-    returns.push_back(r.episode_return);
-    lengths.push_back(r.length);
-  }
-  print_summary(returns, lengths, json);
-  return 0;
+  const std::uint32_t frame_skip = env.frame_skip();
+  return render_champion(std::move(env), f, episodes, seed, json, [&](std::uint64_t episode_seed) {
+    return VizdoomFrames(dir, episodes, episode_seed, frame_skip);
+  });
 }
 
 // Uniform random actions from the stream (seed, kEnvAction) of each episode's seed.
