@@ -271,6 +271,18 @@ def fig_6_1(runs, out, plt):
     plt.close(fig)
 
 
+def type_curve(ys):
+    """Mean and SD over runs of the best training fitness so far, per generation (rows of ys = runs).
+    Only where every run has a TPG best: TPGr+SBBr runs get their first one when their first SBBr
+    phase ends, which differs between runs, and a mean over the runs that have one so far would fall
+    when a run with a lower best joins, so a "best so far" curve would dip. Before that: NaN (a gap)."""
+    ys = np.asarray(ys, dtype=float)
+    complete = np.isfinite(ys).all(axis=0)
+    m = np.where(complete, np.mean(np.where(complete, ys, 0.0), axis=0), np.nan)
+    s = np.where(complete, np.std(np.where(complete, ys, 0.0), axis=0), np.nan)
+    return m, s
+
+
 def fig_6_2(runs, out, plt):
     fig, ax = plt.subplots(figsize=(6.5, 4))
     drawn = 0
@@ -282,15 +294,16 @@ def fig_6_2(runs, out, plt):
         if any(len(r["log"]["generation"]) != n for r in rs):
             note(f"Figure 6.2: {LABEL[t]} runs differ in length; the first {n} generations are averaged")
         ys = np.array([curve(r)[1][:n] for r in rs])
-        line_with_band(ax, np.arange(n), np.nanmean(ys, axis=0), np.nanstd(ys, axis=0), COLOR[t],
-                       f"{LABEL[t]} ({len(rs)} runs)")
+        m, sd = type_curve(ys)
+        line_with_band(ax, np.arange(n), m, sd, COLOR[t], f"{LABEL[t]} ({len(rs)} runs)")
         drawn += 1
     if not drawn:
         plt.close(fig)
         return note("Figure 6.2 skipped: no log.csv found")
     ax.set_xlabel("generation")
     ax.set_ylabel("best training fitness so far")
-    ax.set_title("Figure 6.2: mean fitness per run type, band = 1 SD over runs")
+    ax.set_title("Figure 6.2: mean fitness per run type, band = 1 SD over runs\n"
+                 "(from the first generation at which every run of the type has a TPG best)", fontsize=10)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()

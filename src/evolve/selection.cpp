@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 namespace tpg {
 
@@ -18,12 +19,42 @@ std::vector<TeamId> rank_roots(const Graph& g) {
 }
 
 std::uint32_t truncate_roots(Graph& g, double gap) {
-  const std::vector<TeamId> ranked = rank_roots(g);
+  // Roots without a fitness (sub-teams orphaned since the evaluation, for example by hitchhiker
+  // removal, or an absorbed SBBr team that became a root) are not ranked: they are evaluated in the
+  // next generation (tpg-semantics.md section 4), so only evaluated roots face deletion.
+  std::vector<TeamId> ranked = rank_roots(g);
+  std::erase_if(ranked, [&](TeamId t) { return !g.team(t).fitness.has_value(); });
+  if (ranked.empty()) return 0;
   const auto n_del = static_cast<std::size_t>(std::floor(static_cast<double>(ranked.size()) * gap));
   const std::size_t keep = std::max<std::size_t>(1, ranked.size() - std::min(n_del, ranked.size()));
   // Decide the whole deletion list first, so that sub-teams orphaned now are not deleted with it.
   for (std::size_t i = keep; i < ranked.size(); ++i) g.remove_team(ranked[i]);
   return static_cast<std::uint32_t>(ranked.size() - keep);
+}
+
+std::vector<TeamId> inject_phase_champions(Graph& g, const Graph& pop, std::uint32_t n) {
+  // Inside the phase a child shares its unmutated learners with its parent, and both are often among
+  // the best: each phase learner is copied once (phase id -> TPG id), so the sharing survives
+  // injection and no uid appears twice in the TPG population.
+  std::map<LearnerId, LearnerId> copied;
+  std::vector<TeamId> offers;
+  for (TeamId r : rank_roots(pop)) {
+    if (offers.size() >= n || !pop.team(r).fitness) break;
+    Team copy;
+    copy.meta = pop.team(r).meta;
+    copy.external = true;
+    for (LearnerId l : pop.team(r).learners) {
+      auto it = copied.find(l);
+      if (it == copied.end()) {
+        Learner L = pop.learner(l);
+        L.ref_count = 0;
+        it = copied.emplace(l, g.add_learner(std::move(L))).first;
+      }
+      copy.learners.push_back(it->second);
+    }
+    offers.push_back(g.add_team(std::move(copy)));
+  }
+  return offers;
 }
 
 }  // namespace tpg

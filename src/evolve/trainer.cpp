@@ -215,6 +215,10 @@ std::uint32_t Trainer::remove_hitchhikers() {
         if (atomic == 1) continue;  // every team keeps its last atomic learner
       }
       if (ls.size() == 1) continue;
+      // thesis-text TPGd: a team keeps two learners with different actions (thesis 2.5.2).
+      if (keeps_distinct_actions(variation_) &&
+          distinct_actions(graph_, t, i) < std::min<std::size_t>(2, distinct_actions(graph_, t)))
+        continue;
       graph_.team_remove_learner_at(t, i);
       ++removed;
     }
@@ -222,7 +226,8 @@ std::uint32_t Trainer::remove_hitchhikers() {
   return removed;
 }
 
-void Trainer::refill(Graph& g, const VariationContext& v, Purpose purpose, PopulationMode mode, GenerationStats& st) {
+void Trainer::refill(Graph& g, const VariationContext& v, Purpose purpose, PopulationMode mode,
+                     std::uint32_t population_generation, GenerationStats& st) {
   // Pools: snapshots after truncation and cleanup, before the first child (section 3). Every team is
   // a pointer target, the injected SBBr champions included (section 5); the learner pool holds the
   // learners of TPG material only: an offered SBBr team's learners join it once a TPG learner points
@@ -240,8 +245,6 @@ void Trainer::refill(Graph& g, const VariationContext& v, Purpose purpose, Popul
   for (LearnerId l : g.learner_ids())
     if (in_pool[l]) pools.learners.push_back(l);
   const std::vector<TeamId> parents = g.roots();
-  const Rampancy& ramp = config_.evo.rampancy;
-  const bool rampant = ramp.freq > 0 && generation_ > 0 && generation_ % ramp.freq == 0;
   const bool gp = config_.algorithm == Algorithm::kGp;
   auto target_reached = [&] {
     if (mode == PopulationMode::kTeams || gp) return g.num_teams() - external >= config_.evo.N;
@@ -255,8 +258,7 @@ void Trainer::refill(Graph& g, const VariationContext& v, Purpose purpose, Popul
           "refill made {} children at generation {} without reaching the population target", child, generation_));
     Rng rng = make_stream(config_.seed, purpose, generation_, child);
     const TeamId parent = parents[rng.index(parents.size())];
-    const std::uint32_t rounds =
-        rampant ? static_cast<std::uint32_t>(rng.integers(ramp.r_min, static_cast<std::int64_t>(ramp.r_max) + 1)) : 1;
+    const std::uint32_t rounds = mutation_rounds(config_.evo.rampancy, population_generation, rng);
     const TeamId c = clone_team(g, parent, generation_);
     if (gp) {
       // GP: clone the program and mutate it (Algorithm 2); rampancy at the program level (thesis 4.4).
@@ -340,7 +342,8 @@ GenerationStats Trainer::run_tpg_generation() {
   if (st.champion != kNoId) write_champion();
 
   st.deleted = truncate_roots(graph_, config_.evo.gap);
-  refill(graph_, variation_, Purpose::kMutation, config_.evo.population, st);
+  // Rampancy counts TPG generations only, as hitchhiker removal does (SBBr rows are another population's).
+  refill(graph_, variation_, Purpose::kMutation, config_.evo.population, tpg_generations_, st);
   ++tpg_generations_;
   return st;
 }
@@ -414,7 +417,7 @@ GenerationStats Trainer::run_sbb_generation() {
     end_phase();
   } else {
     st.deleted = truncate_roots(pop, config_.evo.gap);
-    refill(pop, sbb_variation_, Purpose::kSbbMutation, PopulationMode::kRoots, st);
+    refill(pop, sbb_variation_, Purpose::kSbbMutation, PopulationMode::kRoots, st.phase_generation, st);
   }
   return st;
 }
@@ -429,25 +432,9 @@ void Trainer::end_phase() {
     else
       graph_.remove_team(t);
   }
-  // The n_sbb best evaluated SBBr roots (Algorithm 9 GetFittest) join the team pool as external
-  // targets: copies with their learners, uids and provenance. Their fitness was earned from hand-over
-  // states and is not a TPG fitness, so it is cleared.
-  const Graph& pop = sbb_.population;
-  graph_.set_uid_counter(std::max(graph_.uid_counter(), pop.uid_counter()));
-  std::uint32_t injected = 0;
-  for (TeamId r : rank_roots(pop)) {
-    if (injected >= config_.evo.n_sbb || !pop.team(r).fitness) break;
-    Team copy;
-    copy.meta = pop.team(r).meta;
-    copy.external = true;
-    for (LearnerId l : pop.team(r).learners) {
-      Learner L = pop.learner(l);
-      L.ref_count = 0;
-      copy.learners.push_back(graph_.add_learner(std::move(L)));
-    }
-    graph_.add_team(std::move(copy));
-    ++injected;
-  }
+  // The n_sbb best evaluated SBBr roots (Algorithm 9 GetFittest) join the team pool as external targets.
+  graph_.set_uid_counter(std::max(graph_.uid_counter(), sbb_.population.uid_counter()));
+  inject_phase_champions(graph_, sbb_.population, config_.evo.n_sbb);
   sbb_.population = Graph{};
   sbb_.active = false;
   stall_ = 0;  // the stall counter restarts after a phase (section 5)

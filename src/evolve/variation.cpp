@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <algorithm>
 #include <cassert>
+#include <optional>
+#include <utility>
 
 namespace tpg {
 
@@ -93,6 +95,11 @@ void initial_population(Graph& g, const VariationContext& v, std::uint64_t seed,
   }
 }
 
+std::uint32_t mutation_rounds(const Rampancy& r, std::uint32_t g, Rng& rng) {
+  if (r.freq == 0 || g == 0 || g % r.freq != 0) return 1;
+  return static_cast<std::uint32_t>(rng.integers(r.r_min, static_cast<std::int64_t>(r.r_max) + 1));
+}
+
 TeamId clone_team(Graph& g, TeamId parent, std::uint32_t generation) {
   Team child;
   child.learners = g.team(parent).learners;
@@ -100,7 +107,55 @@ TeamId clone_team(Graph& g, TeamId parent, std::uint32_t generation) {
   return g.add_team(std::move(child));
 }
 
+bool keeps_distinct_actions(const VariationContext& v) {
+  return v.action == ActionKind::kDiscrete && v.evo.distinct_actions == DistinctActions::kKept;
+}
+
 namespace {
+
+// An action's identity for the distinct-actions rule: (0, value) for an atomic action, (1, target)
+// for a team pointer (TPGd learners hold no action programs).
+std::pair<int, std::int64_t> action_key(const Learner& L) {
+  return L.action_type == ActionType::kTeam ? std::pair<int, std::int64_t>{1, L.team}
+                                            : std::pair<int, std::int64_t>{0, L.atomic};
+}
+
+}  // namespace
+
+std::size_t distinct_actions(const Graph& g, TeamId t, std::size_t skip) {
+  const auto& ls = g.team(t).learners;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < ls.size(); ++i) {
+    if (i == skip) continue;
+    const auto key = action_key(g.learner(ls[i]));
+    bool seen = false;
+    for (std::size_t j = 0; j < i && !seen; ++j) seen = j != skip && action_key(g.learner(ls[j])) == key;
+    n += !seen;
+  }
+  return n;
+}
+
+namespace {
+
+// Deleting (or re-pointing) a learner must not take the team below two distinct actions, nor below
+// what it has if it already has fewer (a one-action TPGd space, a file made elsewhere).
+bool keeps_two_actions_without(const Graph& g, TeamId t, std::size_t position) {
+  return distinct_actions(g, t, position) >= std::min<std::size_t>(2, distinct_actions(g, t));
+}
+
+// A uniform draw from 0..n-1 leaving out the values in `excluded` (sorted, distinct, each < n);
+// with one excluded value c it is the draw "index(n - 1), then skip c" of an ordinary TPGd action
+// mutation. Returns -1 when nothing is left.
+std::int64_t draw_action_except(std::int64_t n, std::vector<std::int64_t> excluded, Rng& rng) {
+  std::sort(excluded.begin(), excluded.end());
+  excluded.erase(std::unique(excluded.begin(), excluded.end()), excluded.end());
+  const std::int64_t left = n - static_cast<std::int64_t>(excluded.size());
+  if (left <= 0) return -1;
+  auto a = static_cast<std::int64_t>(rng.index(static_cast<std::size_t>(left)));
+  for (std::int64_t x : excluded)
+    if (a >= x) ++a;
+  return a;
+}
 
 std::size_t atomic_count(const Graph& g, TeamId t) {
   std::size_t n = 0;
@@ -110,18 +165,27 @@ std::size_t atomic_count(const Graph& g, TeamId t) {
 
 // Action mutation (section 3): with act_atom (or always, for the team's last atomic learner) the
 // action becomes / stays atomic, else a pointer to a different team from the team pool.
-void mutate_action(Graph& g, TeamId t, LearnerId l, const Pools& pools, const VariationContext& v, Rng& rng) {
+// With distinct_actions = "kept" (thesis-text), when every other learner of the team shares one
+// action X, the new action must differ from X, so the team keeps two distinct actions; when no such
+// action exists (two atomic actions, the other being X) the action stays as it is.
+void mutate_action(Graph& g, TeamId t, std::size_t position, const Pools& pools, const VariationContext& v,
+                   Rng& rng) {
+  const LearnerId l = g.team(t).learners[position];
   Learner& L = g.learner(l);
   const bool last_atomic = L.is_atomic() && atomic_count(g, t) == 1;
+  // The one action all other learners share, if the rule binds.
+  std::optional<std::pair<int, std::int64_t>> other;
+  if (keeps_distinct_actions(v) && distinct_actions(g, t, position) == 1) {
+    const auto& ls = g.team(t).learners;
+    other = action_key(g.learner(ls[position == 0 ? 1 : 0]));
+  }
   if (last_atomic || rng.flip(v.act_atom)) {
     if (v.action == ActionKind::kDiscrete) {
-      std::int64_t a;
-      if (L.action_type == ActionType::kAtomic && v.num_atomic > 1) {
-        a = static_cast<std::int64_t>(rng.index(static_cast<std::size_t>(v.num_atomic - 1)));
-        if (a >= L.atomic) ++a;
-      } else {
-        a = static_cast<std::int64_t>(rng.index(static_cast<std::size_t>(v.num_atomic)));
-      }
+      std::vector<std::int64_t> excluded;
+      if (L.action_type == ActionType::kAtomic && v.num_atomic > 1) excluded.push_back(L.atomic);
+      if (other && other->first == 0) excluded.push_back(other->second);
+      const std::int64_t a = draw_action_except(v.num_atomic, excluded, rng);
+      if (a < 0) return;
       g.clear_learner_team(l);
       L.action_type = ActionType::kAtomic;
       L.atomic = a;
@@ -143,7 +207,9 @@ void mutate_action(Graph& g, TeamId t, LearnerId l, const Pools& pools, const Va
   std::vector<TeamId> candidates;
   candidates.reserve(pools.teams.size());
   for (TeamId c : pools.teams)
-    if (c != t && !(L.action_type == ActionType::kTeam && c == L.team)) candidates.push_back(c);
+    if (c != t && !(L.action_type == ActionType::kTeam && c == L.team) &&
+        !(other && other->first == 1 && other->second == c))
+      candidates.push_back(c);
   if (candidates.empty()) return;
   const TeamId target = candidates[rng.index(candidates.size())];
   L.action_program = Program{};
@@ -162,8 +228,10 @@ MutationStats mutate_team(Graph& g, TeamId t, const Pools& pools, const Variatio
     const auto& ls = g.team(t).learners;
     const bool one_atomic = atomic_count(g, t) == 1;
     std::vector<std::size_t> deletable;
+    const bool keep_two = keeps_distinct_actions(v);
     for (std::size_t i = 0; i < ls.size(); ++i)
-      if (!(one_atomic && g.learner(ls[i]).is_atomic())) deletable.push_back(i);
+      if (!(one_atomic && g.learner(ls[i]).is_atomic()) && (!keep_two || keeps_two_actions_without(g, t, i)))
+        deletable.push_back(i);
     if (deletable.empty()) break;
     g.team_remove_learner_at(t, deletable[rng.index(deletable.size())]);
     ++st.deleted;
@@ -201,7 +269,7 @@ MutationStats mutate_team(Graph& g, TeamId t, const Pools& pools, const Variatio
         fired = true;
       }
       if (rng.flip(p.act_mut)) {
-        mutate_action(g, t, clone, pools, v, rng);
+        mutate_action(g, t, i, pools, v, rng);
         fired = true;
       }
     }

@@ -1,9 +1,18 @@
 #include "tpg/graph/policy.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
+#include <stdexcept>
 #include <unordered_map>
 
 namespace tpg {
+
+void no_bidder(const Policy& p, std::uint32_t team) {
+  throw std::logic_error(fmt::format(
+      "team {} has no learner that can bid: every learner points at a team already visited in this decision "
+      "(every team must keep an atomic learner, tpg-semantics.md section 2)",
+      team < p.team_ids.size() ? p.team_ids[team] : team));
+}
 
 Policy make_policy(const Graph& g, TeamId root, std::uint32_t bid_registers, std::uint32_t act_registers,
                    RegisterMode mode) {

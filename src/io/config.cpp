@@ -52,6 +52,7 @@ constexpr std::string_view kKeys[] = {"profile",
                                       "e",
                                       "rampancy",
                                       "population",
+                                      "distinct_actions",
                                       "reevaluate_survivors",
                                       "g_hh",
                                       "G_sbb",
@@ -266,6 +267,7 @@ class Reader {
     get_u32("prog_max", p.prog_max, 0, "0 (no cap) or an integer >= prog_maxInit and actProg_maxInit");
     get_enum("mutation_loop", {MutationLoop::kUntilChanged, MutationLoop::kOnce}, p.mutation_loop);
     get_enum("population", {PopulationMode::kRoots, PopulationMode::kTeams}, p.population);
+    get_enum("distinct_actions", {DistinctActions::kInitial, DistinctActions::kKept}, p.distinct_actions);
     get_bool("reevaluate_survivors", p.reevaluate_survivors);
     get_u32("g_hh", p.g_hh, 0, "a non-negative integer (0 = off)");
     get_u32("G_sbb", p.G_sbb, 0, "a non-negative integer (0 = no SBBr phases)");
@@ -320,9 +322,11 @@ class Reader {
     c.ops = op_preset(to_string(c.profile), c.profile);
     p.mutation_loop = pytpg ? MutationLoop::kOnce : MutationLoop::kUntilChanged;
     p.population = pytpg ? PopulationMode::kRoots : PopulationMode::kTeams;
+    p.distinct_actions = pytpg ? DistinctActions::kInitial : DistinctActions::kKept;
     p.lrnr_add = pytpg ? 0.3 : 0.2;
     p.prog_maxInit = pytpg ? 128 : 64;
-    p.actProg_maxInit = pytpg ? (c.algorithm == Algorithm::kGp ? 512 : 128) : 64;
+    // Table 6.1 gives GP 512 in both profiles; the 128 / 64 of TPGr and SBBr is a profile matter.
+    p.actProg_maxInit = c.algorithm == Algorithm::kGp ? 512 : (pytpg ? 128 : 64);
     // SBB is TPG without team pointers (thesis 2.5, tpg-semantics.md section 2).
     if (c.algorithm == Algorithm::kSbb) p.act_atom = 1.0;
   }
@@ -611,6 +615,7 @@ std::string to_toml(const RunConfig& c) {
   line("e", u(p.e));
   line("rampancy", fmt::format("[{}, {}, {}]", p.rampancy.freq, p.rampancy.r_min, p.rampancy.r_max));
   line("population", s(to_string(p.population)));
+  line("distinct_actions", s(to_string(p.distinct_actions)));
   line("reevaluate_survivors", p.reevaluate_survivors ? "true" : "false");
   line("g_hh", u(p.g_hh));
 
@@ -684,6 +689,16 @@ const char* to_string(MutationLoop m) {
       return "until_changed";
     case MutationLoop::kOnce:
       return "once";
+  }
+  return "?";
+}
+
+const char* to_string(DistinctActions d) {
+  switch (d) {
+    case DistinctActions::kInitial:
+      return "initial";
+    case DistinctActions::kKept:
+      return "kept";
   }
   return "?";
 }

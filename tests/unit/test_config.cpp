@@ -67,10 +67,13 @@ TEST(Config, ThesisTextDefaults) {
   EXPECT_EQ(c.evo.team_max, 4u);
 }
 
-TEST(Config, GpActionProgramLengthDependsOnProfile) {
+// Table 6.1: GP's action programs start at up to 512 instructions in both profiles; TPGr's length
+// is the profile matter (harness 128, text 64).
+TEST(Config, GpActionProgramLengthIs512InBothProfiles) {
   EXPECT_EQ(parse("algorithm = \"gp\"").evo.actProg_maxInit, 512u);
-  EXPECT_EQ(parse("algorithm = \"gp\"\nprofile = \"thesis-text\"").evo.actProg_maxInit, 64u);
+  EXPECT_EQ(parse("algorithm = \"gp\"\nprofile = \"thesis-text\"").evo.actProg_maxInit, 512u);
   EXPECT_EQ(parse("algorithm = \"tpg\"").evo.actProg_maxInit, 128u);
+  EXPECT_EQ(parse("algorithm = \"tpg\"\nprofile = \"thesis-text\"").evo.actProg_maxInit, 64u);
 }
 
 TEST(Config, ProfileIsReadFirstWhereverItStands) {

@@ -377,3 +377,269 @@ TEST(Hitchhikers, SharedLearnerWithPersistentRegistersIsKeptWhereItNeverWon) {
   EXPECT_EQ(trace(), before);
   fs::remove_all(dir);
 }
+
+// --- Issue 10: the rules of team and action mutation, tested as rules.
+
+namespace {
+
+RunConfig pendulum_tpgr(const std::string& extra) {
+  return parse_config("env = \"Pendulum-v1\"\naction = \"program\"\nN = 10\nprog_maxInit = 6\nactProg_maxInit = 6\n"
+                      "mutation_loop = \"until_changed\"\n" +
+                          extra,
+                      "test.toml");
+}
+
+// A one-learner root team [atomic or program learner] to point at.
+TeamId target_team(Graph& g, const VariationContext& v, Rng& rng) {
+  Team T;
+  T.learners.push_back(g.add_learner(random_learner(v, rng, 0, GenomeMeta{g.next_uid(), 0, 0, {}})));
+  T.meta = GenomeMeta{g.next_uid(), 0, 0, {}};
+  return g.add_team(T);
+}
+
+LearnerId pointer_learner(Graph& g, const VariationContext& v, Rng& rng, TeamId target) {
+  Learner L = random_learner(v, rng, 0, GenomeMeta{g.next_uid(), 0, 0, {}});
+  L.action_program = Program{};
+  L.action_type = ActionType::kTeam;
+  L.team = target;
+  return g.add_learner(std::move(L));
+}
+
+}  // namespace
+
+// Rampancy's rule (thesis 4.4, spec section 3): rounds in [r_min, r_max] exactly in the generations
+// g > 0 with g mod freq == 0, one round (and no draw from the stream) otherwise.
+TEST(Rampancy, FiresOnMultiplesOfFreqAfterZeroWithinTheBounds) {
+  const Rampancy r{5, 2, 4};
+  std::set<std::uint32_t> seen;
+  for (std::uint32_t g = 0; g <= 40; ++g) {
+    for (std::uint64_t i = 0; i < 50; ++i) {
+      Rng rng = make_stream(3, Purpose::kMutation, g, i);
+      Rng untouched = make_stream(3, Purpose::kMutation, g, i);
+      const std::uint32_t n = mutation_rounds(r, g, rng);
+      if (g > 0 && g % 5 == 0) {
+        ASSERT_GE(n, 2u);
+        ASSERT_LE(n, 4u);
+        seen.insert(n);
+      } else {
+        ASSERT_EQ(n, 1u) << "g " << g;
+        ASSERT_EQ(rng.integers(0, 1000000), untouched.integers(0, 1000000)) << "a draw was spent at g " << g;
+      }
+    }
+  }
+  EXPECT_EQ(seen, (std::set<std::uint32_t>{2, 3, 4}));
+  Rng rng = make_stream(3, Purpose::kMutation, 5, 0);
+  EXPECT_EQ(mutation_rounds(Rampancy{0, 5, 5}, 5, rng), 1u);  // freq 0: off
+  EXPECT_EQ(mutation_rounds(Rampancy{1, 3, 3}, 7, rng), 3u);
+}
+
+// Each population counts its own generations for rampancy (as PyTPG's separate TPG and SBB trainers
+// did): in a TPGr+SBBr run the TPG population is rampant in its own TPG generations 3, 6, ... and an
+// SBBr phase in its phase generations 3, 6, .... A rampant generation is recognised by mutation
+// chains: a learner created in the generation whose parent is gone (an intermediate clone replaced
+// by the next round); in a one-round generation every clone's parent is a pool learner, still alive.
+TEST(Rampancy, EachPopulationCountsItsOwnGenerations) {
+  std::string text = R"(
+algorithm = "tpg"
+action = "program"
+env = "Pendulum-v1"
+frames = 20
+seed = 4
+N = 12
+G = 36
+e = 1
+rampancy = [3, 12, 12]
+prog_maxInit = 8
+actProg_maxInit = 8
+checkpoint_every = 0
+G_sbb = 5
+g_fail = 2
+n_sbb = 4
+)";
+  const RunConfig cfg = parse_config(text, "t.toml");
+  const fs::path dir = fresh_dir("ramp_pop");
+  Trainer t(cfg, dir, 1);
+  auto chained = [](const Graph& g, std::uint32_t gen) {
+    std::set<std::uint64_t> alive;
+    for (LearnerId l : g.learner_ids()) alive.insert(g.learner(l).meta.uid);
+    for (LearnerId l : g.learner_ids()) {
+      const GenomeMeta& m = g.learner(l).meta;
+      if (m.created_gen == gen && m.parent_uid != 0 && !alive.count(m.parent_uid)) return true;
+    }
+    return false;
+  };
+  std::uint32_t tpg_index = 0, checked_tpg = 0, checked_sbb = 0, rampant_sbb = 0;
+  while (t.generation() < cfg.evo.G) {
+    const std::uint32_t gen = t.generation();
+    const GenerationStats st = t.run_generation();
+    if (!st.sbb_row) {
+      const bool expect = tpg_index > 0 && tpg_index % 3 == 0;
+      EXPECT_EQ(chained(t.graph(), gen), expect) << "TPG generation " << tpg_index << " (row " << gen << ")";
+      ++tpg_index;
+      ++checked_tpg;
+    } else if (t.sbb_phase().active) {  // the phase continues: its population was refilled
+      const bool expect = st.phase_generation > 0 && st.phase_generation % 3 == 0;
+      EXPECT_EQ(chained(t.sbb_phase().population, gen), expect)
+          << "phase generation " << st.phase_generation << " (row " << gen << ")";
+      ++checked_sbb;
+      rampant_sbb += expect;
+    }
+  }
+  EXPECT_GE(checked_tpg, 10u);
+  EXPECT_GE(rampant_sbb, 1u);
+  EXPECT_GE(checked_sbb, 4u);
+  fs::remove_all(dir);
+}
+
+// Team mutation's delete and add loops fire with p, then p^2, p^3, ... (spec section 3), not with a
+// constant p: with p = 0.5, P(at least 1) = 0.5, P(at least 2) = 0.5 * 0.25, P(at least 3) = 0.5^6.
+TEST(Variation, DeleteAndAddProbabilitiesShrinkAsPowers) {
+  for (const bool del : {true, false}) {
+    RunConfig cfg = pendulum_tpgr(del ? "lrnr_del = 0.5\nlrnr_add = 0.0\nlrnr_mut = 0.0\nteam_max = 0\n"
+                                      : "lrnr_del = 0.0\nlrnr_add = 0.5\nlrnr_mut = 0.0\nteam_max = 0\n");
+    cfg.evo.team_maxInit = 12;
+    cfg.evo.N = 30;  // a big learner pool for the adds
+    const VariationContext v = make_variation_context(cfg, env_info(cfg.env));
+    Graph g;
+    initial_population(g, v, 2);
+    TeamId parent = g.roots().front();  // the largest team: room for three deletions
+    for (TeamId r : g.roots())
+      if (g.team(r).learners.size() > g.team(parent).learners.size()) parent = r;
+    ASSERT_GE(g.team(parent).learners.size(), 6u);
+    const Pools pools{g.learner_ids(), g.team_ids()};
+    const int trials = 20000;
+    int at_least[4] = {0, 0, 0, 0};
+    for (int i = 0; i < trials; ++i) {
+      Rng rng = make_stream(6, Purpose::kMutation, 1, static_cast<std::uint64_t>(i));
+      const TeamId c = clone_team(g, parent, 1);
+      const MutationStats ms = mutate_team(g, c, pools, v, rng, 1);
+      const std::uint32_t n = del ? ms.deleted : ms.added;
+      for (std::uint32_t k = 1; k <= 3; ++k) at_least[k] += n >= k;
+      g.remove_team(c);
+    }
+    const double p1 = 0.5, p2 = 0.5 * 0.25, p3 = 0.5 * 0.25 * 0.125;
+    for (auto [k, p] : {std::pair{1, p1}, std::pair{2, p2}, std::pair{3, p3}}) {
+      const double f = static_cast<double>(at_least[k]) / trials;
+      const double sd = std::sqrt(p * (1 - p) / trials);
+      EXPECT_NEAR(f, p, 4 * sd) << (del ? "delete" : "add") << ": P(at least " << k << ")";
+    }
+  }
+}
+
+// TPGr action mutation (thesis 3.2, spec section 3): an action that stays atomic has its action
+// program mutated with probability 0.5; a pointer that becomes atomic gets a fresh random program;
+// the team's last atomic learner stays a program however act_atom is set.
+TEST(Variation, TpgrActionMutationRules) {
+  // (1) act_atom = 1, every learner mutated, only its action: the program changes half the time.
+  {
+    const RunConfig cfg = pendulum_tpgr("lrnr_del = 0.0\nlrnr_add = 0.0\nlrnr_mut = 1.0\nprog_mut = 0.0\n"
+                                        "act_mut = 1.0\nact_atom = 1.0\n");
+    const VariationContext v = make_variation_context(cfg, env_info(cfg.env));
+    Graph g;
+    initial_population(g, v, 8);
+    const TeamId parent = g.roots().front();
+    const Pools pools{g.learner_ids(), g.team_ids()};
+    int changed = 0, total = 0;
+    for (int i = 0; i < 4000; ++i) {
+      Rng rng = make_stream(2, Purpose::kMutation, 1, static_cast<std::uint64_t>(i));
+      const TeamId c = clone_team(g, parent, 1);
+      mutate_team(g, c, pools, v, rng, 1);
+      for (std::size_t k = 0; k < g.team(c).learners.size(); ++k) {
+        const Learner& A = g.learner(g.team(parent).learners[k]);
+        const Learner& B = g.learner(g.team(c).learners[k]);
+        ASSERT_EQ(B.action_type, ActionType::kProgram);
+        ASSERT_EQ(A.bid.instructions, B.bid.instructions);
+        changed += A.action_program.instructions != B.action_program.instructions;
+        ++total;
+      }
+      g.remove_team(c);
+    }
+    EXPECT_NEAR(static_cast<double>(changed) / total, 0.5, 4 * std::sqrt(0.25 / total));
+  }
+  // (2) A pointer that becomes atomic gets a fresh program and releases its target.
+  {
+    const RunConfig cfg = pendulum_tpgr("lrnr_del = 0.0\nlrnr_add = 0.0\nlrnr_mut = 1.0\nprog_mut = 0.0\n"
+                                        "act_mut = 1.0\nact_atom = 1.0\n");
+    const VariationContext v = make_variation_context(cfg, env_info(cfg.env));
+    std::set<std::size_t> lengths;
+    for (int i = 0; i < 200; ++i) {
+      Graph g;
+      Rng rng = make_stream(5, Purpose::kMutation, 2, static_cast<std::uint64_t>(i));
+      const TeamId x = target_team(g, v, rng);
+      Team T;
+      T.learners = {g.add_learner(random_learner(v, rng, 0, GenomeMeta{g.next_uid(), 0, 0, {}})),
+                    pointer_learner(g, v, rng, x)};
+      T.meta = GenomeMeta{g.next_uid(), 0, 0, {}};
+      const TeamId parent = g.add_team(T);
+      ASSERT_FALSE(g.is_root(x));
+      const TeamId c = clone_team(g, parent, 1);
+      g.remove_team(parent);  // the clone holds the pointer alone now
+      mutate_team(g, c, Pools{g.learner_ids(), g.team_ids()}, v, rng, 1);
+      const Learner& L = g.learner(g.team(c).learners[1]);
+      ASSERT_EQ(L.action_type, ActionType::kProgram);
+      ASSERT_EQ(L.team, kNoId);
+      ASSERT_GE(L.action_program.instructions.size(), 1u);
+      ASSERT_LE(L.action_program.instructions.size(), cfg.evo.actProg_maxInit);
+      lengths.insert(L.action_program.instructions.size());
+      EXPECT_TRUE(g.is_root(x)) << "the old target still counts the pointer";
+      ASSERT_EQ(g.check_invariants(), "");
+    }
+    EXPECT_GE(lengths.size(), 4u) << "the fresh programs are not random";
+  }
+  // (3) act_atom = 0: every mutated action becomes a pointer, except the last atomic learner's.
+  {
+    const RunConfig cfg = pendulum_tpgr("lrnr_del = 0.0\nlrnr_add = 0.0\nlrnr_mut = 1.0\nprog_mut = 0.0\n"
+                                        "act_mut = 1.0\nact_atom = 0.0\n");
+    const VariationContext v = make_variation_context(cfg, env_info(cfg.env));
+    Graph g;
+    Rng setup = make_stream(7, Purpose::kMutation, 0, 0);
+    const TeamId x = target_team(g, v, setup), y = target_team(g, v, setup);
+    Team T;
+    T.learners = {pointer_learner(g, v, setup, x),
+                  g.add_learner(random_learner(v, setup, 0, GenomeMeta{g.next_uid(), 0, 0, {}})),
+                  pointer_learner(g, v, setup, y)};
+    T.meta = GenomeMeta{g.next_uid(), 0, 0, {}};
+    const TeamId parent = g.add_team(T);
+    const Pools pools{g.learner_ids(), g.team_ids()};
+    for (int i = 0; i < 500; ++i) {
+      Rng rng = make_stream(7, Purpose::kMutation, 1, static_cast<std::uint64_t>(i));
+      const TeamId c = clone_team(g, parent, 1);
+      mutate_team(g, c, pools, v, rng, 1);
+      const auto& ls = g.team(c).learners;
+      ASSERT_EQ(g.learner(ls[1]).action_type, ActionType::kProgram) << "the last atomic learner lost its program";
+      ASSERT_EQ(g.learner(ls[0]).action_type, ActionType::kTeam);
+      ASSERT_EQ(g.learner(ls[2]).action_type, ActionType::kTeam);
+      ASSERT_EQ(g.check_invariants(), "");
+      g.remove_team(c);
+    }
+  }
+}
+
+// TPGd's "at least two learners with different actions" (thesis 2.5.2; a pointer counts as an
+// action): the thesis-text profile keeps it through deletion, action mutation and hitchhiker
+// removal; the pytpg profile (PyTPG) only at initialisation, so there it is lost.
+TEST(Variation, DistinctActionsAreKeptUnderTheThesisTextProfile) {
+  for (const char* profile : {"thesis-text", "pytpg"}) {
+    RunConfig cfg = parse_config(std::string("profile = \"") + profile +
+                                     "\"\nenv = \"CartPole-v1\"\naction = \"discrete\"\nN = 30\nG = 60\ne = 1\n"
+                                     "frames = 30\nprog_maxInit = 6\nteam_maxInit = 4\nteam_max = 6\nlrnr_del = 0.9\n"
+                                     "lrnr_mut = 0.9\nact_mut = 1.0\nact_atom = 0.9\ng_hh = 3\ncheckpoint_every = 0\n",
+                                 "test.toml");
+    const bool kept = std::string(profile) == "thesis-text";
+    EXPECT_EQ(cfg.evo.distinct_actions, kept ? DistinctActions::kKept : DistinctActions::kInitial);
+    const fs::path dir = fresh_dir(std::string("distinct_") + profile);
+    Trainer t(cfg, dir, 1);
+    std::uint32_t below = 0;
+    while (t.generation() < cfg.evo.G) {
+      t.run_generation();
+      const Graph& g = t.graph();
+      ASSERT_EQ(g.check_invariants(), "");
+      for (TeamId id : g.team_ids()) below += distinct_actions(g, id) < 2;
+    }
+    if (kept)
+      EXPECT_EQ(below, 0u) << "a team fell below two distinct actions";
+    else
+      EXPECT_GT(below, 0u) << "pytpg never lost the rule: this test would not notice a change";
+    fs::remove_all(dir);
+  }
+}

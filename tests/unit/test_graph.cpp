@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -548,6 +549,29 @@ TEST(Policy, CycleABATerminatesOnAnAtomicAction) {
   EXPECT_EQ(d.atomic, 1);
   EXPECT_EQ(d.learner, local(r.policy, c.b_atomic));
   EXPECT_EQ(r.tracer.visits, (std::vector<std::uint32_t>{0, 1}));
+}
+
+// A team whose every learner points at a visited team breaks the one-atomic-learner rule (files
+// that do so are rejected on load); decide() must refuse it with a message naming the team, never
+// read learners[kNoId].
+TEST(Policy, TeamWithNoPossibleBidderIsAClearError) {
+  Graph g;
+  // Places A = [-> B, atomic] and B = [-> A]: B has no atomic learner.
+  g.place_learner(0, pointer(0, 1));
+  g.place_learner(1, atomic(1, 3));
+  g.place_learner(2, pointer(2, 0));
+  g.place_team(0, team_of({0, 1}));
+  g.place_team(1, team_of({2}));
+  g.rebuild_counts();
+  ASSERT_TRUE(contains(g.check_invariants(), "team 1 has no atomic learner")) << g.check_invariants();
+  Agent r(g, 0, RegisterMode::kDecision);
+  // The pointer to B bids highest and wins; in B the only learner points at the visited A.
+  try {
+    r.decide({5, 0, 0, 0});
+    ADD_FAILURE() << "decide() accepted a team without a possible bidder";
+  } catch (const std::logic_error& e) {
+    EXPECT_TRUE(contains(e.what(), "team 1 has no learner that can bid")) << e.what();
+  }
 }
 
 TEST(Policy, LearnerPointingAtAVisitedTeamDoesNotBid) {

@@ -5,10 +5,12 @@
 // across a resume in the middle of a phase.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
+#include <memory>
 #include <set>
 #include <sstream>
 
@@ -366,4 +368,228 @@ TEST(SbbPhases, SameFilesWithOneAndTwoThreadsAndAcrossAResumeInsideAPhase) {
   fs::remove_all(a);
   fs::remove_all(b);
   fs::remove_all(c);
+}
+
+namespace {
+
+// A backend that records every batch it runs (the agents' root ids, the jobs, the results) and
+// delegates the work to the oneTBB backend, so the run is unchanged.
+class RecordingBackend : public EvaluationBackend {
+ public:
+  struct Batch {
+    std::vector<TeamId> roots;  ///< policies[i].team_ids[0]
+    std::vector<EvalJob> jobs;
+    std::vector<EvalResult> results;
+  };
+  std::vector<Batch> batches;
+
+  void evaluate(std::span<const Policy> policies, std::span<const EvalJob> jobs, std::span<EvalResult> out) override {
+    inner_->evaluate(policies, jobs, out);
+    Batch b;
+    for (const Policy& p : policies) b.roots.push_back(p.team_ids.at(0));
+    b.jobs.assign(jobs.begin(), jobs.end());
+    b.results.assign(out.begin(), out.end());
+    batches.push_back(std::move(b));
+  }
+  int threads() const override { return inner_->threads(); }
+
+ private:
+  std::unique_ptr<EvaluationBackend> inner_ = make_tbb_backend(1);
+};
+
+// The best root by the spec's rule (section 4), re-stated: highest fitness, ties to the lower uid;
+// roots without a fitness never.
+TeamId best_root(const Graph& g) {
+  TeamId best = kNoId;
+  for (TeamId r : g.roots()) {
+    const Team& T = g.team(r);
+    if (!T.fitness) continue;
+    if (best == kNoId || *T.fitness > *g.team(best).fitness ||
+        (*T.fitness == *g.team(best).fitness && T.meta.uid < g.team(best).meta.uid))
+      best = r;
+  }
+  return best;
+}
+
+}  // namespace
+
+// Section 5, checked on the jobs the trainer hands to its backend: a phase's champion is the best TPG
+// root at the phase's start and is replayed (recording its actions) on each of the generation's seeds;
+// each SBBr job then carries the first h of those actions with h drawn in [floor(L/2), floor(3L/4)]
+// for the champion's episode length L on that seed; the first phase (no champion) starts at step 0.
+TEST(SbbPhases, HandOverJobsCarryTheChampionsPrefixFromInsideItsEpisode) {
+  const RunConfig cfg = parse_config(kTpgrSbb, "t.toml");
+  const fs::path dir = fresh_dir("handover_jobs");
+  Trainer t(cfg, dir, 1);
+  auto owned = std::make_unique<RecordingBackend>();
+  RecordingBackend* rec = owned.get();
+  t.set_backend(std::move(owned));
+  const std::size_t nv = 1;  // Pendulum: Box(1)
+  std::uint32_t checked_handovers = 0, phases_with_champion = 0;
+  std::set<std::uint32_t> relative;  // distinct h - floor(L/2) seen, so the draw is not constant
+  TeamId expected_champion = kNoId;
+  while (t.generation() < cfg.evo.G) {
+    const bool was_active = t.sbb_phase().active;
+    const std::uint32_t phase_before = t.sbb_phase().phase;
+    const TeamId best_at_start = best_root(t.graph());
+    rec->batches.clear();
+    const GenerationStats st = t.run_generation();
+    if (!st.sbb_row) continue;
+    if (!was_active) {
+      ASSERT_EQ(t.sbb_phase().phase, phase_before + 1);
+      expected_champion = best_at_start;  // kNoId before any TPG generation
+      if (t.sbb_phase().active) {
+        ASSERT_EQ(t.sbb_phase().champion, expected_champion);
+      }
+      phases_with_champion += expected_champion != kNoId;
+    }
+    if (expected_champion == kNoId) {
+      // First phase: one batch, every job from reset.
+      ASSERT_EQ(rec->batches.size(), 1u);
+      for (const EvalJob& j : rec->batches[0].jobs) {
+        EXPECT_EQ(j.handover_step, 0u);
+        EXPECT_TRUE(j.prefix_actions.empty());
+      }
+      continue;
+    }
+    // Batch 0: the champion replayed from reset on the e seeds, recording its actions.
+    ASSERT_EQ(rec->batches.size(), 2u) << "generation " << st.generation;
+    const auto& replay = rec->batches[0];
+    ASSERT_EQ(replay.roots, (std::vector<TeamId>{expected_champion}));
+    ASSERT_EQ(replay.jobs.size(), cfg.evo.e);
+    std::map<std::uint64_t, const EvalResult*> by_seed;
+    for (std::size_t k = 0; k < replay.jobs.size(); ++k) {
+      EXPECT_TRUE(replay.jobs[k].record_actions);
+      EXPECT_EQ(replay.jobs[k].handover_step, 0u);
+      by_seed[replay.jobs[k].seed] = &replay.results[k];
+    }
+    // Batch 1: the SBBr agents, each job inside the champion's episode on its seed.
+    for (const EvalJob& j : rec->batches[1].jobs) {
+      ASSERT_TRUE(by_seed.count(j.seed));
+      const EvalResult& champ = *by_seed[j.seed];
+      const std::uint32_t L = champ.length;
+      EXPECT_GE(j.handover_step, L / 2) << "L " << L;
+      EXPECT_LE(j.handover_step, 3 * L / 4) << "L " << L;
+      ASSERT_EQ(j.prefix_actions.size(), j.handover_step * nv);
+      EXPECT_TRUE(std::equal(j.prefix_actions.begin(), j.prefix_actions.end(), champ.actions.begin()));
+      relative.insert(j.handover_step - L / 2);
+      ++checked_handovers;
+    }
+  }
+  EXPECT_GE(phases_with_champion, 1u);
+  EXPECT_GT(checked_handovers, 0u);
+  EXPECT_GE(relative.size(), 3u) << "the hand-over step never varied";
+  fs::remove_all(dir);
+}
+
+// Algorithm 9's GetFittest: the teams offered at a phase's end are the n_sbb best of the phase's
+// final population by fitness (ties to the older), re-computed here from the recorded results of
+// the last generation and the fitness the survivors kept.
+TEST(SbbPhases, InjectedTeamsAreThePhasesBestByFitness) {
+  const RunConfig cfg = parse_config(kTpgrSbb, "t.toml");
+  const fs::path dir = fresh_dir("inject_best");
+  Trainer t(cfg, dir, 1);
+  auto owned = std::make_unique<RecordingBackend>();
+  RecordingBackend* rec = owned.get();
+  t.set_backend(std::move(owned));
+  std::uint32_t ended = 0;
+  while (t.generation() < cfg.evo.G) {
+    const bool was_active = t.sbb_phase().active;
+    Graph before;
+    if (was_active) before = t.sbb_phase().population;
+    rec->batches.clear();
+    t.run_generation();
+    if (!was_active || t.sbb_phase().active) continue;
+    ++ended;
+    // Fitness of every root of the final population: the evaluated ones from the last batch (the
+    // mean over the e episodes, jobs ordered agent-major), the survivors' from before.
+    const auto& agents = rec->batches.back();
+    std::map<TeamId, double> fitness;
+    for (TeamId r : before.roots())
+      if (before.team(r).fitness) fitness[r] = *before.team(r).fitness;
+    for (std::size_t a = 0; a < agents.roots.size(); ++a) {
+      double f = 0;
+      for (std::uint32_t k = 0; k < cfg.evo.e; ++k) f += agents.results[a * cfg.evo.e + k].episode_return;
+      fitness[agents.roots[a]] = f / cfg.evo.e;
+    }
+    std::vector<TeamId> ranked;
+    for (const auto& [r, f] : fitness) ranked.push_back(r);
+    std::sort(ranked.begin(), ranked.end(), [&](TeamId a, TeamId b) {
+      if (fitness[a] != fitness[b]) return fitness[a] > fitness[b];
+      return before.team(a).meta.uid < before.team(b).meta.uid;
+    });
+    std::set<std::uint64_t> want, got;
+    for (std::size_t i = 0; i < cfg.evo.n_sbb && i < ranked.size(); ++i) want.insert(before.team(ranked[i]).meta.uid);
+    for (TeamId id : t.graph().team_ids())
+      if (t.graph().team(id).external) got.insert(t.graph().team(id).meta.uid);
+    EXPECT_EQ(got, want) << "phase " << t.sbb_phase().phase;
+  }
+  EXPECT_GE(ended, 2u);
+  fs::remove_all(dir);
+}
+
+// Inside a phase a child shares its unmutated learners with its parent, and both are often among the
+// n_sbb best. Injection copies each phase learner once, so sharing survives: no uid twice, one TPG
+// learner held by both offers. Checked over many seeds of the test config (before the fix, 12 of 20
+// seeds duplicated a learner) and on a population built to share one.
+TEST(SbbPhases, SharedPhaseLearnersAreInjectedOnce) {
+  {
+    Graph pop;
+    auto learner = [&] {
+      Learner L;
+      L.bid.instructions = {Instruction{}};
+      L.action_type = ActionType::kProgram;
+      L.action_program.instructions = {Instruction{}};
+      L.meta = GenomeMeta{pop.next_uid(), 0, 0, Provenance{1, 1}};
+      return pop.add_learner(L);
+    };
+    const LearnerId shared = learner(), a = learner(), b = learner(), c = learner();
+    auto team = [&](std::vector<LearnerId> ls, double f) {
+      Team T;
+      T.learners = std::move(ls);
+      T.meta = GenomeMeta{pop.next_uid(), 0, 0, Provenance{1, 1}};
+      T.fitness = f;
+      return pop.add_team(T);
+    };
+    const TeamId parent = team({shared, a}, 5.0);
+    const TeamId child = team({b, shared}, 7.0);
+    team({c, learner()}, -1.0);  // third best: not offered with n = 2
+    ASSERT_EQ(pop.check_invariants(), "");
+    Graph g;
+    g.set_uid_counter(pop.uid_counter());
+    const std::vector<TeamId> offers = inject_phase_champions(g, pop, 2);
+    ASSERT_EQ(offers.size(), 2u);
+    EXPECT_EQ(g.team(offers[0]).meta.uid, pop.team(child).meta.uid);  // best first
+    EXPECT_EQ(g.team(offers[1]).meta.uid, pop.team(parent).meta.uid);
+    EXPECT_EQ(g.num_learners(), 3u);  // shared, a, b: the shared learner once
+    const LearnerId s0 = g.team(offers[0]).learners[1], s1 = g.team(offers[1]).learners[0];
+    EXPECT_EQ(s0, s1);
+    EXPECT_EQ(g.learner(s0).meta.uid, pop.learner(shared).meta.uid);
+    EXPECT_EQ(g.learner(s0).ref_count, 2u);
+    for (TeamId o : offers) {
+      EXPECT_TRUE(g.team(o).external);
+      EXPECT_FALSE(g.team(o).fitness.has_value());
+    }
+    EXPECT_EQ(g.check_invariants(), "");
+  }
+  std::uint32_t shared_runs = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    RunConfig cfg = parse_config(kTpgrSbb, "t.toml");
+    cfg.seed = seed;
+    const fs::path dir = fresh_dir("shared_" + std::to_string(seed));
+    Trainer t(cfg, dir, 1);
+    // Until the first phase has ended.
+    while (t.generation() < cfg.evo.G && (t.sbb_phase().phase == 0 || t.sbb_phase().active)) t.run_generation();
+    ASSERT_FALSE(t.sbb_phase().active);
+    std::set<std::uint64_t> uids;
+    for (TeamId id : t.graph().team_ids())
+      ASSERT_TRUE(uids.insert(t.graph().team(id).meta.uid).second) << "seed " << seed;
+    for (LearnerId id : t.graph().learner_ids()) {
+      ASSERT_TRUE(uids.insert(t.graph().learner(id).meta.uid).second) << "seed " << seed << ": learner uid twice";
+      if (t.graph().learner(id).meta.provenance.origin == 1 && t.graph().learner(id).ref_count > 1) ++shared_runs;
+    }
+    ASSERT_EQ(t.graph().check_invariants(), "") << "seed " << seed;
+    fs::remove_all(dir);
+  }
+  EXPECT_GT(shared_runs, 0u) << "no seed shared a learner between two offers: the check proves nothing";
 }

@@ -157,6 +157,19 @@ class StudyReport(unittest.TestCase):
         self.assertFalse(os.path.exists(os.path.join(self.out, "fig_6_5_sbbr_material.png")))
         self.assertTrue(os.path.exists(os.path.join(self.out, "table_6_2.md")))
 
+    def test_type_curve_never_falls_when_runs_start_at_different_generations(self):
+        # Run b gets its first TPG best two generations after run a, and lower: a mean over the runs
+        # that have one would fall from 10 to 5.5 there. The curve starts when both have one.
+        inf = float("inf")
+        ys = [[-inf, 10, 10, 10, 12], [-inf, -inf, -inf, 1, 2]]
+        ys = [[v if math.isfinite(v) else float("nan") for v in y] for y in ys]
+        m, s = report.type_curve(ys)
+        self.assertTrue(all(math.isnan(v) for v in m[:3]))
+        self.assertEqual(list(m[3:]), [5.5, 7.0])
+        self.assertEqual(list(s[3:]), [4.5, 5.0])
+        finite = [v for v in m if math.isfinite(v)]
+        self.assertTrue(all(b >= a for a, b in zip(finite, finite[1:])))
+
     def test_missing_runs_json_is_named(self):
         with tempfile.TemporaryDirectory() as d:
             with self.assertRaises(SystemExit) as e:

@@ -263,6 +263,39 @@ TEST(Selection, OrphanedSubTeamsBecomeRootsAndKeepFitness) {
   EXPECT_EQ(g.check_invariants(), "");
 }
 
+// Spec section 4: a root without a fitness (an orphan made after the evaluation, for example by
+// hitchhiker removal, or an absorbed SBBr team) is evaluated in the next generation, never deleted
+// unevaluated; the count to delete is floor(R * gap) over the R evaluated roots.
+TEST(Selection, RootsWithoutFitnessAreNotTruncated) {
+  Graph g;
+  std::vector<TeamId> ids;
+  const std::optional<double> fit[] = {1.0, std::nullopt, 3.0, 5.0, std::nullopt, 0.0};
+  for (const auto& f : fit) {
+    Learner L;
+    L.bid.instructions = {Instruction{}};
+    L.meta.uid = g.next_uid();
+    const LearnerId l = g.add_learner(L);
+    Team t;
+    t.learners = {l};
+    t.meta.uid = g.next_uid();
+    t.fitness = f;
+    ids.push_back(g.add_team(t));
+  }
+  EXPECT_EQ(truncate_roots(g, 0.5), 2u);  // floor(4 evaluated * 0.5): fitness 0 and 1
+  EXPECT_EQ(g.roots(), (std::vector<TeamId>{ids[1], ids[2], ids[3], ids[4]}));
+  // Only unevaluated roots: nothing to delete.
+  Graph h;
+  for (int i = 0; i < 3; ++i) {
+    Learner L;
+    L.bid.instructions = {Instruction{}};
+    Team t;
+    t.learners = {h.add_learner(L)};
+    h.add_team(t);
+  }
+  EXPECT_EQ(truncate_roots(h, 0.5), 0u);
+  EXPECT_EQ(h.roots().size(), 3u);
+}
+
 TEST(Trainer, SbbNeverCreatesTeamPointers) {
   std::string text = kPendulumTpgr;
   text.replace(text.find("algorithm = \"tpg\""), 17, "algorithm = \"sbb\"");

@@ -78,6 +78,11 @@ class Trainer {
   /// (run automatically every g_hh generations); returns the number of (team, learner) removals.
   std::uint32_t remove_hitchhikers();
 
+  /// Replaces the evaluation backend (another scheduler, a distributed one, or a test's recorder).
+  /// Backends must give each job's result independently of scheduling, so results do not change.
+  void set_backend(std::unique_ptr<EvaluationBackend> backend) { backend_ = std::move(backend); }
+  EvaluationBackend& backend() { return *backend_; }
+
   void save_checkpoint() const;
   void write_champion() const;
   CheckpointData checkpoint_data() const;
@@ -89,7 +94,10 @@ class Trainer {
   Policy policy_for(TeamId root) const;
   /// Evaluates `agents` of `g`, each on every job of `slots` (agent index and job id filled in here).
   void evaluate(Graph& g, const std::vector<TeamId>& agents, const std::vector<EvalJob>& slots, GenerationStats& st);
-  void refill(Graph& g, const VariationContext& v, Purpose purpose, PopulationMode mode, GenerationStats& st);
+  /// Clone + mutate surviving roots until the population target; `population_generation` is the
+  /// population's own generation count (rampancy).
+  void refill(Graph& g, const VariationContext& v, Purpose purpose, PopulationMode mode,
+              std::uint32_t population_generation, GenerationStats& st);
   void trace_champion(GenerationStats& st);
   void count_sbb_material(GenerationStats& st) const;
   GenerationStats run_tpg_generation();

@@ -47,6 +47,14 @@ void initial_population(Graph& g, const VariationContext& v, std::uint64_t seed,
                         Purpose purpose = Purpose::kInitialPopulation, std::uint64_t stream_generation = 0,
                         Provenance provenance = {}, std::uint32_t created_gen = 0);
 
+/// Whether team mutation and hitchhiker removal keep TPGd's "at least two learners with different
+/// actions" (thesis 2.5.2; `distinct_actions = "kept"`, the thesis-text profile).
+bool keeps_distinct_actions(const VariationContext& v);
+
+/// The number of distinct actions among team t's learners (an atomic action by its value, a team
+/// pointer by its target), leaving out the learner at position `skip` (none by default).
+std::size_t distinct_actions(const Graph& g, TeamId t, std::size_t skip = static_cast<std::size_t>(-1));
+
 /// Counts of what one mutation round did (for tests and statistics).
 struct MutationStats {
   std::uint32_t deleted = 0, added = 0, mutated = 0;
@@ -55,6 +63,12 @@ struct MutationStats {
 /// One full mutation round on team `t` (a fresh clone): delete, add, mutate learners.
 MutationStats mutate_team(Graph& g, TeamId t, const Pools& pools, const VariationContext& v, Rng& rng,
                           std::uint32_t generation);
+
+/// Rampancy (thesis 4.4, tpg-semantics.md section 3): the number of full mutation rounds a child
+/// gets in generation g of its population: uniform in [r_min, r_max] (one draw from `rng`) when
+/// freq > 0, g > 0 and g mod freq == 0, else 1 (no draw). g counts the population's own generations:
+/// the TPG population's and each SBBr phase's separately, as PyTPG's separate trainers did.
+std::uint32_t mutation_rounds(const Rampancy& r, std::uint32_t g, Rng& rng);
 
 /// Clones `parent` into a new root team (same learners, new meta).
 TeamId clone_team(Graph& g, TeamId parent, std::uint32_t generation);

@@ -59,6 +59,10 @@ struct Decision {
   std::int64_t atomic;             ///< kAtomic
 };
 
+/// Throws std::logic_error naming the team: every learner of local team `team` points at a team
+/// already visited in this decision (impossible while each team keeps an atomic learner).
+[[noreturn]] void no_bidder(const Policy& p, std::uint32_t team);
+
 /// Execution state of one evaluation: registers, the visited set and the per-decision bid cache.
 /// The policy stays shared and read-only, so one graph can be evaluated by many threads at once.
 class ExecutionContext {
@@ -126,6 +130,10 @@ Decision ExecutionContext::decide(const Policy& p, const double* obs, Tracer& tr
         best_bid = bid_value_[l];
       }
     }
+    // Every team keeps an atomic learner, which always bids, so a winner exists; a graph that broke
+    // the rule (file loading rejects those) would otherwise read learners[kNoId].
+    if (best == kNoId) [[unlikely]]
+      no_bidder(p, team);
     if constexpr (Tracer::kEnabled) tracer.win(team, best);
     const Policy::LearnerNode& W = p.learners[best];
     if (W.type == ActionType::kTeam) {

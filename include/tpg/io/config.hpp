@@ -25,6 +25,10 @@ enum class PopulationMode : std::uint8_t { kRoots, kTeams };      ///< (profile)
 enum class RegisterMode : std::uint8_t { kEpisode, kDecision };   ///< section 1
 enum class MutationLoop : std::uint8_t { kUntilChanged, kOnce };  ///< (profile) Algorithm 2
 enum class Profile : std::uint8_t { kPytpg, kThesisText };
+/// (profile) TPGd's "at least two learners with different actions" (thesis 2.5.2; a team pointer
+/// counts as an action): kInitial = at initialisation only (PyTPG), kKept = also kept through
+/// learner deletion, action mutation and hitchhiker removal (the thesis text).
+enum class DistinctActions : std::uint8_t { kInitial, kKept };
 
 /// Rampancy (freq, r_min, r_max), thesis 4.4; freq = 0 disables it.
 struct Rampancy {
@@ -61,6 +65,7 @@ struct EvolutionParams {
   std::uint32_t prog_max = 0;  ///< safety cap on program length; 0 = off (thesis: no bound)
   MutationLoop mutation_loop = MutationLoop::kOnce;
   PopulationMode population = PopulationMode::kRoots;
+  DistinctActions distinct_actions = DistinctActions::kInitial;
   bool reevaluate_survivors = false;
   std::uint32_t g_hh = 0;  ///< hitchhiker removal every g_hh generations; 0 = off
   /// Intermittent SBBr sub-populations (TPGr+SBBr, thesis 4.2, Algorithms 8-9; tpg-semantics.md
@@ -101,6 +106,7 @@ const char* to_string(ActionKind a);
 const char* to_string(PopulationMode p);
 const char* to_string(RegisterMode r);
 const char* to_string(MutationLoop m);
+const char* to_string(DistinctActions d);
 const char* to_string(Profile p);
 
 /// Op-set presets of tpg-semantics.md section 1 ("pytpg", "thesis-text", "full", "memory").
