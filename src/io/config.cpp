@@ -615,7 +615,8 @@ std::string to_toml(const RunConfig& c) {
   line("e", u(p.e));
   line("rampancy", fmt::format("[{}, {}, {}]", p.rampancy.freq, p.rampancy.r_min, p.rampancy.r_max));
   line("population", s(to_string(p.population)));
-  line("distinct_actions", s(to_string(p.distinct_actions)));
+  // Only TPGd has atomic actions to keep distinct; other runs keep the files they had before the key.
+  if (c.action == ActionKind::kDiscrete) line("distinct_actions", s(to_string(p.distinct_actions)));
   line("reevaluate_survivors", p.reevaluate_survivors ? "true" : "false");
   line("g_hh", u(p.g_hh));
 

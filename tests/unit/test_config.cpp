@@ -341,9 +341,14 @@ TEST(Config, LoadConfigNamesThePath) {
 }
 
 TEST(Config, ToTomlWritesEveryKeyOnce) {
-  RunConfig c = parse("");
+  RunConfig c = parse("action = \"discrete\"");
   c.env.params["g"] = 10.0;
   const std::string text = tpg::to_toml(c);
+  // distinct_actions concerns TPGd only and is written only there, so the files of other runs stay
+  // as they were before the key existed.
+  EXPECT_EQ(tpg::to_toml(parse("")).find("distinct_actions"), std::string::npos);
+  EXPECT_EQ(parse(tpg::to_toml(parse("profile = \"thesis-text\"\naction = \"program\""))).evo.distinct_actions,
+            tpg::DistinctActions::kKept);
   for (const std::string& key : tpg::config_keys()) {
     const std::string pattern = key == "env_params" ? "\n[env_params]\n" : "\n" + key + " = ";
     const auto first = text.find(pattern);
