@@ -10,8 +10,6 @@ std::vector<Op> resolve_ops(const std::vector<std::string>& names) {
   for (const std::string& n : names) {
     const auto op = op_from_name(n);
     if (!op) throw std::invalid_argument("unknown op '" + n + "'");
-    if (*op == Op::kRead || *op == Op::kWrite)
-      throw std::invalid_argument("op '" + n + "' needs the probabilistic indexed memory, which is not built yet");
     for (Op seen : ops)
       if (seen == *op) throw std::invalid_argument("op '" + n + "' appears twice in the op set");
     ops.push_back(*op);

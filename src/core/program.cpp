@@ -9,6 +9,14 @@ std::uint64_t reg_bit(std::uint32_t r) { return std::uint64_t{1} << r; }
 
 ExecInstruction lower(const Instruction& ins, const ProgramShape& shape) {
   assert(shape.num_registers > 0 && (ins.mode == Mode::kRegister || shape.num_inputs > 0));
+  // Memory ops ignore the source mode: read's src is a cell index, write's the register count.
+  if (ins.op == Op::kRead)
+    return ExecInstruction{shape.memory_cells ? ins.src % shape.memory_cells : 0,
+                           static_cast<std::uint8_t>(ins.dest % shape.num_registers),
+                           static_cast<std::uint8_t>(2u * static_cast<unsigned>(Op::kRead))};
+  if (ins.op == Op::kWrite)
+    return ExecInstruction{shape.num_registers, static_cast<std::uint8_t>(ins.dest % shape.num_registers),
+                           static_cast<std::uint8_t>(2u * static_cast<unsigned>(Op::kWrite))};
   const std::uint32_t range = ins.mode == Mode::kInput ? shape.num_inputs : shape.num_registers;
   return ExecInstruction{
       ins.src % range, static_cast<std::uint8_t>(ins.dest % shape.num_registers),
@@ -21,6 +29,12 @@ std::uint64_t backward(const std::vector<Instruction>& code, const ProgramShape&
   std::uint64_t live = live_out;
   for (std::size_t k = code.size(); k-- > 0;) {
     const ExecInstruction e = lower(code[k], shape);
+    if (code[k].op == Op::kWrite) {
+      // A side effect (other programs read the memory): always effective, and every register is read.
+      mark[k] = true;
+      live |= shape.num_registers >= 64 ? ~std::uint64_t{0} : reg_bit(shape.num_registers) - 1;
+      continue;
+    }
     const std::uint64_t d = reg_bit(e.dest);
     if (!(live & d)) {
       mark[k] = false;
@@ -56,6 +70,12 @@ void compile(Program& program, const ProgramShape& shape) {
   program.effective.clear();
   for (std::size_t k = 0; k < program.instructions.size(); ++k)
     if (mark[k]) program.effective.push_back(lower(program.instructions[k], shape));
+}
+
+bool writes_memory(const Program& program) {
+  for (const ExecInstruction& e : program.effective)
+    if (e.code == 2u * static_cast<unsigned>(Op::kWrite)) return true;
+  return false;
 }
 
 std::vector<ExecInstruction> lower_all(const std::vector<Instruction>& code, const ProgramShape& shape) {

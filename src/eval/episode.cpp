@@ -15,11 +15,14 @@ class RunnerImpl final : public EpisodeRunner {
       : spec_(spec), env_(std::forward<Args>(args)...), obs_(env_.info().observation.dim) {}
   const EnvInfo& info() const override { return env_.info(); }
   const EnvSpec& spec() const override { return spec_; }
-  EvalResult run(const Policy& policy, const EvalJob& job) override {
+  EvalResult run(const Policy& policy, const EvalJob& job, MemoryView* memory) override {
     NullTracer t;
+    ctx_.set_memory(memory);
     return run_episode(env_, policy, ctx_, obs_, job, t);
   }
-  EvalResult run_traced(const Policy& policy, const EvalJob& job, RecordingTracer& tracer) override {
+  EvalResult run_traced(const Policy& policy, const EvalJob& job, RecordingTracer& tracer,
+                        MemoryView* memory) override {
+    ctx_.set_memory(memory);
     return run_episode(env_, policy, ctx_, obs_, job, tracer);
   }
 

@@ -94,7 +94,8 @@ Trainer::Trainer(CheckpointData data, std::filesystem::path out_dir, int threads
       stall_(data.stall),
       hitchhikers_removed_(data.hitchhikers_removed),
       tpg_generations_(data.tpg_generations),
-      sbb_(std::move(data.sbb)) {
+      sbb_(std::move(data.sbb)),
+      memory_chains_(std::move(data.memory_chains)) {
   init_common(threads);
   // Drop log rows written after the checkpoint, so the resumed log equals an uninterrupted one.
   const auto log_path = out_dir_ / "log.csv";
@@ -125,6 +126,65 @@ void Trainer::init_common(int threads) {
     sbb_variation_ = make_variation_context(sbb, env_);
   }
   backend_ = make_tbb_backend(threads);
+  const MemoryConfig& m = config_.memory;
+  if (m.on()) {
+    memory_layout_ = make_memory_layout(m.columns, config_.evo.prog_regs, m.write, m.profile, m.alpha, m.beta);
+    // A fresh run starts every chain cold (all zeros); a resumed one brings its chains.
+    if (m.scope == MemoryScope::kPopulation && memory_chains_.empty())
+      memory_chains_.assign(m.chains, std::vector<double>(memory_layout_.cells(), 0.0));
+  }
+}
+
+MemoryBank Trainer::prepare_memory(std::vector<EvalJob>& jobs, std::uint32_t batch, bool agent_chains,
+                                   std::vector<std::vector<double>>& scratch) {
+  const MemoryConfig& m = config_.memory;
+  if (!m.on()) return {};
+  // Write keys: one per job, from (seed, kMemoryKey, generation, batch * 2^40 + job index), so no
+  // draw depends on scheduling.
+  for (std::size_t i = 0; i < jobs.size(); ++i)
+    jobs[i].memory_key =
+        make_stream(config_.seed, Purpose::kMemoryKey, generation_, (std::uint64_t{batch} << 40) | i).next_uint64();
+  std::uint32_t agents = 0;
+  for (const EvalJob& j : jobs) agents = std::max(agents, j.agent.index + 1);
+  switch (m.scope) {
+    case MemoryScope::kPopulation:
+      // The thesis: an agent inherits the memory the previously evaluated agent left. Agent a of the
+      // batch belongs to chain a mod memory_chains; a chain plays its agents (and each agent its
+      // episodes) in order.
+      if (agent_chains) {
+        for (EvalJob& j : jobs) j.memory_chain = static_cast<std::int32_t>(j.agent.index % m.chains);
+        return MemoryBank{&memory_layout_, &memory_chains_};
+      }
+      // A replay outside the population's history (the SBBr champion): on a copy of chain 0.
+      scratch.assign(1, memory_chains_.at(0));
+      for (EvalJob& j : jobs) j.memory_chain = 0;
+      return MemoryBank{&memory_layout_, &scratch};
+    case MemoryScope::kAgent:
+      // Reset before each agent: one cold memory per agent for its episodes, in order.
+      scratch.assign(agents, {});
+      for (EvalJob& j : jobs) j.memory_chain = static_cast<std::int32_t>(j.agent.index);
+      return MemoryBank{&memory_layout_, &scratch};
+    case MemoryScope::kEpisode:
+    case MemoryScope::kOff:
+      for (EvalJob& j : jobs) j.memory_chain = -1;
+      return MemoryBank{&memory_layout_, nullptr};
+  }
+  return {};
+}
+
+std::vector<double> Trainer::trace_memory() const {
+  if (!config_.memory.on()) return {};
+  if (config_.memory.scope == MemoryScope::kPopulation) return memory_chains_.at(0);
+  return std::vector<double>(memory_layout_.cells(), 0.0);
+}
+
+MemoryView Trainer::trace_view(std::vector<double>& cells, std::uint64_t index) const {
+  MemoryView v;
+  v.layout = &memory_layout_;
+  v.cells = cells.data();
+  v.rng = memory_stream(
+      make_stream(config_.seed, Purpose::kMemoryKey, generation_, (std::uint64_t{2} << 40) | index).next_uint64());
+  return v;
 }
 
 Policy Trainer::policy_for(TeamId root) const { return agent_policy(graph_, root, config_); }
@@ -150,8 +210,10 @@ void Trainer::evaluate(Graph& g, const std::vector<TeamId>& agents, const std::v
       jobs.push_back(std::move(j));
     }
   std::vector<EvalResult> results(jobs.size());
+  std::vector<std::vector<double>> scratch;
+  const MemoryBank bank = prepare_memory(jobs, 0, true, scratch);
   const auto t0 = std::chrono::steady_clock::now();
-  backend_->evaluate(policies, jobs, results);
+  backend_->evaluate(policies, jobs, results, bank);
   st.eval_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   st.evaluated = static_cast<std::uint32_t>(agents.size());
   double sum = 0;
@@ -187,14 +249,18 @@ std::uint32_t Trainer::remove_hitchhikers() {
   std::set<std::pair<TeamId, LearnerId>> won;
   std::set<TeamId> visited;
   auto runner = make_runner(config_.env);
-  for (TeamId r : roots) {
+  for (std::size_t k = 0; k < roots.size(); ++k) {
+    const TeamId r = roots[k];
     const Policy p = policy_for(r);
     RecordingTracer tr;
     EvalJob job;
     job.env = config_.env;
     job.seed = training_episode_seed(config_.seed, generation_, 0);
     job.max_steps = config_.frames;
-    runner->run_traced(p, job, tr);
+    // With the memory on, each trace starts from a copy of the memory (trace_memory), never a chain.
+    std::vector<double> cells = trace_memory();
+    MemoryView view = trace_view(cells, 1 + k);
+    runner->run_traced(p, job, tr, cells.empty() ? nullptr : &view);
     for (const auto& w : tr.wins) won.insert({p.team_ids[w.team], p.learner_ids[w.learner]});
     for (std::uint32_t t : tr.visits) visited.insert(p.team_ids[t]);
   }
@@ -209,6 +275,9 @@ std::uint32_t Trainer::remove_hitchhikers() {
       const LearnerId l = ls[i];
       if (won.count({t, l})) continue;
       if (config_.registers == RegisterMode::kEpisode && visited_memberships[l] > 1) continue;
+      // A losing bid still runs, and its writes change what the other programs read later: learners
+      // whose bid program writes to the memory are kept, so traced episodes stay bit-identical.
+      if (config_.memory.on() && writes_memory(graph_.learner(l).bid)) continue;
       if (graph_.learner(l).is_atomic()) {
         std::size_t atomic = 0;
         for (LearnerId k : ls) atomic += graph_.learner(k).is_atomic();
@@ -309,7 +378,9 @@ void Trainer::trace_champion(GenerationStats& st) {
   job.env = config_.env;
   job.seed = training_episode_seed(config_.seed, generation_, 0);
   job.max_steps = config_.frames;
-  make_runner(config_.env)->run_traced(p, job, tr);
+  std::vector<double> cells = trace_memory();
+  MemoryView view = trace_view(cells, 0);
+  make_runner(config_.env)->run_traced(p, job, tr, cells.empty() ? nullptr : &view);
   st.champ = complexity(graph_, p, tr);
   st.trace_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -390,8 +461,10 @@ GenerationStats Trainer::run_sbb_generation() {
     }
     const std::vector<Policy> champion{policy_for(sbb_.champion)};
     std::vector<EvalResult> recorded(e);
+    std::vector<std::vector<double>> scratch;
+    const MemoryBank bank = prepare_memory(replays, 1, false, scratch);
     const auto t0 = std::chrono::steady_clock::now();
-    backend_->evaluate(champion, replays, recorded);
+    backend_->evaluate(champion, replays, recorded, bank);
     st.eval_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const std::size_t nv = action_values(env_.action);
     for (std::uint32_t k = 0; k < e; ++k) {
@@ -489,6 +562,7 @@ CheckpointData Trainer::checkpoint_data() const {
   c.hitchhikers_removed = hitchhikers_removed_;
   c.tpg_generations = tpg_generations_;
   c.sbb = sbb_;
+  c.memory_chains = memory_chains_;
   c.code_version = code_version();
   return c;
 }

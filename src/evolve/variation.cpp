@@ -33,13 +33,16 @@ VariationContext make_variation_context(const RunConfig& config, const EnvInfo& 
         "actProg_regs = {} is smaller than the action size of {} ({}); the thesis requires actProg_regs >= |A|",
         config.evo.actProg_regs, env.id, outputs));
 
-  v.bid_shape = ProgramShape{v.num_inputs, config.evo.prog_regs, 1, config.registers};
-  v.act_shape = ProgramShape{v.num_inputs, config.evo.actProg_regs, outputs, config.registers};
+  // The indexed memory has L columns of MaxReg = prog_regs cells (tpg-semantics.md section 7); a read's
+  // src addresses a cell, so with the memory on src ranges over the cells too.
+  const std::uint32_t cells = config.memory.on() ? config.memory.columns * config.evo.prog_regs : 0;
+  v.bid_shape = ProgramShape{v.num_inputs, config.evo.prog_regs, 1, config.registers, cells};
+  v.act_shape = ProgramShape{v.num_inputs, config.evo.actProg_regs, outputs, config.registers, cells};
   auto variation = [&](std::uint32_t regs, std::uint32_t max_init) {
     ProgramVariation pv;
     pv.ops = ops;
     pv.num_registers = regs;
-    pv.src_range = std::max(v.num_inputs, regs);
+    pv.src_range = std::max({v.num_inputs, regs, cells});
     pv.max_init = max_init;
     pv.inst_del = config.evo.inst_del;
     pv.inst_add = config.evo.inst_add;

@@ -67,6 +67,13 @@ constexpr std::string_view kKeys[] = {"profile",
                                       "prog_mut",  //
                                       "act_mut",
                                       "act_atom",
+                                      "memory_scope",
+                                      "memory_columns",
+                                      "memory_write",
+                                      "memory_profile",
+                                      "memory_alpha",
+                                      "memory_beta",
+                                      "memory_chains",
                                       "env_params"};
 
 constexpr std::array<std::string_view, 4> kPresetNames{"pytpg", "thesis-text", "full", "memory"};
@@ -274,6 +281,23 @@ class Reader {
     get_u32("g_fail", p.g_fail, 0, "a non-negative integer");
     get_u32("n_sbb", p.n_sbb, 1, "an integer >= 1");
 
+    MemoryConfig& m = c.memory;
+    // tpg-semantics.md section 7: the memory's default scope is the population's; it is on when the
+    // op set has read or write (and memory_scope = "off" then is an error, below).
+    if (std::find(c.ops.begin(), c.ops.end(), "read") != c.ops.end() ||
+        std::find(c.ops.begin(), c.ops.end(), "write") != c.ops.end())
+      m.scope = MemoryScope::kPopulation;
+    get_enum("memory_scope", {MemoryScope::kOff, MemoryScope::kPopulation, MemoryScope::kAgent, MemoryScope::kEpisode},
+             m.scope);
+    get_u32("memory_columns", m.columns, 2, "an even integer in [2, 4096]", 4096);
+    if (m.columns % 2 != 0) out_of_range("memory_columns", std::to_string(m.columns), "an even integer in [2, 4096]");
+    get_enum("memory_write", {MemoryWrite::kColumn, MemoryWrite::kCell}, m.write);
+    get_enum("memory_profile", {MemoryProfile::kQuadratic, MemoryProfile::kCauchy, MemoryProfile::kCauchyNarrow},
+             m.profile);
+    get_double("memory_alpha", m.alpha, "a number in [0, 1]", [](double v) { return v >= 0 && v <= 1; });
+    get_double("memory_beta", m.beta, "a number >= 0", [](double v) { return v >= 0 && v < 1e6; });
+    get_u32("memory_chains", m.chains, 1, "an integer in [1, 65536]", 65536);
+
     check_relations(c);
     return c;
   }
@@ -323,6 +347,7 @@ class Reader {
     p.mutation_loop = pytpg ? MutationLoop::kOnce : MutationLoop::kUntilChanged;
     p.population = pytpg ? PopulationMode::kRoots : PopulationMode::kTeams;
     p.distinct_actions = pytpg ? DistinctActions::kInitial : DistinctActions::kKept;
+    c.memory.write = pytpg ? MemoryWrite::kCell : MemoryWrite::kColumn;
     p.lrnr_add = pytpg ? 0.3 : 0.2;
     p.prog_maxInit = pytpg ? 128 : 64;
     // Table 6.1 gives GP 512 in both profiles; the 128 / 64 of TPGr and SBBr is a profile matter.
@@ -463,11 +488,6 @@ class Reader {
         if (auto s = closest(op, known)) msg += fmt::format("; did you mean {}?", quote(*s));
         fail(msg);
       }
-      if (op == "read" || op == "write")
-        fail(
-            fmt::format("key 'ops' = {} includes {}, which is not available yet: the memory ops arrive with the "
-                        "probabilistic indexed memory (thesis 5.4), which is not implemented yet",
-                        render(*n), quote(op)));
       if (std::find(ops.begin(), ops.begin() + static_cast<std::ptrdiff_t>(i), op) !=
           ops.begin() + static_cast<std::ptrdiff_t>(i))
         fail(fmt::format("key 'ops' = {} lists {} twice; expected each op at most once", render(*n), quote(op)));
@@ -492,6 +512,14 @@ class Reader {
 
   void check_relations(const RunConfig& c) const {
     const EvolutionParams& p = c.evo;
+    const bool memory_ops = std::find(c.ops.begin(), c.ops.end(), "read") != c.ops.end() ||
+                            std::find(c.ops.begin(), c.ops.end(), "write") != c.ops.end();
+    if (memory_ops && !c.memory.on())
+      fail(fmt::format(
+          "key 'ops' includes the memory ops read / write, but memory_scope = \"off\"; expected memory_scope = "
+          "\"population\" (the default with memory ops), \"agent\" or \"episode\" (the probabilistic indexed "
+          "memory, thesis 5.4)"));
+
     if (p.team_maxInit < p.team_min)
       out_of_range("team_maxInit", shown("team_maxInit", p.team_maxInit),
                    fmt::format("an integer >= team_min ({})", p.team_min));
@@ -635,6 +663,18 @@ std::string to_toml(const RunConfig& c) {
   line("prog_mut", d(p.prog_mut));
   line("act_mut", d(p.act_mut));
   line("act_atom", d(p.act_atom));
+
+  if (c.memory.on()) {
+    const MemoryConfig& m = c.memory;
+    out += "\n# Probabilistic indexed memory (thesis 5.4, eq. 5.1): L columns of prog_regs cells\n";
+    line("memory_scope", s(to_string(m.scope)));
+    line("memory_columns", u(m.columns));
+    line("memory_write", s(to_string(m.write)));
+    line("memory_profile", s(to_string(m.profile)));
+    line("memory_alpha", d(m.alpha));
+    line("memory_beta", d(m.beta));
+    line("memory_chains", u(m.chains));
+  }
 
   // A table header captures every key after it, so the table goes last.
   out += "\n# Environment parameters (checked by the environment)\n[env_params]\n";

@@ -238,6 +238,7 @@ std::string eval_job_json(const EvalJob& j) {
                     {"task", j.task},
                     {"action_mask", j.action_mask},
                     {"memory_chain", j.memory_chain},
+                    {"memory_key", j.memory_key},
                     {"record_actions", j.record_actions}};
   return doc.dump();
 }
@@ -261,6 +262,7 @@ EvalJob eval_job_from_json(const std::string& text) {
     j.task = d.at("task").get<std::uint32_t>();
     j.action_mask = d.at("action_mask").get<std::uint64_t>();
     j.memory_chain = d.at("memory_chain").get<std::int32_t>();
+    j.memory_key = d.value("memory_key", std::uint64_t{0});
     j.record_actions = d.at("record_actions").get<bool>();
     return j;
   } catch (const json::exception& e) {
@@ -311,8 +313,9 @@ void compile_all(Graph& g, const RunConfig& config, const EnvInfo& env) {
   const std::uint32_t inputs = static_cast<std::uint32_t>(env.observation.dim);
   const std::uint32_t outputs =
       static_cast<std::uint32_t>(env.action.kind == SpaceKind::kDiscrete ? 1 : env.action.dim);
-  const ProgramShape bid{inputs, config.evo.prog_regs, 1, config.registers};
-  const ProgramShape act{inputs, config.evo.actProg_regs, outputs, config.registers};
+  const std::uint32_t cells = config.memory.on() ? config.memory.columns * config.evo.prog_regs : 0;
+  const ProgramShape bid{inputs, config.evo.prog_regs, 1, config.registers, cells};
+  const ProgramShape act{inputs, config.evo.actProg_regs, outputs, config.registers, cells};
   for (LearnerId l : g.learner_ids()) {
     Learner& L = g.learner(l);
     if (!L.bid.instructions.empty()) compile(L.bid, bid);
@@ -371,7 +374,17 @@ std::string agent_file_json(const AgentFile& f, const EnvInfo& env) {
   doc["registers"] = to_string(f.config.registers);
   doc["prog_regs"] = f.config.evo.prog_regs;
   doc["actProg_regs"] = f.config.evo.actProg_regs;
-  doc["memory"] = nullptr;
+  // The memory the agent was trained with (tpg-semantics.md section 7; null without one). `tpg eval`
+  // plays it from a cold (all-zero) memory unless given a snapshot.
+  if (f.config.memory.on()) {
+    const MemoryConfig& m = f.config.memory;
+    doc["memory"] = {{"scope", to_string(m.scope)},     {"columns", m.columns},   {"rows", f.config.evo.prog_regs},
+                     {"write", to_string(m.write)},     {"profile", to_string(m.profile)},
+                     {"alpha", number(m.alpha)},        {"beta", number(m.beta)}, {"chains", m.chains},
+                     {"eval_start", "cold"}};
+  } else {
+    doc["memory"] = nullptr;
+  }
   doc["config_toml"] = to_toml(f.config);
   doc["root"] = f.root;
   doc["teams"] = teams_json(f.graph);
@@ -439,6 +452,15 @@ std::string checkpoint_json(const CheckpointData& c) {
                 {"learners", learners_json(c.sbb.population)}};
   doc["teams"] = teams_json(c.graph);
   doc["learners"] = learners_json(c.graph);
+  if (c.config.memory.scope == MemoryScope::kPopulation) {
+    json chains = json::array();
+    for (const auto& cells : c.memory_chains) {
+      json v = json::array();
+      for (double x : cells) v.push_back(number(x));
+      chains.push_back(std::move(v));
+    }
+    doc["memory_chains"] = std::move(chains);
+  }
   return doc.dump(1) + "\n";
 }
 
@@ -473,6 +495,22 @@ CheckpointData read_checkpoint(const std::filesystem::path& path) {
       throw FileError(file + ": sbb.active is true but the config has G_sbb = 0");
     if (c.sbb.champion != kNoId && !c.graph.is_root(c.sbb.champion))
       throw FileError(fmt::format("{}: sbb.champion {} is not a root team of the population", file, c.sbb.champion));
+    if (c.config.memory.scope == MemoryScope::kPopulation) {
+      const json& chains = doc.at("memory_chains");
+      const std::size_t cells = std::size_t{c.config.memory.columns} * c.config.evo.prog_regs;
+      if (!chains.is_array() || chains.size() != c.config.memory.chains)
+        throw FileError(fmt::format("{}: memory_chains must be an array of memory_chains = {} memories", file,
+                                    c.config.memory.chains));
+      for (std::size_t k = 0; k < chains.size(); ++k) {
+        if (!chains[k].is_array() || chains[k].size() != cells)
+          throw FileError(fmt::format("{}: memory_chains[{}] must hold memory_columns x prog_regs = {} numbers", file,
+                                      k, cells));
+        std::vector<double> v;
+        v.reserve(cells);
+        for (const json& x : chains[k]) v.push_back(to_number(x, fmt::format("{}: memory_chains[{}]", file, k)));
+        c.memory_chains.push_back(std::move(v));
+      }
+    }
   } catch (const json::exception& e) {
     throw FileError(fmt::format("{}: malformed checkpoint: {}", file, e.what()));
   }

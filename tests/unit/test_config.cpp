@@ -308,9 +308,10 @@ TEST(Config, OpErrors) {
   EXPECT_ERROR("ops = [\"add\", \"neg_if_lss\"]", "has the unknown op \"neg_if_lss\"", "expected op names from \"add\"",
                "did you mean \"neg_if_less\"?");
   EXPECT_ERROR("ops = \"ful\"", "key 'ops' = \"ful\"", "unknown op preset \"ful\"", "did you mean \"full\"?");
-  EXPECT_ERROR("ops = [\"add\", \"read\"]", "includes \"read\", which is not available yet",
+  // The memory ops need the indexed memory on (it is, by default, with them: tests/unit/test_memory.cpp).
+  EXPECT_ERROR("ops = [\"add\", \"read\"]\nmemory_scope = \"off\"",
+               "key 'ops' includes the memory ops read / write, but memory_scope = \"off\"",
                "probabilistic indexed memory");
-  EXPECT_ERROR("ops = \"memory\"", "key 'ops' = \"memory\" includes \"read\"", "not implemented yet");
 }
 
 TEST(Config, EnvErrors) {
@@ -341,7 +342,8 @@ TEST(Config, LoadConfigNamesThePath) {
 }
 
 TEST(Config, ToTomlWritesEveryKeyOnce) {
-  RunConfig c = parse("action = \"discrete\"");
+  // Discrete actions and the memory on: the keys written only for TPGd runs and memory runs appear too.
+  RunConfig c = parse("action = \"discrete\"\nops = \"memory\"");
   c.env.params["g"] = 10.0;
   const std::string text = tpg::to_toml(c);
   // distinct_actions concerns TPGd only and is written only there, so the files of other runs stay
@@ -355,7 +357,8 @@ TEST(Config, ToTomlWritesEveryKeyOnce) {
     ASSERT_NE(first, std::string::npos) << key << " missing in:\n" << text;
     EXPECT_EQ(text.find(pattern, first + 1), std::string::npos) << key << " written twice";
   }
-  EXPECT_NE(text.find("\nops = [\"add\", \"sub\", \"mul\", \"div\", \"neg_if_less\", \"cos\"]\n"), std::string::npos);
+  EXPECT_NE(text.find("\nops = [\"add\", \"sub\", \"mul\", \"div\", \"neg_if_less\", \"cos\", \"read\", \"write\"]\n"),
+            std::string::npos);
   EXPECT_NE(text.find("\nrampancy = [0, 1, 1]\n"), std::string::npos);
   EXPECT_NE(text.find("\ngap = 0.5\n"), std::string::npos);
   EXPECT_NE(text.find("\n[env_params]\ng = 10.0\n"), std::string::npos);

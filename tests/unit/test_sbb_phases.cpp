@@ -383,8 +383,9 @@ class RecordingBackend : public EvaluationBackend {
   };
   std::vector<Batch> batches;
 
-  void evaluate(std::span<const Policy> policies, std::span<const EvalJob> jobs, std::span<EvalResult> out) override {
-    inner_->evaluate(policies, jobs, out);
+  void evaluate(std::span<const Policy> policies, std::span<const EvalJob> jobs, std::span<EvalResult> out,
+                const MemoryBank& memory) override {
+    inner_->evaluate(policies, jobs, out, memory);
     Batch b;
     for (const Policy& p : policies) b.roots.push_back(p.team_ids.at(0));
     b.jobs.assign(jobs.begin(), jobs.end());

@@ -7,8 +7,8 @@
 
 namespace tpg {
 
-/// Operation codes. The numeric values are part of the file format; READ and WRITE are reserved for
-/// the probabilistic indexed memory (tpg-semantics.md section 7).
+/// Operation codes. The numeric values are part of the file format; READ and WRITE are the
+/// probabilistic indexed memory's (tpg-semantics.md section 7, thesis 5.4).
 enum class Op : std::uint8_t {
   kAdd = 0,           ///< x + y
   kSub = 1,           ///< x - y
@@ -20,8 +20,8 @@ enum class Op : std::uint8_t {
   kCos = 7,           ///< cos(y)
   kLog = 8,           ///< ln(y) if y > 0, else x unchanged
   kExp = 9,           ///< exp(y)
-  kRead = 10,         ///< memory read (section 7)
-  kWrite = 11,        ///< memory write (section 7)
+  kRead = 10,         ///< x = memory cell (src mod L * MaxReg) (section 7)
+  kWrite = 11,        ///< the registers into memory columns drawn by eq. 5.1 (section 7)
 };
 inline constexpr std::uint8_t kOpCount = 12;
 
@@ -57,6 +57,13 @@ constexpr OperandReads operand_reads(Op op) {
     case Op::kCos:
     case Op::kExp:
       return {false, true};
+    // read defines dest from a memory cell: no register is read. write is a side effect that reads
+    // every register of the program and leaves dest as it is; the effective-code analysis keeps
+    // every write (program.cpp), so its entry here only says "x unchanged".
+    case Op::kRead:
+      return {false, false};
+    case Op::kWrite:
+      return {true, false};
     // log leaves x unchanged when y <= 0, so x is read too: the spec lists log with cos and exp,
     // but treating it as x-free would make effective code differ from full execution.
     default:

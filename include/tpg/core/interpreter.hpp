@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "tpg/core/memory.hpp"
 #include "tpg/core/program.hpp"
 
 namespace tpg {
@@ -23,7 +24,10 @@ inline double sanitize(double v) {
 
 /// Runs `n` executable instructions on `reg` with inputs `in`. The switch is on the fused code
 /// 2 * op + mode, so the source mode costs no branch of its own: one indirect jump per instruction.
-inline void execute(const ExecInstruction* code, std::size_t n, double* reg, const double* in) {
+/// `mem` is the indexed memory of the episode (section 7); without one, read and write leave dest
+/// unchanged (a run without memory never compiles them: the op set refuses them).
+inline void execute(const ExecInstruction* code, std::size_t n, double* reg, const double* in,
+                    MemoryView* mem = nullptr) {
   for (std::size_t i = 0; i < n; ++i) {
     const ExecInstruction ins = code[i];
     double& x = reg[ins.dest];
@@ -50,17 +54,24 @@ inline void execute(const ExecInstruction* code, std::size_t n, double* reg, con
       TPG_OP(Op::kCos, std::cos(y))
       TPG_OP(Op::kLog, y > 0.0 ? std::log(y) : x)
       TPG_OP(Op::kExp, std::exp(y))
+      case 2 * static_cast<unsigned>(Op::kRead):
+        r = mem ? mem->cells[ins.src] : x;
+        break;
+      case 2 * static_cast<unsigned>(Op::kWrite):
+        if (mem) memory_write(*mem, reg, ins.src);
+        r = x;
+        break;
       default:
         r = x;
-        break;  // READ/WRITE are rejected when an op set is built
+        break;
     }
 #undef TPG_OP
     x = sanitize(r);
   }
 }
 
-inline void execute(const Program& p, double* reg, const double* in) {
-  execute(p.effective.data(), p.effective.size(), reg, in);
+inline void execute(const Program& p, double* reg, const double* in, MemoryView* mem = nullptr) {
+  execute(p.effective.data(), p.effective.size(), reg, in, mem);
 }
 
 }  // namespace tpg

@@ -16,10 +16,12 @@ struct ProgramShape {
   std::uint32_t num_registers = 8;  ///< prog_regs or actProg_regs
   std::uint32_t num_outputs = 1;    ///< 1 for bids (register 0); |A| for action programs
   RegisterMode registers = RegisterMode::kEpisode;
+  std::uint32_t memory_cells = 0;   ///< L * MaxReg when the indexed memory is on (read's src range)
 };
 
 /// One effective instruction, ready to run: the source already reduced modulo the register or input
 /// count, op and mode fused into one dispatch code.
+/// For read, src is the memory cell (src mod L * MaxReg); for write, the program's register count.
 struct ExecInstruction {
   std::uint32_t src;
   std::uint8_t dest;
@@ -42,6 +44,9 @@ std::vector<bool> effective_mask(const std::vector<Instruction>& code, const Pro
 
 /// Recomputes program.effective from program.instructions.
 void compile(Program& program, const ProgramShape& shape);
+
+/// Whether the program's effective code writes to the indexed memory.
+bool writes_memory(const Program& program);
 
 /// The full (intron-included) code as executable instructions, for tests and for tracing.
 std::vector<ExecInstruction> lower_all(const std::vector<Instruction>& code, const ProgramShape& shape);

@@ -9,11 +9,24 @@
 
 namespace tpg {
 
+/// The indexed memory of a batch (tpg-semantics.md section 7). Without a layout the batch has no
+/// memory. With one, the jobs of chain c (memory_chain = c >= 0) run one after the other in job
+/// order on (*chains)[c], which they leave as the chain's next state; a job with memory_chain = -1
+/// gets a cold memory of its own. Chains run in parallel with each other, never their jobs.
+struct MemoryBank {
+  const MemoryLayout* layout = nullptr;
+  std::vector<std::vector<double>>* chains = nullptr;
+};
+
 class EvaluationBackend {
  public:
   virtual ~EvaluationBackend() = default;
   /// out[i] = the result of jobs[i]; jobs[i].agent.index selects policies[...].
-  virtual void evaluate(std::span<const Policy> policies, std::span<const EvalJob> jobs, std::span<EvalResult> out) = 0;
+  virtual void evaluate(std::span<const Policy> policies, std::span<const EvalJob> jobs, std::span<EvalResult> out,
+                        const MemoryBank& memory) = 0;
+  void evaluate(std::span<const Policy> policies, std::span<const EvalJob> jobs, std::span<EvalResult> out) {
+    evaluate(policies, jobs, out, MemoryBank{});
+  }
   virtual int threads() const = 0;
 };
 

@@ -132,8 +132,10 @@ class EpisodeRunner {
   virtual ~EpisodeRunner() = default;
   virtual const EnvInfo& info() const = 0;
   virtual const EnvSpec& spec() const = 0;
-  virtual EvalResult run(const Policy& policy, const EvalJob& job) = 0;
-  virtual EvalResult run_traced(const Policy& policy, const EvalJob& job, RecordingTracer& tracer) = 0;
+  /// Plays one job; `memory` (nullptr: none) is the indexed memory its programs read and write.
+  virtual EvalResult run(const Policy& policy, const EvalJob& job, MemoryView* memory = nullptr) = 0;
+  virtual EvalResult run_traced(const Policy& policy, const EvalJob& job, RecordingTracer& tracer,
+                                MemoryView* memory = nullptr) = 0;
 };
 
 /// A runner for the environment named by `spec` (throws std::invalid_argument for an unknown id).

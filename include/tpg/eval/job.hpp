@@ -27,7 +27,11 @@ struct EvalJob {
   std::uint32_t handover_step = 0;
   std::uint32_t task = 0;                         ///< curriculum task id
   std::uint64_t action_mask = ~std::uint64_t{0};  ///< multi-button mask of the task
-  std::int32_t memory_chain = -1;                 ///< shared-memory chain id; -1 = none
+  /// Indexed memory (section 7): the chain whose memory the job reads and writes, in job order
+  /// (-1 = a cold memory of its own, when the batch has a memory at all), and the key of the
+  /// job's write stream.
+  std::int32_t memory_chain = -1;
+  std::uint64_t memory_key = 0;
   bool record_actions = false;                    ///< return the actions taken (for later prefixes)
   bool operator==(const EvalJob&) const = default;
 };

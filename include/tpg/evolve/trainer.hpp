@@ -70,6 +70,8 @@ class Trainer {
 
   /// The SBBr phase state (phase count, the running phase's population and champion).
   const SbbPhase& sbb_phase() const { return sbb_; }
+  /// Population-scope memory: each chain's cells (empty otherwise).
+  const std::vector<std::vector<double>>& memory_chains() const { return memory_chains_; }
   /// The 5 best roots by training fitness as RUN/top/agent_{1..5}.json (rank 1 = champion.json);
   /// written with every checkpoint, for the post-training selection (thesis 6.4.2).
   void write_top_agents(std::size_t k = 5) const;
@@ -119,6 +121,19 @@ class Trainer {
   std::uint32_t tpg_generations_ = 0;
   VariationContext sbb_variation_;  ///< the TPGr parameters with act_atom = 1 (section 5)
   SbbPhase sbb_;
+  // Indexed memory (section 7): the layout, and in population scope each chain's memory, carried
+  // across agents and generations (checkpointed).
+  MemoryLayout memory_layout_;
+  std::vector<std::vector<double>> memory_chains_;
+  /// Sets the memory fields of a batch's jobs (chain, write key) by the scope; `batch` tells the
+  /// batches of one generation apart. Returns the bank to evaluate them with.
+  MemoryBank prepare_memory(std::vector<EvalJob>& jobs, std::uint32_t batch, bool agent_chains,
+                            std::vector<std::vector<double>>& scratch);
+  /// The memory a traced episode (champion complexity, hitchhiker removal) starts from: a copy, so
+  /// tracing never changes a chain. Empty when the memory is off.
+  std::vector<double> trace_memory() const;
+  /// A view on `cells` for a traced episode, its writes keyed by (generation, 2, index).
+  MemoryView trace_view(std::vector<double>& cells, std::uint64_t index) const;
 };
 
 /// The log.csv header (schema kLogSchemaVersion).

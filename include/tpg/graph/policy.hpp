@@ -71,6 +71,8 @@ class ExecutionContext {
   /// Zeroes every register (episode start; tpg-semantics.md section 1, all learners, not only the root's).
   void reset_registers();
   std::uint64_t decision_count() const { return stamp_; }
+  /// The indexed memory the programs read and write in the coming decisions (nullptr: none).
+  void set_memory(MemoryView* memory) { memory_ = memory; }
 
   template <class Tracer>
   Decision decide(const Policy& p, const double* obs, Tracer& tracer);
@@ -81,6 +83,7 @@ class ExecutionContext {
   std::vector<std::uint64_t> bid_stamp_;   ///< decision stamp when the learner last bid
   std::vector<double> bid_value_;
   std::uint64_t stamp_ = 0;
+  MemoryView* memory_ = nullptr;
 };
 
 /// A tracer that records nothing; every call compiles away.
@@ -102,7 +105,7 @@ Decision ExecutionContext::decide(const Policy& p, const double* obs, Tracer& tr
     const Policy::LearnerNode& L = p.learners[0];
     double* r = regs_.data() + L.act_regs;
     if (zero) std::fill(r, r + p.act_registers, 0.0);
-    execute(L.act, L.act_len, r, obs);
+    execute(L.act, L.act_len, r, obs, memory_);
     if constexpr (Tracer::kEnabled) tracer.action_program(0);
     return Decision{0, r, 0};
   }
@@ -120,7 +123,7 @@ Decision ExecutionContext::decide(const Policy& p, const double* obs, Tracer& tr
       if (bid_stamp_[l] != stamp_) {  // a shared learner bids at most once per decision
         double* r = regs_.data() + L.bid_regs;
         if (zero) std::fill(r, r + p.bid_registers, 0.0);
-        execute(L.bid, L.bid_len, r, obs);
+        execute(L.bid, L.bid_len, r, obs, memory_);
         bid_stamp_[l] = stamp_;
         bid_value_[l] = r[0];
         if constexpr (Tracer::kEnabled) tracer.bid(l, r[0]);
@@ -143,7 +146,7 @@ Decision ExecutionContext::decide(const Policy& p, const double* obs, Tracer& tr
     if (W.type == ActionType::kAtomic) return Decision{best, nullptr, W.atomic};
     double* r = regs_.data() + W.act_regs;
     if (zero) std::fill(r, r + p.act_registers, 0.0);
-    execute(W.act, W.act_len, r, obs);
+    execute(W.act, W.act_len, r, obs, memory_);
     if constexpr (Tracer::kEnabled) tracer.action_program(best);
     return Decision{best, r, 0};
   }

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "tpg/core/memory.hpp"
 #include "tpg/envs/registry.hpp"
 
 namespace tpg {
@@ -78,6 +79,22 @@ struct EvolutionParams {
   bool operator==(const EvolutionParams&) const = default;
 };
 
+/// Probabilistic indexed memory (thesis 5.4, tpg-semantics.md section 7). The cells per column are
+/// MaxReg = prog_regs; the keys are written to config.toml only when the memory is on.
+struct MemoryConfig {
+  MemoryScope scope = MemoryScope::kOff;
+  std::uint32_t columns = 100;  ///< L (even)
+  MemoryWrite write = MemoryWrite::kCell;
+  MemoryProfile profile = MemoryProfile::kQuadratic;
+  double alpha = 0.25;  ///< eq. 5.1 (quadratic profile)
+  double beta = 0.01;
+  /// population scope: the number of ordered chains, each with its own memory; agent a of a batch
+  /// belongs to chain a mod chains (never the thread count). 1 = the thesis's single memory.
+  std::uint32_t chains = 1;
+  bool on() const { return scope != MemoryScope::kOff; }
+  bool operator==(const MemoryConfig&) const = default;
+};
+
 /// Everything a run needs; `tpg train` writes it back resolved (every default filled in).
 struct RunConfig {
   Profile profile = Profile::kPytpg;
@@ -90,6 +107,7 @@ struct RunConfig {
   std::uint64_t seed = 0;
   std::uint32_t checkpoint_every = 10;  ///< generations between checkpoints; 0 = only at the end / on signal
   EvolutionParams evo{};
+  MemoryConfig memory{};
   bool operator==(const RunConfig&) const = default;
 };
 

@@ -55,6 +55,8 @@ struct CheckpointData {
   std::uint64_t hitchhikers_removed = 0;
   std::uint32_t tpg_generations = 0;  ///< generations that evolved the TPG population (not SBBr phases)
   SbbPhase sbb;
+  /// memory_scope = "population": the cells of each chain's memory (tpg-semantics.md section 7).
+  std::vector<std::vector<double>> memory_chains;
   std::string code_version;
 };
 

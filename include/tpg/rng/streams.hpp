@@ -24,6 +24,8 @@ enum class Purpose : std::uint32_t {
   kEnvAction = 9,              ///< random policies
   kSbbInitialPopulation = 10,  ///< a phase's fresh SBBr population (generation = phase, index = team)
   kSbbMutation = 11,           ///< SBBr refill (generation = run generation, index = child)
+  kMemoryWrite = 12,           ///< an episode's memory writes (seeded by the job's memory key)
+  kMemoryKey = 13,             ///< memory keys of a batch's jobs (generation = run generation, index = job)
 };
 
 using Rng = NumpyGenerator;

@@ -1,0 +1,88 @@
+#include "tpg/core/memory.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace tpg {
+
+const char* to_string(MemoryWrite w) { return w == MemoryWrite::kColumn ? "column" : "cell"; }
+
+const char* to_string(MemoryProfile p) {
+  switch (p) {
+    case MemoryProfile::kQuadratic:
+      return "quadratic";
+    case MemoryProfile::kCauchy:
+      return "cauchy";
+    case MemoryProfile::kCauchyNarrow:
+      return "cauchy_narrow";
+  }
+  return "?";
+}
+
+const char* to_string(MemoryScope s) {
+  switch (s) {
+    case MemoryScope::kOff:
+      return "off";
+    case MemoryScope::kPopulation:
+      return "population";
+    case MemoryScope::kAgent:
+      return "agent";
+    case MemoryScope::kEpisode:
+      return "episode";
+  }
+  return "?";
+}
+
+std::uint32_t column_offset(std::uint32_t column, std::uint32_t columns) {
+  const std::uint32_t half = columns / 2;
+  return column < half ? half - 1 - column : column - half;
+}
+
+MemoryLayout make_memory_layout(std::uint32_t columns, std::uint32_t rows, MemoryWrite write, MemoryProfile profile,
+                                double alpha, double beta) {
+  MemoryLayout m;
+  m.columns = columns;
+  m.rows = rows;
+  m.write = write;
+  for (std::uint32_t k = 0; k < columns; ++k) {
+    const double c = column_offset(k, columns);
+    double p = 0;
+    switch (profile) {
+      case MemoryProfile::kQuadratic:
+        p = alpha - (beta * c) * (beta * c);
+        break;
+      case MemoryProfile::kCauchy:
+        p = 1.0 / (std::numbers::pi * (c * c + 1.0));
+        break;
+      case MemoryProfile::kCauchyNarrow:
+        p = 0.25 / (0.5 * std::numbers::pi * (c * c + 0.25));
+        break;
+    }
+    p = std::clamp(p, 0.0, 1.0);
+    m.probability.push_back(p);
+    // random() < p  <=>  (x >> 11) * 2^-53 < p  <=>  (x >> 11) < ceil(p * 2^53) (x >> 11 is an integer).
+    m.threshold.push_back(static_cast<std::uint64_t>(std::ceil(std::ldexp(p, 53))));
+  }
+  return m;
+}
+
+void memory_write(MemoryView& m, const double* registers, std::uint32_t n) {
+  const MemoryLayout& L = *m.layout;
+  n = std::min(n, L.rows);
+  double* col = m.cells;
+  if (L.write == MemoryWrite::kColumn) {
+    for (std::uint32_t k = 0; k < L.columns; ++k, col += L.rows)
+      if ((m.rng.next_uint64() >> 11) < L.threshold[k]) std::copy(registers, registers + n, col);
+  } else {
+    for (std::uint32_t k = 0; k < L.columns; ++k, col += L.rows) {
+      const std::uint64_t t = L.threshold[k];
+      for (std::uint32_t r = 0; r < n; ++r)
+        if ((m.rng.next_uint64() >> 11) < t) col[r] = registers[r];
+    }
+  }
+}
+
+Rng memory_stream(std::uint64_t key) { return make_stream(key, Purpose::kMemoryWrite, 0, 0); }
+
+}  // namespace tpg
