@@ -25,6 +25,7 @@
 #include "tpg/version.hpp"
 
 #include "analyze.hpp"
+#include "bipedal_fidelity.hpp"
 
 namespace {
 
@@ -128,9 +129,9 @@ int play_agent(const tpg::AgentFile& f, std::uint32_t episodes, std::uint64_t se
 // Plays episodes of `env_id` with a built-in policy: `act(obs, action, step)` fills the action for
 // the observation of the previous step (step 0: the reset observation).
 template <class Policy>
-int play_builtin(const std::string& env_id, std::uint32_t episodes, std::uint64_t seed, bool json,
+int play_builtin(const tpg::EnvSpec& spec, std::uint32_t episodes, std::uint64_t seed, bool json,
                  Policy&& make_policy) {
-  auto env = tpg::make_env(tpg::EnvSpec{env_id, {}});
+  auto env = tpg::make_env(spec);
   const tpg::EnvInfo& info = env->info();
   std::vector<double> obs(info.observation.dim), act(info.action.dim);
   std::vector<double> returns;
@@ -158,14 +159,15 @@ int play_builtin(const std::string& env_id, std::uint32_t episodes, std::uint64_
 // each step) into `dir` (one episode) or dir/episode_<seed>/ (several): frame PNGs, strip.png,
 // episode.gif.
 template <class Policy>
-int play_rendered(const std::string& env_id, std::uint32_t episodes, std::uint64_t seed, bool json,
+int play_rendered(const tpg::EnvSpec& spec, std::uint32_t episodes, std::uint64_t seed, bool json,
                   const std::string& dir, Policy&& make_policy) {
+  const std::string& env_id = spec.id;
   const bool hardcore = env_id == tpg::BipedalWalkerHardcore::kId;
   if (!hardcore && env_id != tpg::BipedalWalker::kId)
     throw std::invalid_argument("--render draws BipedalWalker-v3 and BipedalWalkerHardcore-v3 only, not " + env_id);
   tpg::BipedalWalkerBase env(
       hardcore ? tpg::BipedalWalkerHardcore::kId : tpg::BipedalWalker::kId, hardcore,
-      hardcore ? tpg::BipedalWalkerHardcore::kMaxEpisodeSteps : tpg::BipedalWalker::kMaxEpisodeSteps, {});
+      hardcore ? tpg::BipedalWalkerHardcore::kMaxEpisodeSteps : tpg::BipedalWalker::kMaxEpisodeSteps, spec.params);
   const tpg::EnvInfo& info = env.info();
   const std::uint32_t cap = info.max_episode_steps;
   std::vector<double> obs(info.observation.dim), act(info.action.dim);
@@ -398,6 +400,18 @@ auto heuristic_policy(std::uint64_t) {
   };
 }
 
+// --env-param KEY=VALUE on `tpg eval` / `tpg play`: overrides a recorded (or default) environment
+// parameter, and says so on stderr.
+void apply_env_params(tpg::EnvSpec& spec, const std::vector<std::string>& env_params, const std::string& what) {
+  for (const std::string& kv : env_params) {
+    const std::string before = tpg::set_env_param(spec, kv);
+    const std::string key = kv.substr(0, kv.find('='));
+    fmt::print(stderr, "tpg: {}: env parameter {} = {} (--env-param; {})\n", what, key,
+               tpg::env_param_text(key, spec.params.at(key)),
+               before.empty() ? "not set before" : "was " + before);
+  }
+}
+
 int cmd_inspect(const std::string& path, const std::string& dot, std::uint64_t seed) {
   const tpg::AgentFile f = tpg::read_agent_file(path);
   const tpg::Policy p = tpg::agent_policy(f.graph, f.root, f.config);
@@ -487,6 +501,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1u, std::numeric_limits<std::uint32_t>::max()));
   eval->add_option("--seed", eval_seed, "First Gymnasium seed");
   eval->add_flag("--json", json, "One JSON object: returns, lengths, mean, std, median, min, max");
+  std::vector<std::string> env_params;
+  eval->add_option("--env-param", env_params,
+                   "KEY=VALUE overriding a recorded env parameter, e.g. physics=2.3 (BipedalWalker); repeatable");
 
   auto* play = app.add_subcommand("play", "Play an environment with a built-in policy or a champion");
   std::string env_id, policy = "random";
@@ -500,6 +517,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1u, std::numeric_limits<std::uint32_t>::max()));
   play->add_option("--seed", play_seed, "First Gymnasium seed");
   play->add_flag("--json", play_json, "JSON output");
+  play->add_option("--env-param", env_params,
+                   "KEY=VALUE: an env parameter (a champion's recorded one is overridden), e.g. physics=2.4.1");
   std::string render_dir;
   play->add_option("--render", render_dir,
                    "BipedalWalker and Vizdoom*: write frame PNGs, strip.png or sheet.png, and episode.gif into DIR "
@@ -514,6 +533,8 @@ int main(int argc, char** argv) {
 
   tpg_app::AnalyzeArgs analyze_args;
   auto* analyze = tpg_app::add_analyze_subcommand(app, analyze_args);
+  tpg_app::BipedalFidelityArgs fidelity_args;
+  const auto [bipedal_replay, bipedal_champions] = tpg_app::add_bipedal_fidelity_subcommands(app, fidelity_args);
 
   try {
     app.parse(argc, argv);
@@ -523,12 +544,15 @@ int main(int argc, char** argv) {
   try {
     if (*train) return cmd_train(config_path, resume_dir, out, threads, seed, generations);
     if (*eval) {
-      const tpg::AgentFile f = tpg::read_agent_file(champion);
+      tpg::AgentFile f = tpg::read_agent_file(champion);
+      apply_env_params(f.config.env, env_params, champion);
       return play_agent(f, episodes, eval_seed, json);
     }
     if (*play) {
       const bool render = !render_dir.empty();
       if (!tpg::is_env_id(env_id)) tpg::make_env(tpg::EnvSpec{env_id, {}});  // throws: known ids, did-you-mean
+      tpg::EnvSpec builtin_spec{env_id, {}};
+      if (policy == "random" || policy == "heuristic") apply_env_params(builtin_spec, env_params, env_id);
       if (is_vizdoom(env_id)) {
         if (policy == "idle" || policy == "random" || policy == "scripted")
           return play_vizdoom(env_id, policy, play_episodes, play_seed, play_json, render_dir);
@@ -536,7 +560,8 @@ int main(int argc, char** argv) {
           throw std::invalid_argument("--policy for " + env_id +
                                       " is idle, random, scripted or a CHAMPION file; there is no file '" + policy +
                                       "'");
-        const tpg::AgentFile f = tpg::read_agent_file(policy);
+        tpg::AgentFile f = tpg::read_agent_file(policy);
+        apply_env_params(f.config.env, env_params, policy);
         if (f.config.env.id != env_id)
           throw std::invalid_argument(fmt::format("{} was trained on {}, not {}", policy, f.config.env.id, env_id));
         return render ? render_vizdoom_champion(f, play_episodes, play_seed, play_json, render_dir)
@@ -546,16 +571,17 @@ int main(int argc, char** argv) {
         throw std::invalid_argument("--render draws BipedalWalker-v3, BipedalWalkerHardcore-v3 and Vizdoom*, not " +
                                     env_id);
       if (policy == "random")
-        return render ? play_rendered(env_id, play_episodes, play_seed, play_json, render_dir, random_policy)
-                      : play_builtin(env_id, play_episodes, play_seed, play_json, random_policy);
+        return render ? play_rendered(builtin_spec, play_episodes, play_seed, play_json, render_dir, random_policy)
+                      : play_builtin(builtin_spec, play_episodes, play_seed, play_json, random_policy);
       if (policy == "heuristic") {
         if (env_id.rfind("BipedalWalker", 0) != 0)
           throw std::invalid_argument("--policy heuristic is BipedalWalker's bundled controller; " + env_id +
                                       " has none");
-        return render ? play_rendered(env_id, play_episodes, play_seed, play_json, render_dir, heuristic_policy)
-                      : play_builtin(env_id, play_episodes, play_seed, play_json, heuristic_policy);
+        return render ? play_rendered(builtin_spec, play_episodes, play_seed, play_json, render_dir, heuristic_policy)
+                      : play_builtin(builtin_spec, play_episodes, play_seed, play_json, heuristic_policy);
       }
-      const tpg::AgentFile f = tpg::read_agent_file(policy);
+      tpg::AgentFile f = tpg::read_agent_file(policy);
+      apply_env_params(f.config.env, env_params, policy);
       if (f.config.env.id != env_id)
         throw std::invalid_argument(fmt::format("{} was trained on {}, not {}", policy, f.config.env.id, env_id));
       if (render)
@@ -566,6 +592,8 @@ int main(int argc, char** argv) {
     }
     if (*inspect) return cmd_inspect(inspect_path, dot, inspect_seed);
     if (*analyze) return tpg_app::cmd_analyze(analyze_args);
+    if (*bipedal_replay) return tpg_app::cmd_bipedal_replay(fidelity_args);
+    if (*bipedal_champions) return tpg_app::cmd_bipedal_champions(fidelity_args);
   } catch (const std::exception& e) {
     fmt::print(stderr, "tpg: error: {}\n", e.what());
     return 2;

@@ -5,12 +5,20 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <sstream>
 #include <stdexcept>
 
 #include "tpg/envs/all_envs.hpp"
 
 namespace tpg {
 namespace {
+
+struct NamedValue {
+  std::string_view key, name;
+  double code;
+};
+constexpr std::array<NamedValue, 2> kNamedValues{{{"physics", "2.3", kBipedalPhysics23},
+                                                  {"physics", "2.4.1", kBipedalPhysics241}}};
 
 struct Entry {
   const char* id;
@@ -84,5 +92,71 @@ bool is_env_id(const std::string& id) {
 std::unique_ptr<Env> make_env(const EnvSpec& spec) { return find_entry(spec.id).make(spec); }
 
 EnvInfo env_info(const EnvSpec& spec) { return make_env(spec)->info(); }
+
+std::optional<double> named_env_param_code(std::string_view key, std::string_view name) {
+  for (const NamedValue& v : kNamedValues)
+    if (v.key == key && v.name == name) return v.code;
+  return std::nullopt;
+}
+
+std::optional<std::string> named_env_param_name(std::string_view key, double code) {
+  for (const NamedValue& v : kNamedValues)
+    if (v.key == key && v.code == code) return std::string(v.name);
+  return std::nullopt;
+}
+
+bool is_named_env_param(std::string_view key) {
+  for (const NamedValue& v : kNamedValues)
+    if (v.key == key) return true;
+  return false;
+}
+
+std::string named_env_param_choices(std::string_view key) {
+  std::string out;
+  for (const NamedValue& v : kNamedValues)
+    if (v.key == key) out += (out.empty() ? "\"" : ", \"") + std::string(v.name) + "\"";
+  return out;
+}
+
+void fill_env_param_defaults(EnvSpec& spec, bool legacy) {
+  if (spec.id == BipedalWalker::kId || spec.id == BipedalWalkerHardcore::kId)
+    spec.params.try_emplace("physics", legacy ? kBipedalPhysics241 : kBipedalPhysics23);
+}
+
+std::string env_param_text(const std::string& key, double value) {
+  if (const auto name = named_env_param_name(key, value)) return *name;
+  std::ostringstream ss;
+  ss.precision(17);
+  ss << value;
+  return ss.str();
+}
+
+std::string set_env_param(EnvSpec& spec, const std::string& key_value) {
+  const std::size_t eq = key_value.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw std::invalid_argument("--env-param '" + key_value + "': expected KEY=VALUE, e.g. physics=2.3");
+  const std::string key = key_value.substr(0, eq), text = key_value.substr(eq + 1);
+  double value = 0.0;
+  if (is_named_env_param(key)) {
+    const auto code = named_env_param_code(key, text);
+    if (!code)
+      throw std::invalid_argument("--env-param " + key + "='" + text + "': expected one of " +
+                                  named_env_param_choices(key));
+    value = *code;
+  } else {
+    std::size_t used = 0;
+    try {
+      value = std::stod(text, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != text.size())
+      throw std::invalid_argument("--env-param " + key + "='" + text + "': expected a number");
+  }
+  const auto it = spec.params.find(key);
+  const std::string before = it == spec.params.end() ? "" : env_param_text(key, it->second);
+  spec.params[key] = value;
+  return before;
+}
 
 }  // namespace tpg

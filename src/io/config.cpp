@@ -417,6 +417,16 @@ class Reader {
       if (!t) wrong_type("env_params", *n, "a table of numbers, e.g. [env_params] g = 10.0");
       for (auto&& [k, v] : *t) {
         const std::string key = "env_params." + std::string(k.str());
+        if (is_named_env_param(k.str())) {
+          // A parameter whose values are names (BipedalWalker's physics = "2.3" or "2.4.1").
+          const std::string expect = "one of " + named_env_param_choices(k.str());
+          const auto* s = v.as_string();
+          if (!s) wrong_type(key, v, expect);
+          const auto code = named_env_param_code(k.str(), s->get());
+          if (!code) out_of_range(key, render(v), expect);
+          env.params[std::string(k.str())] = *code;
+          continue;
+        }
         const std::string_view expect = "a finite number";
         double x = 0;
         if (const auto* f = v.as_floating_point())
@@ -546,7 +556,7 @@ std::vector<std::string> op_preset(const std::string& name, Profile profile) {
   throw ConfigError(unknown_preset_message(name));
 }
 
-RunConfig parse_config(const std::string& toml_text, const std::string& source) {
+RunConfig parse_config(const std::string& toml_text, const std::string& source, ConfigOrigin origin) {
   toml::table root;
   try {
     root = toml::parse(toml_text, source);
@@ -554,7 +564,9 @@ RunConfig parse_config(const std::string& toml_text, const std::string& source) 
     throw ConfigError(fmt::format("{}: TOML syntax error at line {}, column {}: {}", source, e.source().begin.line,
                                   e.source().begin.column, e.description()));
   }
-  return Reader(root, source).read();
+  RunConfig c = Reader(root, source).read();
+  fill_env_param_defaults(c.env, origin == ConfigOrigin::kRecorded);
+  return c;
 }
 
 RunConfig load_config(const std::filesystem::path& path) {
@@ -632,7 +644,8 @@ std::string to_toml(const RunConfig& c) {
 
   // A table header captures every key after it, so the table goes last.
   out += "\n# Environment parameters (checked by the environment)\n[env_params]\n";
-  for (const auto& [k, v] : c.env.params) line(toml_key(k), d(v));
+  for (const auto& [k, v] : c.env.params)
+    line(toml_key(k), is_named_env_param(k) ? quote(env_param_text(k, v)) : d(v));
   return out;
 }
 

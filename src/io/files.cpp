@@ -358,8 +358,11 @@ std::string agent_file_json(const AgentFile& f, const EnvInfo& env) {
   doc["version"] = kChampionFormatVersion;
   doc["code_version"] = f.code_version;
   doc["generation"] = f.generation;
+  json params = json::object();
+  for (const auto& [k, v] : f.config.env.params)
+    params[k] = is_named_env_param(k) ? json(env_param_text(k, v)) : json(number(v));
   doc["env"] = {{"id", f.config.env.id},
-                {"params", f.config.env.params},
+                {"params", params},
                 {"observation_dim", env.observation.dim},
                 {"observation_wrappers", observation_wrappers_json(f.config.env)},
                 {"action_space", action_space_json(env.action)},
@@ -385,7 +388,7 @@ AgentFile read_agent_file(const std::filesystem::path& path) {
   AgentFile f;
   try {
     try {
-      f.config = parse_config(doc.at("config_toml").get<std::string>(), file + " (config_toml)");
+      f.config = parse_config(doc.at("config_toml").get<std::string>(), file + " (config_toml)", ConfigOrigin::kRecorded);
     } catch (const ConfigError& e) {
       throw FileError(e.what());
     }
@@ -448,7 +451,7 @@ CheckpointData read_checkpoint(const std::filesystem::path& path) {
   CheckpointData c;
   try {
     try {
-      c.config = parse_config(doc.at("config_toml").get<std::string>(), file + " (config_toml)");
+      c.config = parse_config(doc.at("config_toml").get<std::string>(), file + " (config_toml)", ConfigOrigin::kRecorded);
     } catch (const ConfigError& e) {
       throw FileError(e.what());
     }

@@ -3,8 +3,14 @@
 // and evaluation gives identical results with 1 and 2 threads.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <vector>
 
+#include "tpg/envs/bipedal/bipedal_replay.hpp"
+#include "tpg/envs/registry.hpp"
+#include "tpg/io/files.hpp"
 #include "tpg/envs/bipedal/bipedal_walker.hpp"
 #include "tpg/eval/backend.hpp"
 #include "tpg/eval/summary.hpp"
@@ -99,4 +105,115 @@ TEST(BipedalReplay, EvaluationIsIdenticalWithOneAndTwoThreads) {
   // And against a plain sequential runner.
   auto runner = make_runner(cfg.env);
   for (std::size_t i = 0; i < jobs.size(); ++i) EXPECT_EQ(runner->run(policies[jobs[i].agent.index], jobs[i]), one[i]);
+}
+
+// Open-loop replay of the 24 champion episodes recorded in the original (Gymnasium on pybox2d 2.3;
+// tests/data/bipedal/champion_replay.json holds their first 300 steps, written by
+// scripts/make_bipedal_replay_data.py). The figures are pinned so that neither physics can get worse
+// unnoticed: under "2.4.1" exactly (it is frozen), under "2.3" as lower bounds on how long the hull
+// stays within 1 cm and 10 cm of the recording. `tpg bipedal-replay` prints the same table.
+namespace {
+
+const BipedalTraces& champion_traces() {
+  static const BipedalTraces t = read_bipedal_traces(std::string(TPG_TEST_DATA_DIR) + "/bipedal/champion_replay.json");
+  return t;
+}
+
+struct DriftSummary {
+  std::vector<std::uint32_t> first_1cm, first_10cm;
+  double mean_1cm = 0, mean_10cm = 0;
+};
+
+DriftSummary replay_all(double physics) {
+  DriftSummary s;
+  const BipedalTraces& t = champion_traces();
+  for (const BipedalTraceEpisode& e : t.episodes) {
+    const BipedalReplayDrift d = replay_open_loop(t, e, {{"physics", physics}});
+    const std::uint32_t a = d.first_1cm ? d.first_1cm : d.steps + 1, b = d.first_10cm ? d.first_10cm : d.steps + 1;
+    s.first_1cm.push_back(a);
+    s.first_10cm.push_back(b);
+    s.mean_1cm += static_cast<double>(a) / t.episodes.size();
+    s.mean_10cm += static_cast<double>(b) / t.episodes.size();
+    std::printf("[bipedal] replay physics %g %s seed %llu: 1 cm at %u, 10 cm at %u, first divergence %u (%s %+.4f)\n",
+                physics, e.run.c_str(), static_cast<unsigned long long>(e.seed), a, b, d.first_divergence,
+                d.quantity.c_str(), d.difference);
+  }
+  std::printf("[bipedal] replay physics %g: mean first step off by 1 cm %.1f, by 10 cm %.1f\n", physics, s.mean_1cm,
+              s.mean_10cm);
+  return s;
+}
+
+}  // namespace
+
+TEST(BipedalReplay, ChampionTracesLoad) {
+  const BipedalTraces& t = champion_traces();
+  ASSERT_EQ(t.episodes.size(), 24u);
+  EXPECT_EQ(t.internal_names.front(), "hull_x");
+  for (const BipedalTraceEpisode& e : t.episodes) {
+    EXPECT_EQ(e.steps(), std::min<std::size_t>(300, e.length));
+    EXPECT_EQ(e.internals.size(), e.steps() * t.internal_names.size());
+  }
+}
+
+// Physics "2.4.1" is frozen (the port before issue 12): its drift is pinned exactly. Measured with the
+// full 1600-step traces too (`tpg bipedal-replay`): mean first step off by 1 cm 12.2, by 10 cm 37.3,
+// and every episode's pose already differs by more than 1e-3 after step 1.
+TEST(BipedalReplay, OpenLoopDriftUnder241IsPinned) {
+  const std::vector<std::uint32_t> first_1cm{21, 19, 19, 24, 23, 24, 1,  1,  1,  17, 17, 17,
+                                             23, 23, 23, 1,  1,  1,  1,  1,  1,  11, 11, 11};
+  const std::vector<std::uint32_t> first_10cm{53, 53, 52, 105, 54, 139, 11, 12, 12, 36, 70, 35,
+                                              41, 40, 41, 4,   4,  4,   12, 12, 12, 31, 31, 31};
+  const DriftSummary s = replay_all(kBipedalPhysics241);
+  EXPECT_EQ(s.first_1cm, first_1cm);
+  EXPECT_EQ(s.first_10cm, first_10cm);
+}
+
+// Physics "2.3" (the default): pinned as bounds, so it cannot get worse. Measured: mean first step off
+// by 1 cm 22.8 (2.4.1: 12.2), by 10 cm 59.0 (37.3); no episode diverges at step 1 any more (first
+// pose difference above 1e-3 at steps 2..24, mean 11.5; 2.4.1: all at step 1), and the joint angles there are
+// within 0.11 rad of the recording (2.4.1: up to 1.62, the knees at step 1).
+TEST(BipedalReplay, OpenLoopDriftUnder23IsPinned) {
+  const DriftSummary s = replay_all(kBipedalPhysics23);
+  EXPECT_GE(s.mean_1cm, 22.5);
+  EXPECT_GE(s.mean_10cm, 58.5);
+  const BipedalTraces& t = champion_traces();
+  double mean_div = 0.0, worst_joint = 0.0;
+  for (const BipedalTraceEpisode& e : t.episodes) {
+    const BipedalReplayDrift d = replay_open_loop(t, e, {{"physics", kBipedalPhysics23}});
+    EXPECT_GE(d.first_divergence, 2u) << e.run << " seed " << e.seed;
+    mean_div += static_cast<double>(d.first_divergence) / t.episodes.size();
+    for (std::size_t j = 0; j < 4; ++j)
+      worst_joint = std::max(worst_joint, std::fabs(d.port_joint_angles[j] - d.original_joint_angles[j]));
+  }
+  std::printf("[bipedal] replay physics 2.3: mean first divergence step %.1f, joint angles there within %.3f\n",
+              mean_div, worst_joint);
+  EXPECT_GE(mean_div, 11.5);
+  EXPECT_LE(worst_joint, 0.11);
+}
+
+// Champion files written before the physics parameter existed (no `physics` in their config) load as
+// "2.4.1", the physics they were trained in, and reproduce their recorded training episodes exactly;
+// --env-param physics=2.3 (set_env_param) plays them under the faithful physics instead.
+TEST(BipedalReplay, OlderChampionFilesPlayUnderThePhysicsTheyWereTrainedIn) {
+  AgentFile f = read_agent_file(std::string(TPG_TEST_DATA_DIR) + "/bipedal/legacy_champion_sbbr_seed5.json");
+  ASSERT_EQ(f.config.env.params.at("physics"), kBipedalPhysics241);
+  const Policy p = agent_policy(f.graph, f.root, f.config);
+  const Team& root = f.graph.team(f.root);
+  ASSERT_TRUE(root.fitness.has_value());
+  ASSERT_EQ(root.episodes.size(), 3u);
+  auto runner = make_runner(f.config.env);
+  double mean = 0.0;
+  for (const auto& ep : root.episodes) {
+    EvalJob job;
+    job.env = f.config.env;
+    job.seed = ep.seed;
+    job.max_steps = f.config.frames;
+    const EvalResult r = runner->run(p, job);
+    EXPECT_EQ(r.episode_return, ep.episode_return) << "seed " << ep.seed;
+    mean += r.episode_return / 3.0;
+  }
+  EXPECT_NEAR(mean, *root.fitness, 1e-9);
+  EXPECT_EQ(set_env_param(f.config.env, "physics=2.3"), "2.4.1");
+  EXPECT_EQ(f.config.env.params.at("physics"), kBipedalPhysics23);
+  EXPECT_THROW(set_env_param(f.config.env, "physics=2.4"), std::invalid_argument);
 }

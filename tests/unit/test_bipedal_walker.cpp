@@ -5,6 +5,9 @@
 // Exact (bit for bit): RNG draws, initial force, terrain, static fixtures, masses and inertias, and the
 // lidar/observation/reward assembly when the five bodies are set to the recorded states. With
 // tolerance: everything that runs Box2D's solver, since 2.4.1 differs from 2.3 (spec section 10).
+// The tests that pin figures of the port's plain Box2D 2.4.1 physics (measured before issue 12 made
+// physics = "2.3" the default) build it with physics = "2.4.1"; the "2.3" emulation has tests of its
+// own below and in test_bipedal_replay.cpp.
 
 #include <gtest/gtest.h>
 
@@ -41,9 +44,10 @@ const json& golden(bool hardcore) {
   return hardcore ? hard : normal;
 }
 
-std::unique_ptr<tpg::BipedalWalkerBase> make(bool hardcore) {
-  if (hardcore) return std::make_unique<tpg::BipedalWalkerHardcore>();
-  return std::make_unique<tpg::BipedalWalker>();
+std::unique_ptr<tpg::BipedalWalkerBase> make(bool hardcore, double physics = tpg::kBipedalPhysics241) {
+  const std::map<std::string, double> params{{"physics", physics}};
+  if (hardcore) return std::make_unique<tpg::BipedalWalkerHardcore>(params);
+  return std::make_unique<tpg::BipedalWalker>(params);
 }
 
 struct Case {
@@ -164,10 +168,11 @@ TEST(BipedalWalker, MassesAndInertiasMatch) {
 // ulps of the joint entries) and the hull position within 5e-7 m, so the bound is 1e-5.
 TEST(BipedalWalker, ObservationAfterResetIsClose) {
   std::vector<double> obs(24);
+  for (const double physics : {tpg::kBipedalPhysics241, tpg::kBipedalPhysics23})
   for (const Case& c : kCases) {
-    SCOPED_TRACE(name(c));
+    SCOPED_TRACE(name(c) + " physics " + std::to_string(physics));
     const json& g = seed_data(c);
-    auto env = make(c.hardcore);
+    auto env = make(c.hardcore, physics);
     env->reset(static_cast<std::uint64_t>(c.seed), obs);
     double worst = 0.0;
     std::size_t worst_k = 0;
@@ -195,10 +200,11 @@ TEST(BipedalWalker, ObservationAfterResetIsClose) {
 TEST(BipedalWalker, BodiesAndJointsAfterResetMatch) {
   std::vector<double> obs(24);
   double worst = 0.0;
+  for (const double physics : {tpg::kBipedalPhysics241, tpg::kBipedalPhysics23})
   for (const Case& c : kCases) {
-    SCOPED_TRACE(name(c));
+    SCOPED_TRACE(name(c) + " physics " + std::to_string(physics));
     const json& g = seed_data(c);
-    auto env = make(c.hardcore);
+    auto env = make(c.hardcore, physics);
     env->reset(static_cast<std::uint64_t>(c.seed), obs);
     for (std::size_t i = 0; i < 5; ++i) {
       const tpg::BipedalBodyState want = body_from_reset(i == 0 ? g.at("bodies_after_reset").at("hull")
@@ -318,6 +324,34 @@ TEST(BipedalWalker, FirstStepKneeLimitIsVersionDependent) {
   }
 }
 
+// (3) Under physics = "2.3" the limit rule of Box2D 2.3 is emulated (docs/fidelity.md, mechanism 1):
+// the knees start the step inside their limits, so the limit is off for the step and the knee motors
+// run at their speed (recorded 6.17 and 5.95 rad/s; measured here within 0.25 of 6, as 2.3), and the
+// knees end the step past the upper limit (2.3: +0.72; here about +0.46, the rest being the position
+// iterations, which 2.4.1 runs with other contact manifolds and exit tests: mechanisms 2 to 4).
+TEST(BipedalWalker, FirstStepKneeOvershootsItsLimitUnder23) {
+  std::vector<double> obs(24);
+  for (const Case& c : kCases) {
+    SCOPED_TRACE(name(c));
+    const json& step1 = seed_data(c).at("traceA_fixed_actions")[0];
+    auto env = make(c.hardcore, tpg::kBipedalPhysics23);
+    env->reset(static_cast<std::uint64_t>(c.seed), obs);
+    std::vector<double> a(4);
+    for (std::size_t k = 0; k < 4; ++k) a[k] = step1.at("action")[k];
+    tpg::Action act;
+    act.continuous = a;
+    env->step(act, obs);
+    for (std::size_t j : {1u, 3u}) {
+      const std::array<double, 2> ours = env->joint_state(j);
+      std::printf("[bipedal] %s knee%zu step 1 under physics 2.3: angle %+.3f speed %.2f (2.3: %+.3f, %.2f)\n",
+                  name(c).c_str(), j / 2, ours[0], ours[1], step1.at("joints")[j][0].get<double>(),
+                  step1.at("joints")[j][1].get<double>());
+      EXPECT_NEAR(ours[1], 6.0, 0.25);
+      EXPECT_GT(ours[0], 0.3);
+    }
+  }
+}
+
 // (3) Where no limit is approached, the first step agrees: the heuristic episode starts with a zero
 // action (the knees fold forward: to -0.87 rad here, -0.88 in 2.3), and there the observation after
 // step 1 is within 0.036 and the hull within 1.9 mm. Fed back through the heuristic, our episode then
@@ -425,11 +459,13 @@ double run_episode(tpg::BipedalWalkerBase& env, std::uint64_t seed, std::size_t 
   return ret;
 }
 
-// (5) Same seed and actions give identical returns and observations, also across env instances.
+// (5) Same seed and actions give identical returns and observations, also across env instances,
+// under both physics.
 TEST(BipedalWalker, DeterministicGivenSeedAndActions) {
+  for (const double physics : {tpg::kBipedalPhysics241, tpg::kBipedalPhysics23})
   for (bool hardcore : {false, true}) {
-    auto e1 = make(hardcore);
-    auto e2 = make(hardcore);
+    auto e1 = make(hardcore, physics);
+    auto e2 = make(hardcore, physics);
     bool t1 = false, t2 = false, t3 = false;
     double r1 = 0, r2 = 0, r3 = 0;
     std::vector<double> o1, o2, o3;
@@ -526,6 +562,11 @@ TEST(BipedalWalker, InfoTimeLimitsAndParams) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("hardcore"), std::string::npos);
   }
+  // physics: "2.3" (code 23, the default) or "2.4.1" (code 241); nothing else.
+  EXPECT_EQ(normal.physics(), tpg::BipedalPhysics::k23);
+  EXPECT_EQ(tpg::BipedalWalker({{"physics", tpg::kBipedalPhysics241}}).physics(), tpg::BipedalPhysics::k241);
+  EXPECT_EQ(tpg::BipedalWalkerHardcore({{"physics", tpg::kBipedalPhysics23}}).physics(), tpg::BipedalPhysics::k23);
+  EXPECT_THROW(tpg::BipedalWalker({{"physics", 2.4}}), std::invalid_argument);
   // Truncation at the time limit (zero action: the walker stands or kneels, never terminates early).
   tpg::BipedalWalker w;
   std::vector<double> obs(24);
@@ -593,6 +634,29 @@ TEST(BipedalHeuristic, ClosedLoopReturnsAreReported) {
                 name(c).c_str(), ret, steps, seed_data(c).at("traceB_return").get<double>(),
                 seed_data(c).at("traceB_heuristic").size());
     EXPECT_TRUE(std::isfinite(ret));
+  }
+}
+
+// physics = "2.4.1" is the port as it was before issue 12, bit for bit: the heuristic's returns on the
+// golden normal seeds as that port gave them (also checked against its binary over seeds 0..19).
+TEST(BipedalHeuristic, Physics241IsThePortBeforeIssue12) {
+  const double before[3] = {310.00342178864435, 73.96758675888884, 314.0941644164988};
+  for (int seed = 0; seed < 3; ++seed) {
+    auto env = make(false, tpg::kBipedalPhysics241);
+    std::vector<double> obs(24);
+    env->reset(static_cast<std::uint64_t>(seed), obs);
+    tpg::BipedalHeuristic h;
+    std::array<double, 4> a{};
+    double ret = 0.0;
+    for (;;) {
+      tpg::Action act;
+      act.continuous = a;
+      const tpg::StepResult r = env->step(act, obs);
+      ret += r.reward;
+      if (r.terminated || r.truncated) break;
+      a = h(obs);
+    }
+    EXPECT_EQ(ret, before[seed]) << "seed " << seed;
   }
 }
 

@@ -3,7 +3,9 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "tpg/envs/env.hpp"
@@ -20,6 +22,26 @@ struct EnvSpec {
   PeriodicInputs periodic_inputs = PeriodicInputs::kNone;
   bool operator==(const EnvSpec&) const = default;
 };
+
+/// Environment parameters whose values are names, not numbers: BipedalWalker's `physics` ("2.3",
+/// "2.4.1"). Configs, champion files and the command line write the name; EnvSpec::params carries
+/// the environment's numeric code for it. Nothing for a key that is not named or a name not known.
+std::optional<double> named_env_param_code(std::string_view key, std::string_view name);
+std::optional<std::string> named_env_param_name(std::string_view key, double code);
+bool is_named_env_param(std::string_view key);
+/// The names `key` accepts, quoted and comma-separated, for error messages.
+std::string named_env_param_choices(std::string_view key);
+
+/// Applies "KEY=VALUE" (the command line's --env-param) to spec.params: VALUE is a name for a named
+/// parameter and a number otherwise. Returns the previous value as written ("" if none); throws
+/// std::invalid_argument naming the argument and what was expected.
+std::string set_env_param(EnvSpec& spec, const std::string& key_value);
+/// A parameter's value as configs write it: the name for named parameters, the number otherwise.
+std::string env_param_text(const std::string& key, double value);
+
+/// Sets the parameters `spec` leaves out whose value is recorded in champion files: BipedalWalker's
+/// physics, "2.3" (or, with `legacy`, "2.4.1": files written before the parameter existed).
+void fill_env_param_defaults(EnvSpec& spec, bool legacy);
 
 /// Every registered id, sorted.
 std::vector<std::string> env_ids();

@@ -88,8 +88,15 @@ struct RunConfig {
   bool operator==(const RunConfig&) const = default;
 };
 
+/// Where a config comes from, for the environment parameters it does not set: a user's config gets
+/// today's defaults; one recorded in a champion or checkpoint file gets the values those files were
+/// made under before the parameter existed (BipedalWalker's physics: "2.3" now, "2.4.1" for older
+/// files). Either way the value is then explicit in the config.
+enum class ConfigOrigin : std::uint8_t { kUser, kRecorded };
+
 /// Parses and validates TOML text. `source` names the file in error messages.
-RunConfig parse_config(const std::string& toml_text, const std::string& source);
+RunConfig parse_config(const std::string& toml_text, const std::string& source,
+                       ConfigOrigin origin = ConfigOrigin::kUser);
 /// Reads and parses a file; errors name the path.
 RunConfig load_config(const std::filesystem::path& path);
 /// The fully resolved config as TOML text (every key written); parse_config(to_toml(c)) == c.

@@ -86,6 +86,15 @@ struct BipedalScene {
   bool game_over = false;
 };
 
+/// Which Box2D the physics behaves like (env parameter `physics`, docs/fidelity.md). Both run on
+/// Debian's Box2D 2.4.1; k23 adds, in our own code around b2World::Step, the mechanisms by which
+/// pybox2d's Box2D 2.3 (the original's) differs where the walker lives; k241 is plain 2.4.1, the
+/// port before issue 12, bit for bit. In EnvSpec::params the value is the code below; configs,
+/// champion files and the command line write the name ("2.3", "2.4.1"; tpg/envs/registry.hpp).
+enum class BipedalPhysics : std::uint8_t { k23, k241 };
+inline constexpr double kBipedalPhysics23 = 23;
+inline constexpr double kBipedalPhysics241 = 241;
+
 /// The environment, normal or hardcore terrain. Use it through the two registered types below.
 class BipedalWalkerBase {
  public:
@@ -113,6 +122,7 @@ class BipedalWalkerBase {
   void physics_step_only(std::span<const double> action);
 
   bool hardcore() const { return hardcore_; }
+  BipedalPhysics physics() const { return physics_; }
   std::uint32_t elapsed_steps() const { return elapsed_; }
 
   // Read-only access for tests and renderers (valid after reset).
@@ -143,11 +153,12 @@ class BipedalWalkerBase {
   struct Impl;
   EnvInfo info_;
   bool hardcore_ = false;
+  BipedalPhysics physics_ = BipedalPhysics::k23;
   std::uint32_t elapsed_ = 0;
   std::unique_ptr<Impl> impl_;
 };
 
-/// BipedalWalker-v3: grass only. Takes no parameter.
+/// BipedalWalker-v3: grass only. Parameter: physics (BipedalPhysics; default "2.3").
 class BipedalWalker : public BipedalWalkerBase {
  public:
   static constexpr const char* kId = "BipedalWalker-v3";
@@ -156,7 +167,7 @@ class BipedalWalker : public BipedalWalkerBase {
       : BipedalWalkerBase(kId, false, kMaxEpisodeSteps, params) {}
 };
 
-/// BipedalWalkerHardcore-v3: grass with stumps, stairs and pits. Takes no parameter.
+/// BipedalWalkerHardcore-v3: grass with stumps, stairs and pits. Parameter: physics, as above.
 class BipedalWalkerHardcore : public BipedalWalkerBase {
  public:
   static constexpr const char* kId = "BipedalWalkerHardcore-v3";
