@@ -678,9 +678,11 @@ struct BipedalWalkerBase::Impl {
         order_items.push_back({ce, ce->contact, ce->other});
       }
       edge_records.insert(edge_records.end(), order_items.begin(), order_items.end());
-      std::stable_sort(order_items.begin(), order_items.end(), [](const EdgeRecord& x, const EdgeRecord& y) {
-        return terrain_index(x.contact) > terrain_index(y.contact);
-      });
+      // A stable insertion sort (a body has a handful of contacts; std::stable_sort may allocate).
+      for (std::size_t k = 1; k < order_items.size(); ++k)
+        for (std::size_t m = k; m > 0 && terrain_index(order_items[m - 1].contact) < terrain_index(order_items[m].contact);
+             --m)
+          std::swap(order_items[m - 1], order_items[m]);
       for (std::size_t k = 0; k < order_nodes.size(); ++k) {
         order_nodes[k]->contact = order_items[k].contact;
         order_nodes[k]->other = order_items[k].other;

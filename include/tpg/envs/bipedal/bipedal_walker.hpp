@@ -7,7 +7,9 @@
 // static bodies in creation order, the fixtures, masses and inertias, and the lidar / observation /
 // reward assembly from a given body state. What is not: the physics itself, since Box2D 2.4.1 solves
 // joints limits, edge contacts and pairs differently from the pybox2d 2.3 of the original (section 10),
-// so trajectories drift from the recorded ones after a few steps.
+// so trajectories drift from the recorded ones after a few steps. The env parameter `physics` = "2.3"
+// (the default) emulates the largest of those differences around b2World::Step (BipedalPhysics,
+// docs/fidelity.md); "2.4.1" is plain 2.4.1.
 //
 // Every reset builds a fresh b2World, so an episode is a pure function of (seed, actions) (section 11.1:
 // the original reuses one world, which makes outcomes depend on the env's history).
