@@ -186,3 +186,22 @@ TEST(Cli, PlayVizdoomScenarios) {
   EXPECT_NE(o.text.find("did you mean 'VizdoomDefendLine-v0'"), std::string::npos) << o.text;
   fs::remove_all(dir);
 }
+
+// --env-param on eval and play: a champion recorded without `physics` (an older file) plays as
+// "2.4.1"; --env-param physics=2.3 overrides it and says so; a wrong value is rejected by name.
+TEST(Cli, EnvParamOverridesARecordedEnvParameter) {
+  const std::string champion = std::string(TPG_TEST_DATA_DIR) + "/bipedal/legacy_champion_sbbr_seed5.json";
+  const Output plain = run("eval " + champion + " --episodes 1 --json");
+  EXPECT_EQ(plain.status, 0) << plain.text;
+  EXPECT_EQ(plain.text.find("--env-param"), std::string::npos);
+  const Output over = run("eval " + champion + " --episodes 1 --json --env-param physics=2.3");
+  EXPECT_EQ(over.status, 0) << over.text;
+  EXPECT_NE(over.text.find("env parameter physics = 2.3 (--env-param; was 2.4.1)"), std::string::npos) << over.text;
+  EXPECT_NE(plain.text, over.text);
+  const Output play = run("play BipedalWalker-v3 --policy heuristic --episodes 1 --env-param physics=2.4.1");
+  EXPECT_EQ(play.status, 0) << play.text;
+  EXPECT_NE(play.text.find("env parameter physics = 2.4.1 (--env-param; not set before)"), std::string::npos);
+  const Output bad = run("eval " + champion + " --episodes 1 --env-param physics=2.4");
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.text.find("expected one of \"2.3\", \"2.4.1\""), std::string::npos) << bad.text;
+}

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "tpg/envs/bipedal/bipedal_walker.hpp"
 #include "tpg/io/config.hpp"
 
 namespace {
@@ -463,4 +464,23 @@ TEST(Config, StudyConfigsFollowTable61) {
         EXPECT_EQ(p.g_hh, 0u);
       }
     }
+}
+
+// BipedalWalker's `physics` takes a name: a user's config without it gets "2.3" (written out, so
+// champion files record it); a config recorded in a file written before the key existed gets
+// "2.4.1"; the value round-trips as a string.
+TEST(Config, BipedalPhysicsIsANamedEnvParameter) {
+  const std::string walker = "env = \"BipedalWalker-v3\"\n";
+  EXPECT_EQ(parse(walker).env.params.at("physics"), tpg::kBipedalPhysics23);
+  EXPECT_EQ(parse_config(walker, "f.json (config_toml)", tpg::ConfigOrigin::kRecorded).env.params.at("physics"),
+            tpg::kBipedalPhysics241);
+  const RunConfig c = parse(walker + "[env_params]\nphysics = \"2.4.1\"\n");
+  EXPECT_EQ(c.env.params.at("physics"), tpg::kBipedalPhysics241);
+  const std::string text = tpg::to_toml(c);
+  EXPECT_NE(text.find("physics = \"2.4.1\""), std::string::npos) << text;
+  EXPECT_EQ(parse(text), c);
+  EXPECT_EQ(parse_config(text, "r", tpg::ConfigOrigin::kRecorded), c);
+  EXPECT_TRUE(parse("env = \"CartPole-v1\"\n").env.params.empty());
+  EXPECT_ERROR(walker + "[env_params]\nphysics = \"2.4\"\n", "key 'env_params.physics'", "\"2.3\", \"2.4.1\"");
+  EXPECT_ERROR(walker + "[env_params]\nphysics = 2.3\n", "key 'env_params.physics' = 2.3 has the wrong type");
 }
