@@ -81,24 +81,25 @@ int cmd_bipedal_replay(const BipedalFidelityArgs& args) {
       for (std::size_t k = 0; k < n; ++k) head += fmt::format(" {:>11}", traces.internal_names[k]);
       fmt::print("{}  contacts port/original\n", head);
       std::vector<double> obs(tpg::BipedalWalkerBase::kObsDim);
-      tpg::replay_open_loop(traces, e, spec.params, 0xFFFFFFFFu,
-                            [&](std::uint32_t step, const tpg::BipedalWalkerBase& env, std::span<const float> rec) {
-                              const tpg::BipedalBodyState h = env.body_state(0);
-                              std::string line = fmt::format("{:>4} {:>8.5f}", step, std::hypot(h.x - rec[0], h.y - rec[1]));
-                              for (std::size_t k = 0; k < n; ++k) {
-                                const std::string& q = traces.internal_names[k];
-                                double v = q == "hull_x" ? h.x : q == "hull_y" ? h.y : q == "hull_angle" ? h.angle : 0.0;
-                                static const char* const kJ[] = {"hip0", "knee0", "hip1", "knee1"};
-                                for (std::size_t j = 0; j < 4; ++j) {
-                                  if (q == std::string(kJ[j]) + "_angle") v = env.joint_state(j)[0];
-                                  if (q == std::string(kJ[j]) + "_speed") v = env.joint_state(j)[1];
-                                }
-                                line += fmt::format(" {:>+11.6f}", v - rec[k]);
-                              }
-                              const tpg::BipedalScene sc = env.scene();
-                              fmt::print("{}  {}{}/{}{}\n", line, int(sc.ground_contact[0]), int(sc.ground_contact[1]),
-                                         e.contacts[step - 1] & 1, (e.contacts[step - 1] >> 1) & 1);
-                            });
+      tpg::replay_open_loop(
+          traces, e, spec.params, 0xFFFFFFFFu,
+          [&](std::uint32_t step, const tpg::BipedalWalkerBase& env, std::span<const float> rec) {
+            const tpg::BipedalBodyState h = env.body_state(0);
+            std::string line = fmt::format("{:>4} {:>8.5f}", step, std::hypot(h.x - rec[0], h.y - rec[1]));
+            for (std::size_t k = 0; k < n; ++k) {
+              const std::string& q = traces.internal_names[k];
+              double v = q == "hull_x" ? h.x : q == "hull_y" ? h.y : q == "hull_angle" ? h.angle : 0.0;
+              static const char* const kJ[] = {"hip0", "knee0", "hip1", "knee1"};
+              for (std::size_t j = 0; j < 4; ++j) {
+                if (q == std::string(kJ[j]) + "_angle") v = env.joint_state(j)[0];
+                if (q == std::string(kJ[j]) + "_speed") v = env.joint_state(j)[1];
+              }
+              line += fmt::format(" {:>+11.6f}", v - rec[k]);
+            }
+            const tpg::BipedalScene sc = env.scene();
+            fmt::print("{}  {}{}/{}{}\n", line, int(sc.ground_contact[0]), int(sc.ground_contact[1]),
+                       e.contacts[step - 1] & 1, (e.contacts[step - 1] >> 1) & 1);
+          });
       return 0;
     }
     throw std::invalid_argument(fmt::format("no recorded episode {} seed {} in {}", args.run, args.seed, args.data));
@@ -112,17 +113,17 @@ int cmd_bipedal_replay(const BipedalFidelityArgs& args) {
       return fmt::format("{:+.3f} {:+.3f} {:+.3f} {:+.3f}", a[0], a[1], a[2], a[3]);
     };
     fmt::print("{:<16} {:>4} {:>5} {:>6} {:>6} {:>5} {:<12} {:>+9.5f}  {:<31} {:<31} {:>7}\n", e.run, e.seed, d.steps,
-               step_text(d.first_1cm, d.steps), step_text(d.first_10cm, d.steps), step_text(d.first_divergence, d.steps),
-               d.quantity, d.difference, joints(d.port_joint_angles), joints(d.original_joint_angles),
-               step_text(d.first_contact_mismatch, d.steps));
+               step_text(d.first_1cm, d.steps), step_text(d.first_10cm, d.steps),
+               step_text(d.first_divergence, d.steps), d.quantity, d.difference, joints(d.port_joint_angles),
+               joints(d.original_joint_angles), step_text(d.first_contact_mismatch, d.steps));
     s1.push_back(d.first_1cm ? d.first_1cm : d.steps + 1);
     s10.push_back(d.first_10cm ? d.first_10cm : d.steps + 1);
   }
   double m1 = 0, m10 = 0;
   for (double v : s1) m1 += v / s1.size();
   for (double v : s10) m10 += v / s10.size();
-  fmt::print("# hull first off by 1 cm: median step {}, mean {:.1f}; by 10 cm: median {}, mean {:.1f}\n", median(s1), m1,
-             median(s10), m10);
+  fmt::print("# hull first off by 1 cm: median step {}, mean {:.1f}; by 10 cm: median {}, mean {:.1f}\n", median(s1),
+             m1, median(s10), m10);
   return 0;
 }
 
@@ -174,8 +175,9 @@ int cmd_bipedal_champions(const BipedalFidelityArgs& args) {
     fmt::print("{:<16} {:<8} {:>25} {:>25} {:>9.2f} {:>9.2f} {:>9.2f} {:>7.2f} {:>9.1f} {:>8}\n", name,
                physics_of(f.config.env), port3, orig3, sum.mean, se, orig, orig / sum.mean, tol, ok ? "yes" : "no");
   }
-  fmt::print("# median ratio original/port {:.3f} (target >= 0.9); {} of {} means within max(10, 10 %, 2 combined SE)\n",
-             median(ratios), within, count);
+  fmt::print(
+      "# median ratio original/port {:.3f} (target >= 0.9); {} of {} means within max(10, 10 %, 2 combined SE)\n",
+      median(ratios), within, count);
   return 0;
 }
 

@@ -13,10 +13,10 @@ class App;
 namespace tpg_app {
 
 struct BipedalFidelityArgs {
-  std::string data;     ///< replay data (scripts/make_bipedal_replay_data.py)
-  std::string agents;   ///< folder with the champion files and index.json (bipedal-champions)
+  std::string data;                     ///< replay data (scripts/make_bipedal_replay_data.py)
+  std::string agents;                   ///< folder with the champion files and index.json (bipedal-champions)
   std::vector<std::string> env_params;  ///< KEY=VALUE
-  std::string run;      ///< bipedal-replay --trace: this run and seed, step by step
+  std::string run;                      ///< bipedal-replay --trace: this run and seed, step by step
   std::uint64_t seed = 0;
   bool trace = false;
   std::uint32_t episodes = 100;  ///< bipedal-champions: seeds 0..episodes-1 for the means

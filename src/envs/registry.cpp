@@ -17,8 +17,8 @@ struct NamedValue {
   std::string_view key, name;
   double code;
 };
-constexpr std::array<NamedValue, 2> kNamedValues{{{"physics", "2.3", kBipedalPhysics23},
-                                                  {"physics", "2.4.1", kBipedalPhysics241}}};
+constexpr std::array<NamedValue, 2> kNamedValues{
+    {{"physics", "2.3", kBipedalPhysics23}, {"physics", "2.4.1", kBipedalPhysics241}}};
 
 struct Entry {
   const char* id;

@@ -644,8 +644,7 @@ std::string to_toml(const RunConfig& c) {
 
   // A table header captures every key after it, so the table goes last.
   out += "\n# Environment parameters (checked by the environment)\n[env_params]\n";
-  for (const auto& [k, v] : c.env.params)
-    line(toml_key(k), is_named_env_param(k) ? quote(env_param_text(k, v)) : d(v));
+  for (const auto& [k, v] : c.env.params) line(toml_key(k), is_named_env_param(k) ? quote(env_param_text(k, v)) : d(v));
   return out;
 }
 

@@ -388,7 +388,8 @@ AgentFile read_agent_file(const std::filesystem::path& path) {
   AgentFile f;
   try {
     try {
-      f.config = parse_config(doc.at("config_toml").get<std::string>(), file + " (config_toml)", ConfigOrigin::kRecorded);
+      f.config =
+          parse_config(doc.at("config_toml").get<std::string>(), file + " (config_toml)", ConfigOrigin::kRecorded);
     } catch (const ConfigError& e) {
       throw FileError(e.what());
     }
@@ -451,7 +452,8 @@ CheckpointData read_checkpoint(const std::filesystem::path& path) {
   CheckpointData c;
   try {
     try {
-      c.config = parse_config(doc.at("config_toml").get<std::string>(), file + " (config_toml)", ConfigOrigin::kRecorded);
+      c.config =
+          parse_config(doc.at("config_toml").get<std::string>(), file + " (config_toml)", ConfigOrigin::kRecorded);
     } catch (const ConfigError& e) {
       throw FileError(e.what());
     }

@@ -9,12 +9,12 @@
 #include <vector>
 
 #include "tpg/envs/bipedal/bipedal_replay.hpp"
-#include "tpg/envs/registry.hpp"
-#include "tpg/io/files.hpp"
 #include "tpg/envs/bipedal/bipedal_walker.hpp"
+#include "tpg/envs/registry.hpp"
 #include "tpg/eval/backend.hpp"
 #include "tpg/eval/summary.hpp"
 #include "tpg/evolve/variation.hpp"
+#include "tpg/io/files.hpp"
 #include "tpg/rng/streams.hpp"
 
 using namespace tpg;
@@ -159,8 +159,8 @@ TEST(BipedalReplay, ChampionTracesLoad) {
 // full 1600-step traces too (`tpg bipedal-replay`): mean first step off by 1 cm 12.2, by 10 cm 37.3,
 // and every episode's pose already differs by more than 1e-3 after step 1.
 TEST(BipedalReplay, OpenLoopDriftUnder241IsPinned) {
-  const std::vector<std::uint32_t> first_1cm{21, 19, 19, 24, 23, 24, 1,  1,  1,  17, 17, 17,
-                                             23, 23, 23, 1,  1,  1,  1,  1,  1,  11, 11, 11};
+  const std::vector<std::uint32_t> first_1cm{21, 19, 19, 24, 23, 24, 1, 1, 1, 17, 17, 17,
+                                             23, 23, 23, 1,  1,  1,  1, 1, 1, 11, 11, 11};
   const std::vector<std::uint32_t> first_10cm{53, 53, 52, 105, 54, 139, 11, 12, 12, 36, 70, 35,
                                               41, 40, 41, 4,   4,  4,   12, 12, 12, 31, 31, 31};
   const DriftSummary s = replay_all(kBipedalPhysics241);

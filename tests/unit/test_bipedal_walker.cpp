@@ -169,26 +169,26 @@ TEST(BipedalWalker, MassesAndInertiasMatch) {
 TEST(BipedalWalker, ObservationAfterResetIsClose) {
   std::vector<double> obs(24);
   for (const double physics : {tpg::kBipedalPhysics241, tpg::kBipedalPhysics23})
-  for (const Case& c : kCases) {
-    SCOPED_TRACE(name(c) + " physics " + std::to_string(physics));
-    const json& g = seed_data(c);
-    auto env = make(c.hardcore, physics);
-    env->reset(static_cast<std::uint64_t>(c.seed), obs);
-    double worst = 0.0;
-    std::size_t worst_k = 0;
-    for (std::size_t k = 0; k < 24; ++k) {
-      const double d = std::fabs(obs[k] - g.at("obs_after_reset")[k].get<double>());
-      if (d > worst) worst = d, worst_k = k;
+    for (const Case& c : kCases) {
+      SCOPED_TRACE(name(c) + " physics " + std::to_string(physics));
+      const json& g = seed_data(c);
+      auto env = make(c.hardcore, physics);
+      env->reset(static_cast<std::uint64_t>(c.seed), obs);
+      double worst = 0.0;
+      std::size_t worst_k = 0;
+      for (std::size_t k = 0; k < 24; ++k) {
+        const double d = std::fabs(obs[k] - g.at("obs_after_reset")[k].get<double>());
+        if (d > worst) worst = d, worst_k = k;
+      }
+      const tpg::BipedalBodyState hull = env->body_state(0);
+      const double dx = hull.x - g.at("bodies_after_reset").at("hull").at("position")[0].get<double>();
+      const double dy = hull.y - g.at("bodies_after_reset").at("hull").at("position")[1].get<double>();
+      std::printf("[bipedal] %s: reset obs max |diff| %.3g (index %zu), hull position diff (%.3g, %.3g)\n",
+                  name(c).c_str(), worst, worst_k, dx, dy);
+      EXPECT_LT(worst, 1e-5);
+      EXPECT_LT(std::fabs(dx), 1e-5);
+      EXPECT_LT(std::fabs(dy), 1e-5);
     }
-    const tpg::BipedalBodyState hull = env->body_state(0);
-    const double dx = hull.x - g.at("bodies_after_reset").at("hull").at("position")[0].get<double>();
-    const double dy = hull.y - g.at("bodies_after_reset").at("hull").at("position")[1].get<double>();
-    std::printf("[bipedal] %s: reset obs max |diff| %.3g (index %zu), hull position diff (%.3g, %.3g)\n",
-                name(c).c_str(), worst, worst_k, dx, dy);
-    EXPECT_LT(worst, 1e-5);
-    EXPECT_LT(std::fabs(dx), 1e-5);
-    EXPECT_LT(std::fabs(dy), 1e-5);
-  }
 }
 
 // (3) Not only the observation: all five bodies (pose and velocities) and the four joints (angle and
@@ -201,35 +201,35 @@ TEST(BipedalWalker, BodiesAndJointsAfterResetMatch) {
   std::vector<double> obs(24);
   double worst = 0.0;
   for (const double physics : {tpg::kBipedalPhysics241, tpg::kBipedalPhysics23})
-  for (const Case& c : kCases) {
-    SCOPED_TRACE(name(c) + " physics " + std::to_string(physics));
-    const json& g = seed_data(c);
-    auto env = make(c.hardcore, physics);
-    env->reset(static_cast<std::uint64_t>(c.seed), obs);
-    for (std::size_t i = 0; i < 5; ++i) {
-      const tpg::BipedalBodyState want = body_from_reset(i == 0 ? g.at("bodies_after_reset").at("hull")
-                                                                : g.at("bodies_after_reset").at("legs")[i - 1]);
-      const tpg::BipedalBodyState got = env->body_state(i);
-      const double d =
-          std::max({std::fabs(got.x - want.x), std::fabs(got.y - want.y), std::fabs(got.angle - want.angle),
-                    std::fabs(got.vx - want.vx), std::fabs(got.vy - want.vy), std::fabs(got.omega - want.omega)});
-      worst = std::max(worst, d);
-      EXPECT_LT(d, 1e-5) << "body " << i;
+    for (const Case& c : kCases) {
+      SCOPED_TRACE(name(c) + " physics " + std::to_string(physics));
+      const json& g = seed_data(c);
+      auto env = make(c.hardcore, physics);
+      env->reset(static_cast<std::uint64_t>(c.seed), obs);
+      for (std::size_t i = 0; i < 5; ++i) {
+        const tpg::BipedalBodyState want = body_from_reset(i == 0 ? g.at("bodies_after_reset").at("hull")
+                                                                  : g.at("bodies_after_reset").at("legs")[i - 1]);
+        const tpg::BipedalBodyState got = env->body_state(i);
+        const double d =
+            std::max({std::fabs(got.x - want.x), std::fabs(got.y - want.y), std::fabs(got.angle - want.angle),
+                      std::fabs(got.vx - want.vx), std::fabs(got.vy - want.vy), std::fabs(got.omega - want.omega)});
+        worst = std::max(worst, d);
+        EXPECT_LT(d, 1e-5) << "body " << i;
+      }
+      for (std::size_t j = 0; j < 4; ++j) {
+        const std::array<double, 2> js = env->joint_state(j);
+        const json& want = g.at("joints_after_reset")[j];
+        const double d = std::max(std::fabs(js[0] - want.at("angle").get<double>()),
+                                  std::fabs(js[1] - want.at("speed").get<double>()));
+        worst = std::max(worst, d);
+        EXPECT_LT(d, 1e-5) << "joint " << j;
+      }
+      // Both knees start strictly inside [-1.6, -0.1], which is what makes the first step version-dependent.
+      for (std::size_t j : {1u, 3u}) {
+        EXPECT_GT(env->joint_state(j)[0], -0.16);
+        EXPECT_LT(env->joint_state(j)[0], -0.13);
+      }
     }
-    for (std::size_t j = 0; j < 4; ++j) {
-      const std::array<double, 2> js = env->joint_state(j);
-      const json& want = g.at("joints_after_reset")[j];
-      const double d = std::max(std::fabs(js[0] - want.at("angle").get<double>()),
-                                std::fabs(js[1] - want.at("speed").get<double>()));
-      worst = std::max(worst, d);
-      EXPECT_LT(d, 1e-5) << "joint " << j;
-    }
-    // Both knees start strictly inside [-1.6, -0.1], which is what makes the first step version-dependent.
-    for (std::size_t j : {1u, 3u}) {
-      EXPECT_GT(env->joint_state(j)[0], -0.16);
-      EXPECT_LT(env->joint_state(j)[0], -0.13);
-    }
-  }
   std::printf("[bipedal] bodies and joints after reset: max |diff| %.3g\n", worst);
 }
 
@@ -463,20 +463,20 @@ double run_episode(tpg::BipedalWalkerBase& env, std::uint64_t seed, std::size_t 
 // under both physics.
 TEST(BipedalWalker, DeterministicGivenSeedAndActions) {
   for (const double physics : {tpg::kBipedalPhysics241, tpg::kBipedalPhysics23})
-  for (bool hardcore : {false, true}) {
-    auto e1 = make(hardcore, physics);
-    auto e2 = make(hardcore, physics);
-    bool t1 = false, t2 = false, t3 = false;
-    double r1 = 0, r2 = 0, r3 = 0;
-    std::vector<double> o1, o2, o3;
-    const double ret1 = run_episode(*e1, 7, 400, &t1, &r1, &o1);
-    const double ret2 = run_episode(*e1, 7, 400, &t2, &r2, &o2);  // same instance: fresh world per reset
-    const double ret3 = run_episode(*e2, 7, 400, &t3, &r3, &o3);
-    EXPECT_EQ(ret1, ret2);
-    EXPECT_EQ(ret1, ret3);
-    EXPECT_EQ(o1, o2);
-    EXPECT_EQ(o1, o3);
-  }
+    for (bool hardcore : {false, true}) {
+      auto e1 = make(hardcore, physics);
+      auto e2 = make(hardcore, physics);
+      bool t1 = false, t2 = false, t3 = false;
+      double r1 = 0, r2 = 0, r3 = 0;
+      std::vector<double> o1, o2, o3;
+      const double ret1 = run_episode(*e1, 7, 400, &t1, &r1, &o1);
+      const double ret2 = run_episode(*e1, 7, 400, &t2, &r2, &o2);  // same instance: fresh world per reset
+      const double ret3 = run_episode(*e2, 7, 400, &t3, &r3, &o3);
+      EXPECT_EQ(ret1, ret2);
+      EXPECT_EQ(ret1, ret3);
+      EXPECT_EQ(o1, o2);
+      EXPECT_EQ(o1, o3);
+    }
 }
 
 // (5) Falling: the hull touching the ground gives -100 and terminates; so does x < 0.

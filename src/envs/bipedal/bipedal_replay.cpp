@@ -68,7 +68,8 @@ BipedalTraces read_bipedal_traces(const std::filesystem::path& path) {
       const std::string where = fmt::format("{} ({} seed {})", file, ep.run, ep.seed);
       for (const nlohmann::json& js : e.at("steps")) {
         const std::string s = js.get<std::string>();
-        if (s.size() != width) throw std::runtime_error(where + fmt::format(": a step has {} characters, not {}", s.size(), width));
+        if (s.size() != width)
+          throw std::runtime_error(where + fmt::format(": a step has {} characters, not {}", s.size(), width));
         std::array<float, 4> c{};
         for (std::size_t k = 0; k < 4; ++k) c[k] = hex_f32(s, 8 * k, where);
         ep.commands.push_back(c);

@@ -316,7 +316,7 @@ struct BipedalWalkerBase::Impl {
     fd.shape = &shape;
     fd.friction = static_cast<float>(kFriction);
     fd.restitution = 0.0f;
-    b2BodyDef bd;  // static, at the origin
+    b2BodyDef bd;                                    // static, at the origin
     fd.userData.pointer = static_bodies.size() + 1;  // creation index + 1 (physics "2.3", contact order)
     b2Body* b = world->CreateBody(&bd);
     b->CreateFixture(&fd);
@@ -680,8 +680,8 @@ struct BipedalWalkerBase::Impl {
       edge_records.insert(edge_records.end(), order_items.begin(), order_items.end());
       // A stable insertion sort (a body has a handful of contacts; std::stable_sort may allocate).
       for (std::size_t k = 1; k < order_items.size(); ++k)
-        for (std::size_t m = k; m > 0 && terrain_index(order_items[m - 1].contact) < terrain_index(order_items[m].contact);
-             --m)
+        for (std::size_t m = k;
+             m > 0 && terrain_index(order_items[m - 1].contact) < terrain_index(order_items[m].contact); --m)
           std::swap(order_items[m - 1], order_items[m]);
       for (std::size_t k = 0; k < order_nodes.size(); ++k) {
         order_nodes[k]->contact = order_items[k].contact;
@@ -733,7 +733,8 @@ BipedalWalkerBase::BipedalWalkerBase(const char* id, bool hardcore, std::uint32_
     else if (it->second == kBipedalPhysics241)
       physics_ = BipedalPhysics::k241;
     else
-      throw std::invalid_argument(std::string(id) + ": parameter 'physics' is \"2.3\" or \"2.4.1\" (codes 23, 241), not " +
+      throw std::invalid_argument(std::string(id) +
+                                  ": parameter 'physics' is \"2.3\" or \"2.4.1\" (codes 23, 241), not " +
                                   std::to_string(it->second));
   }
   impl_->physics = physics_;
