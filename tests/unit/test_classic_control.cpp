@@ -419,8 +419,10 @@ TEST(EnvRegistry, IdsInfoAndSpaces) {
                                           "BipedalWalker-v3",
                                           "BipedalWalkerHardcore-v3",
                                           "CartPole-v1",
+                                          "CartPoleNoVel-v1",
                                           "MountainCarContinuous-v0",
                                           "Pendulum-v1",
+                                          "PendulumNoVel-v1",
                                           "VizdoomBasic-v0",
                                           "VizdoomDefendCenter-v0",
                                           "VizdoomDefendLine-v0",
@@ -458,11 +460,43 @@ TEST(EnvRegistry, IdsInfoAndSpaces) {
   EXPECT_EQ(car.observation.high[1], static_cast<double>(0.07f));
 }
 
+// The partially observable variants (issue 13): the full environment's episode, observed without
+// its velocity components.
+TEST(EnvRegistry, NoVelocityVariantsObserveTheFullEnvironmentWithoutVelocities) {
+  tpg::CartPole full;
+  tpg::CartPoleNoVel part;
+  std::vector<double> a(4), b(2);
+  full.reset(7, a);
+  part.reset(7, b);
+  EXPECT_EQ(part.info().observation.dim, 2u);
+  EXPECT_EQ(part.info().observation.high[1], full.info().observation.high[2]);
+  for (int t = 0; t < 40; ++t) {
+    EXPECT_EQ(b[0], a[0]);
+    EXPECT_EQ(b[1], a[2]);
+    tpg::Action act;
+    act.discrete = t % 3 == 0;
+    const auto r1 = full.step(act, a);
+    const auto r2 = part.step(act, b);
+    EXPECT_EQ(r1.reward, r2.reward);
+    EXPECT_EQ(r1.terminated, r2.terminated);
+    if (r1.terminated) break;
+  }
+  tpg::Pendulum pf;
+  tpg::PendulumNoVel pp;
+  std::vector<double> c(3), d(2);
+  pf.reset(3, c);
+  pp.reset(3, d);
+  EXPECT_EQ(d[0], c[0]);
+  EXPECT_EQ(d[1], c[1]);
+  EXPECT_EQ(pp.info().action.describe(), "Box(1)");
+}
+
 TEST(EnvRegistry, UnknownIdListsKnownIdsAndSuggests) {
   const std::string msg = error_of({"CartPole-v0", {}});
   EXPECT_NE(msg.find("unknown environment 'CartPole-v0'"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("known: Acrobot-v1, BipedalWalker-v3, BipedalWalkerHardcore-v3, CartPole-v1, "
-                     "MountainCarContinuous-v0, Pendulum-v1"), std::string::npos)
+  EXPECT_NE(msg.find("known: Acrobot-v1, BipedalWalker-v3, BipedalWalkerHardcore-v3, CartPole-v1, CartPoleNoVel-v1, "
+                     "MountainCarContinuous-v0, Pendulum-v1, PendulumNoVel-v1"),
+            std::string::npos)
       << msg;
   EXPECT_NE(msg.find("did you mean 'CartPole-v1'?"), std::string::npos) << msg;
   EXPECT_NE(error_of({"pendulum", {}}).find("did you mean 'Pendulum-v1'?"), std::string::npos);

@@ -80,9 +80,10 @@ TEST(ResolveOps, ResolvesNamesInOrder) {
   for (std::size_t k = 0; k < all.size(); ++k) EXPECT_EQ(all[k], static_cast<Op>(k));
 }
 
-TEST(ResolveOps, RejectsMemoryOps) {
-  EXPECT_THROW(tpg::resolve_ops({"add", "read"}), std::invalid_argument);
-  EXPECT_THROW(tpg::resolve_ops({"write"}), std::invalid_argument);
+// The memory ops are ordinary ops of the set; whether the memory is on is the config's matter.
+TEST(ResolveOps, ResolvesMemoryOps) {
+  EXPECT_EQ(tpg::resolve_ops({"add", "read"}), (std::vector<Op>{Op::kAdd, Op::kRead}));
+  EXPECT_EQ(tpg::resolve_ops({"write"}), (std::vector<Op>{Op::kWrite}));
 }
 
 TEST(ResolveOps, RejectsUnknownNames) {
