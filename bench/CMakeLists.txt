@@ -1,5 +1,5 @@
 # Benchmarks (Google Benchmark); not part of ctest. Run them on an idle machine, see docs/benchmarks.md.
-set(TPG_BENCHMARKS bench_interpreter bench_decision bench_generation bench_training bench_bipedal bench_vizdoom bench_vizdoom_env)
+set(TPG_BENCHMARKS bench_memory bench_interpreter bench_decision bench_generation bench_training bench_bipedal bench_vizdoom bench_vizdoom_env)
 foreach(name IN LISTS TPG_BENCHMARKS)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE tpg_lib benchmark::benchmark)

@@ -61,8 +61,9 @@ MemoryLayout make_memory_layout(std::uint32_t columns, std::uint32_t rows, Memor
     }
     p = std::clamp(p, 0.0, 1.0);
     m.probability.push_back(p);
-    // random() < p  <=>  (x >> 11) * 2^-53 < p  <=>  (x >> 11) < ceil(p * 2^53) (x >> 11 is an integer).
-    m.threshold.push_back(static_cast<std::uint64_t>(std::ceil(std::ldexp(p, 53))));
+    // u < ceil(p * 2^32) for a uniform 32-bit u: probability ceil(p 2^32) / 2^32, within 2^-32 of p;
+    // p = 0 never writes, p = 1 always.
+    m.threshold.push_back(static_cast<std::uint64_t>(std::ceil(std::ldexp(p, 32))));
   }
   return m;
 }
@@ -73,12 +74,12 @@ void memory_write(MemoryView& m, const double* registers, std::uint32_t n) {
   double* col = m.cells;
   if (L.write == MemoryWrite::kColumn) {
     for (std::uint32_t k = 0; k < L.columns; ++k, col += L.rows)
-      if ((m.rng.next_uint64() >> 11) < L.threshold[k]) std::copy(registers, registers + n, col);
+      if (m.rng.next_uint32() < L.threshold[k]) std::copy(registers, registers + n, col);
   } else {
     for (std::uint32_t k = 0; k < L.columns; ++k, col += L.rows) {
       const std::uint64_t t = L.threshold[k];
       for (std::uint32_t r = 0; r < n; ++r)
-        if ((m.rng.next_uint64() >> 11) < t) col[r] = registers[r];
+        if (m.rng.next_uint32() < t) col[r] = registers[r];
     }
   }
 }

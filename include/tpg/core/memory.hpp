@@ -39,8 +39,9 @@ struct MemoryLayout {
   std::uint32_t rows = 8;       ///< MaxReg = prog_regs: cells per column
   MemoryWrite write = MemoryWrite::kColumn;
   std::vector<double> probability;  ///< per column: the chance that a write reaches it
-  /// Per column: a write reaches it when (next_uint64() >> 11) < threshold, which is exactly
-  /// Generator.random() < probability, with one integer compare.
+  /// Per column: a write reaches it when next_uint32() < threshold = ceil(probability * 2^32): one
+  /// buffered 32-bit draw (half a PCG64 step) and one integer compare per decision, so the
+  /// probability is resolved to 2^-32 (the default 100 x 8 memory's write costs 50 PCG64 steps).
   std::vector<std::uint64_t> threshold;
 
   std::uint32_t cells() const { return columns * rows; }
