@@ -113,29 +113,16 @@ int play_agent(const tpg::AgentFile& f, std::uint32_t episodes, std::uint64_t se
   auto runner = tpg::make_runner(f.config.env);
   std::vector<double> returns;
   std::vector<std::uint32_t> lengths;
-  // A memory agent (tpg-semantics.md section 7) starts from a cold memory; in the population and
-  // agent scopes the memory then carries through the episodes in order, in the episode scope it is
-  // reset before each. Writes draw from streams keyed by (first seed, episode).
-  const tpg::MemoryConfig& mc = f.config.memory;
-  tpg::MemoryLayout layout;
+  // A memory agent plays every episode from a cold memory (tpg::EvalMemory).
+  const tpg::EvalMemory memory(f.config);
   std::vector<double> cells;
-  if (mc.on()) {
-    layout = tpg::make_memory_layout(mc.columns, f.config.evo.prog_regs, mc.write, mc.profile, mc.alpha, mc.beta);
-    cells.assign(layout.cells(), 0.0);
-  }
   for (std::uint32_t k = 0; k < episodes; ++k) {
     tpg::EvalJob job;
     job.env = f.config.env;
     job.seed = seed + k;
     job.max_steps = f.config.frames;
     tpg::MemoryView view;
-    if (mc.on()) {
-      if (mc.scope == tpg::MemoryScope::kEpisode) std::fill(cells.begin(), cells.end(), 0.0);
-      view.layout = &layout;
-      view.cells = cells.data();
-      view.rng = tpg::memory_stream(tpg::make_stream(seed, tpg::Purpose::kMemoryKey, 0, k).next_uint64());
-    }
-    const tpg::EvalResult r = runner->run(p, job, mc.on() ? &view : nullptr);
+    const tpg::EvalResult r = runner->run(p, job, memory.cold(job.seed, cells, view));
     returns.push_back(r.episode_return);
     lengths.push_back(r.length);
   }

@@ -13,6 +13,7 @@ cd "$(dirname "$0")/.."
 K=${1:-5}
 THREADS=${2:-2}
 G=${3:-}
+TPG=${TPG:-build/tpg}  # the binary (a copy keeps a long run safe from rebuilds)
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 declare -A extra=(
@@ -30,8 +31,8 @@ for task in cartpole pendulum; do
     [ -n "$G" ] && sed -i "s/^G = .*/G = $G/" "$cfg"
     means=()
     for s in $(seq 1 "$K"); do
-      build/tpg train "$cfg" --seed "$s" --threads "$THREADS" --out "$out/$task-$cond-$s" > /dev/null 2>&1
-      m=$(build/tpg eval "$out/$task-$cond-$s/champion.json" --episodes 100 --json |
+      "$TPG" train "$cfg" --seed "$s" --threads "$THREADS" --out "$out/$task-$cond-$s" > /dev/null 2>&1
+      m=$("$TPG" eval "$out/$task-$cond-$s/champion.json" --episodes 100 --json |
         /usr/bin/python3 -c "import json,sys; print(json.load(sys.stdin)['mean'])")
       means+=("$(printf '%.1f' "$m")")
     done

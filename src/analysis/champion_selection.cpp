@@ -37,8 +37,11 @@ std::vector<double> evaluate_returns(const AgentFile& agent, SeedRange seeds, Ev
     jobs.push_back(job_for(agent, seeds.first + k));
     jobs.back().job_id = k;
   }
+  // A memory agent: every episode from a cold memory of its own (EvalMemory).
+  const EvalMemory memory(agent.config);
+  for (EvalJob& j : jobs) j.memory_key = EvalMemory::key(j.seed);
   std::vector<EvalResult> out(jobs.size());
-  backend.evaluate(std::span<const Policy>(&policy, 1), jobs, out);
+  backend.evaluate(std::span<const Policy>(&policy, 1), jobs, out, MemoryBank{memory.layout(), nullptr});
   std::vector<double> returns;
   for (const EvalResult& r : out) returns.push_back(r.episode_return);
   return returns;
@@ -52,6 +55,8 @@ TracedEvaluation evaluate_traced(const AgentFile& agent, SeedRange seeds, int th
   // Per-episode flags, merged in seed order afterwards: the union does not depend on scheduling.
   std::vector<std::vector<char>> bid(seeds.count), won(seeds.count), ran(seeds.count);
   tbb::enumerable_thread_specific<std::unique_ptr<EpisodeRunner>> runners;
+  tbb::enumerable_thread_specific<std::vector<double>> memories;
+  const EvalMemory memory(agent.config);
   tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, seeds.count, 1),
@@ -60,7 +65,9 @@ TracedEvaluation evaluate_traced(const AgentFile& agent, SeedRange seeds, int th
                         if (!runner) runner = make_runner(agent.config.env);
                         for (std::uint32_t k = r.begin(); k != r.end(); ++k) {
                           RecordingTracer tr;
-                          out.results[k] = runner->run_traced(policy, job_for(agent, seeds.first + k), tr);
+                          MemoryView view;
+                          MemoryView* m = memory.cold(seeds.first + k, memories.local(), view);
+                          out.results[k] = runner->run_traced(policy, job_for(agent, seeds.first + k), tr, m);
                           bid[k].assign(n, 0);
                           won[k].assign(n, 0);
                           ran[k].assign(n, 0);

@@ -26,4 +26,24 @@ Policy agent_policy(const Graph& g, TeamId root, const RunConfig& config) {
   return make_policy(g, root, config.evo.prog_regs, config.evo.actProg_regs, config.registers);
 }
 
+EvalMemory::EvalMemory(const RunConfig& config) : on_(config.memory.on()) {
+  if (on_) {
+    const MemoryConfig& m = config.memory;
+    layout_ = make_memory_layout(m.columns, config.evo.prog_regs, m.write, m.profile, m.alpha, m.beta);
+  }
+}
+
+std::uint64_t EvalMemory::key(std::uint64_t seed) {
+  return make_stream(seed, Purpose::kMemoryKey, 0, 0).next_uint64();
+}
+
+MemoryView* EvalMemory::cold(std::uint64_t seed, std::vector<double>& cells, MemoryView& view) const {
+  if (!on_) return nullptr;
+  cells.assign(layout_.cells(), 0.0);
+  view.layout = &layout_;
+  view.cells = cells.data();
+  view.rng = memory_stream(key(seed));
+  return &view;
+}
+
 }  // namespace tpg

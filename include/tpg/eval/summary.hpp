@@ -17,4 +17,22 @@ ReturnSummary summarize(std::span<const double> returns);
 /// The policy of root `root` (a TPG/SBB agent, or a GP agent for algorithm = "gp").
 Policy agent_policy(const Graph& g, TeamId root, const RunConfig& config);
 
+/// Post-training evaluation of a memory agent (tpg eval / play / analyze; tpg-semantics.md section 7):
+/// every episode starts from a cold (all-zero) memory, whatever the training scope, so a held-out
+/// score does not depend on the order of the episodes; its writes draw from a stream keyed by the
+/// episode seed. `layout()` is null when the config has no memory.
+class EvalMemory {
+ public:
+  explicit EvalMemory(const RunConfig& config);
+  const MemoryLayout* layout() const { return on_ ? &layout_ : nullptr; }
+  /// A cold memory for the episode on `seed`, held in `cells`; nullptr without memory.
+  MemoryView* cold(std::uint64_t seed, std::vector<double>& cells, MemoryView& view) const;
+  /// The write key of the episode on `seed` (EvalJob::memory_key).
+  static std::uint64_t key(std::uint64_t seed);
+
+ private:
+  bool on_ = false;
+  MemoryLayout layout_;
+};
+
 }  // namespace tpg
