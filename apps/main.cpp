@@ -108,13 +108,21 @@ void print_summary(const std::vector<double>& returns, const std::vector<std::ui
              returns.size(), s.mean, s.median, s.std, s.min, s.max);
 }
 
-int play_agent(const tpg::AgentFile& f, std::uint32_t episodes, std::uint64_t seed, bool json) {
+int play_agent(const tpg::AgentFile& f, std::uint32_t episodes, std::uint64_t seed, bool json,
+               const std::string& memory_file = "") {
   const tpg::Policy p = tpg::agent_policy(f.graph, f.root, f.config);
   auto runner = tpg::make_runner(f.config.env);
   std::vector<double> returns;
   std::vector<std::uint32_t> lengths;
   // A memory agent plays every episode from a cold memory (tpg::EvalMemory).
-  const tpg::EvalMemory memory(f.config);
+  tpg::EvalMemory memory(f.config);
+  if (!memory_file.empty()) {
+    if (!memory.layout())
+      throw tpg::FileError(memory_file + ": --memory given, but the agent has no indexed memory (memory_scope = \"off\")");
+    // Chain 0 of the snapshot: every episode starts from it.
+    memory.set_start(tpg::read_memory_snapshot(memory_file, memory.layout()->columns, memory.layout()->rows).at(0));
+    if (!json) fmt::print("memory: every episode starts from chain 0 of {}\n", memory_file);
+  }
   std::vector<double> cells;
   for (std::uint32_t k = 0; k < episodes; ++k) {
     tpg::EvalJob job;
@@ -496,7 +504,7 @@ int main(int argc, char** argv) {
   });
 
   auto* eval = app.add_subcommand("eval", "Play a champion file on seeds S..S+N-1");
-  std::string champion;
+  std::string champion, memory_file;
   std::uint32_t episodes = 100;
   std::uint64_t eval_seed = 0;
   bool json = false;
@@ -505,6 +513,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1u, std::numeric_limits<std::uint32_t>::max()));
   eval->add_option("--seed", eval_seed, "First Gymnasium seed");
   eval->add_flag("--json", json, "One JSON object: returns, lengths, mean, std, median, min, max");
+  eval->add_option("--memory", memory_file,
+                   "A memory agent: start every episode from chain 0 of this memory.json (default: a cold memory)")
+      ->check(CLI::ExistingFile);
   std::vector<std::string> env_params;
   eval->add_option("--env-param", env_params,
                    "KEY=VALUE overriding a recorded env parameter, e.g. physics=2.3 (BipedalWalker); repeatable");
@@ -550,7 +561,7 @@ int main(int argc, char** argv) {
     if (*eval) {
       tpg::AgentFile f = tpg::read_agent_file(champion);
       apply_env_params(f.config.env, env_params, champion);
-      return play_agent(f, episodes, eval_seed, json);
+      return play_agent(f, episodes, eval_seed, json, memory_file);
     }
     if (*play) {
       const bool render = !render_dir.empty();

@@ -39,7 +39,10 @@ std::uint64_t EvalMemory::key(std::uint64_t seed) {
 
 MemoryView* EvalMemory::cold(std::uint64_t seed, std::vector<double>& cells, MemoryView& view) const {
   if (!on_) return nullptr;
-  cells.assign(layout_.cells(), 0.0);
+  if (start_.empty())
+    cells.assign(layout_.cells(), 0.0);
+  else
+    cells = start_;
   view.layout = &layout_;
   view.cells = cells.data();
   view.rng = memory_stream(key(seed));

@@ -569,6 +569,10 @@ CheckpointData Trainer::checkpoint_data() const {
 
 void Trainer::save_checkpoint() const {
   write_file_atomic(checkpoint_path(out_dir_), checkpoint_json(checkpoint_data()));
+  // The population's memory beside the champions, for `tpg eval --memory` (a warm start).
+  if (config_.memory.scope == MemoryScope::kPopulation)
+    write_file_atomic(out_dir_ / "memory.json",
+                      memory_snapshot_json(memory_layout_.columns, memory_layout_.rows, memory_chains_));
   write_top_agents();
 }
 

@@ -430,6 +430,47 @@ AgentFile read_agent_file(const std::filesystem::path& path) {
   return f;
 }
 
+std::string memory_snapshot_json(std::uint32_t columns, std::uint32_t rows,
+                                 const std::vector<std::vector<double>>& chains) {
+  json doc;
+  doc["format"] = "tpg-memory";
+  doc["version"] = 1;
+  doc["columns"] = columns;
+  doc["rows"] = rows;
+  json cs = json::array();
+  for (const auto& cells : chains) {
+    json v = json::array();
+    for (double x : cells) v.push_back(number(x));
+    cs.push_back(std::move(v));
+  }
+  doc["chains"] = std::move(cs);
+  return doc.dump() + "\n";
+}
+
+std::vector<std::vector<double>> read_memory_snapshot(const std::filesystem::path& path, std::uint32_t columns,
+                                                      std::uint32_t rows) {
+  const std::string file = path.string();
+  const json doc = parse_json(path, "tpg-memory", 1);
+  std::vector<std::vector<double>> chains;
+  try {
+    if (doc.at("columns") != columns || doc.at("rows") != rows)
+      throw FileError(fmt::format("{}: a {} x {} memory, but the agent's memory is {} columns x {} rows", file,
+                                  doc.at("columns").dump(), doc.at("rows").dump(), columns, rows));
+    const json& cs = doc.at("chains");
+    if (!cs.is_array() || cs.empty()) throw FileError(file + ": field \"chains\" must be a non-empty array");
+    for (std::size_t k = 0; k < cs.size(); ++k) {
+      if (!cs[k].is_array() || cs[k].size() != std::size_t{columns} * rows)
+        throw FileError(fmt::format("{}: chains[{}] must hold {} numbers", file, k, std::size_t{columns} * rows));
+      std::vector<double> v;
+      for (const json& x : cs[k]) v.push_back(to_number(x, fmt::format("{}: chains[{}]", file, k)));
+      chains.push_back(std::move(v));
+    }
+  } catch (const json::exception& e) {
+    throw FileError(fmt::format("{}: malformed memory snapshot: {}", file, e.what()));
+  }
+  return chains;
+}
+
 std::string checkpoint_json(const CheckpointData& c) {
   json doc;
   doc["format"] = "tpg-checkpoint";

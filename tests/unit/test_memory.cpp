@@ -17,6 +17,7 @@
 #include "tpg/core/memory.hpp"
 #include "tpg/core/mutation.hpp"
 #include "tpg/core/program.hpp"
+#include "tpg/eval/summary.hpp"
 #include "tpg/evolve/trainer.hpp"
 #include "tpg/evolve/variation.hpp"
 #include "tpg/io/config.hpp"
@@ -255,6 +256,26 @@ TEST(IndexedMemory, TrainingIsIdenticalAcrossThreadsAndResumeInEveryScope) {
         for (const auto& chain : t.memory_chains())
           for (double x : chain) nonzero += x != 0.0;
         EXPECT_GT(nonzero, 0u) << "no agent wrote to the population's memory";
+        // memory.json, the snapshot `tpg eval --memory` starts from, holds the chains.
+        EXPECT_EQ(read_memory_snapshot(a / "memory.json", 10, cfg.evo.prog_regs), t.memory_chains());
+        try {
+          read_memory_snapshot(a / "memory.json", 12, cfg.evo.prog_regs);
+          ADD_FAILURE() << "a snapshot of another shape was accepted";
+        } catch (const FileError& e) {
+          EXPECT_NE(std::string(e.what()).find("memory.json: a 10 x 8 memory, but the agent's memory is 12 columns"),
+                    std::string::npos)
+              << e.what();
+        }
+        // Evaluation from the snapshot differs from the cold start only in the start memory.
+        EvalMemory cold(cfg), warm(cfg);
+        warm.set_start(t.memory_chains()[0]);
+        std::vector<double> c1, c2;
+        MemoryView v1, v2;
+        cold.cold(3, c1, v1);
+        warm.cold(3, c2, v2);
+        EXPECT_EQ(c1, std::vector<double>(80, 0.0));
+        EXPECT_EQ(c2, t.memory_chains()[0]);
+        EXPECT_EQ(v1.rng.next_uint64(), v2.rng.next_uint64());
       }
     }
     {
@@ -279,6 +300,7 @@ TEST(IndexedMemory, TrainingIsIdenticalAcrossThreadsAndResumeInEveryScope) {
     }
     const std::string ck = read_text(a / "checkpoint.json");
     EXPECT_EQ(ck.find("\"memory_chains\"") != std::string::npos, scope == "population") << scope;
+    EXPECT_EQ(fs::exists(a / "memory.json"), scope == "population") << scope;
     const std::string champ = read_text(a / "champion.json");
     EXPECT_NE(champ.find("\"scope\": \"" + scope + "\""), std::string::npos) << scope;
     // The champion file reloads and plays (from a cold memory).

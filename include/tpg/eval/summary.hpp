@@ -25,7 +25,10 @@ class EvalMemory {
  public:
   explicit EvalMemory(const RunConfig& config);
   const MemoryLayout* layout() const { return on_ ? &layout_ : nullptr; }
-  /// A cold memory for the episode on `seed`, held in `cells`; nullptr without memory.
+  /// The memory every episode starts from instead of a cold one (`tpg eval --memory`).
+  void set_start(std::vector<double> cells) { start_ = std::move(cells); }
+  /// The start memory (cold, or the snapshot) for the episode on `seed`, held in `cells`; nullptr
+  /// without memory.
   MemoryView* cold(std::uint64_t seed, std::vector<double>& cells, MemoryView& view) const;
   /// The write key of the episode on `seed` (EvalJob::memory_key).
   static std::uint64_t key(std::uint64_t seed);
@@ -33,6 +36,7 @@ class EvalMemory {
  private:
   bool on_ = false;
   MemoryLayout layout_;
+  std::vector<double> start_;
 };
 
 }  // namespace tpg

@@ -64,6 +64,14 @@ std::string agent_file_json(const AgentFile& f, const EnvInfo& env);
 /// Reads and validates; recompiles every program's effective code. Throws FileError.
 AgentFile read_agent_file(const std::filesystem::path& path);
 
+/// A memory snapshot (`memory.json`, format `tpg-memory`, version 1): the population-scope chains of
+/// a run at its last checkpoint, `columns` x `rows` cells each, column by column.
+std::string memory_snapshot_json(std::uint32_t columns, std::uint32_t rows,
+                                 const std::vector<std::vector<double>>& chains);
+/// Reads a snapshot and returns its chains; throws FileError naming the file and field.
+std::vector<std::vector<double>> read_memory_snapshot(const std::filesystem::path& path, std::uint32_t columns,
+                                                      std::uint32_t rows);
+
 std::string checkpoint_json(const CheckpointData& c);
 CheckpointData read_checkpoint(const std::filesystem::path& path);
 
