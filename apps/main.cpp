@@ -3,6 +3,7 @@
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <charconv>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -33,6 +34,24 @@ extern "C" void on_signal(int) {
   if (g_stop.exchange(true)) std::_Exit(130);  // a second signal exits at once
 }
 
+// A decimal integer in [lo, hi], checked before CLI11 converts it: CLI11 reads "-1" into an unsigned
+// option as 2^64 - 1, and a seed above 2^63 - 1 would be written into config.toml, which TOML (int64)
+// cannot read back.
+CLI::Validator integer_in(std::uint64_t lo, std::uint64_t hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& s) -> std::string {
+        std::uint64_t v = 0;
+        const auto [p, err] = std::from_chars(s.data(), s.data() + s.size(), v);
+        if (s.empty() || err != std::errc{} || p != s.data() + s.size() || v < lo || v > hi)
+          return fmt::format("'{}' is not an integer in [{}, {}]", s, lo, hi);
+        return "";
+      },
+      fmt::format("INT in [{}, {}]", lo, hi));
+}
+
+constexpr std::uint64_t kMaxSeed = static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
+constexpr std::uint64_t kU32Max = std::numeric_limits<std::uint32_t>::max();
+
 std::string hms(double s) {
   const long t = static_cast<long>(s + 0.5);
   return fmt::format("{}:{:02}:{:02}", t / 3600, (t / 60) % 60, t % 60);
@@ -44,6 +63,10 @@ int cmd_train(const std::string& config_path, const std::string& resume_dir, std
   if (!resume_dir.empty()) {
     trainer = tpg::Trainer::resume(resume_dir, threads);
     // Extending a resumed run changes only the stopping point, never the results so far.
+    if (generations && *generations < trainer->generation())
+      throw std::invalid_argument(fmt::format("--generations {} is below the checkpoint's generation {} in {}; expected "
+                                              "at least {}",
+                                              *generations, trainer->generation(), resume_dir, trainer->generation()));
     if (generations) trainer->set_total_generations(*generations);
   } else {
     tpg::RunConfig cfg = tpg::load_config(config_path);
@@ -468,10 +491,10 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
   train->add_option("--out", out, "Output folder (default runs/<config>-s<seed>)");
   train->add_option("--threads", threads, "Evaluation threads (0 = all cores); results do not depend on it")
-      ->check(CLI::Range(0, 1024));
-  train->add_option("--seed", seed, "Override the config's seed");
+      ->check(integer_in(0, 1024));
+  train->add_option("--seed", seed, "Override the config's seed")->check(integer_in(0, kMaxSeed));
   train->add_option("--generations", generations, "Override G (with --resume: run until this generation)")
-      ->check(CLI::Range(std::uint32_t{1}, std::numeric_limits<std::uint32_t>::max()));
+      ->check(integer_in(1, kU32Max));
   train->callback([&] {
     if (config_path.empty() == resume_dir.empty())
       throw CLI::ValidationError("train", "give either CONFIG or --resume DIR");
@@ -483,9 +506,8 @@ int main(int argc, char** argv) {
   std::uint64_t eval_seed = 0;
   bool json = false;
   eval->add_option("champion", champion, "champion.json (self-describing)")->required()->check(CLI::ExistingFile);
-  eval->add_option("--episodes", episodes, "Number of episodes")
-      ->check(CLI::Range(1u, std::numeric_limits<std::uint32_t>::max()));
-  eval->add_option("--seed", eval_seed, "First Gymnasium seed");
+  eval->add_option("--episodes", episodes, "Number of episodes")->check(integer_in(1, kU32Max));
+  eval->add_option("--seed", eval_seed, "First Gymnasium seed")->check(integer_in(0, kMaxSeed));
   eval->add_flag("--json", json, "One JSON object: returns, lengths, mean, std, median, min, max");
 
   auto* play = app.add_subcommand("play", "Play an environment with a built-in policy or a champion");
@@ -496,9 +518,8 @@ int main(int argc, char** argv) {
   play->add_option("env", env_id, "Gymnasium id, e.g. CartPole-v1")->required();
   play->add_option("--policy", policy,
                    "random | heuristic (BipedalWalker) | idle, scripted (Vizdoom*) | CHAMPION file");
-  play->add_option("--episodes", play_episodes, "Number of episodes")
-      ->check(CLI::Range(1u, std::numeric_limits<std::uint32_t>::max()));
-  play->add_option("--seed", play_seed, "First Gymnasium seed");
+  play->add_option("--episodes", play_episodes, "Number of episodes")->check(integer_in(1, kU32Max));
+  play->add_option("--seed", play_seed, "First Gymnasium seed")->check(integer_in(0, kMaxSeed));
   play->add_flag("--json", play_json, "JSON output");
   std::string render_dir;
   play->add_option("--render", render_dir,
@@ -510,7 +531,7 @@ int main(int argc, char** argv) {
   std::uint64_t inspect_seed = 0;
   inspect->add_option("champion", inspect_path, "champion.json")->required()->check(CLI::ExistingFile);
   inspect->add_option("--dot", dot, "Write a Graphviz DOT file");
-  inspect->add_option("--seed", inspect_seed, "Seed of the traced episode");
+  inspect->add_option("--seed", inspect_seed, "Seed of the traced episode")->check(integer_in(0, kMaxSeed));
 
   tpg_app::AnalyzeArgs analyze_args;
   auto* analyze = tpg_app::add_analyze_subcommand(app, analyze_args);
@@ -555,6 +576,11 @@ int main(int argc, char** argv) {
         return render ? play_rendered(env_id, play_episodes, play_seed, play_json, render_dir, heuristic_policy)
                       : play_builtin(env_id, play_episodes, play_seed, play_json, heuristic_policy);
       }
+      if (!std::filesystem::exists(policy)) {
+        const bool walker = env_id.rfind("BipedalWalker", 0) == 0;
+        throw std::invalid_argument(fmt::format("--policy for {} is {} or a CHAMPION file; there is no file '{}'", env_id,
+                                                walker ? "random, heuristic" : "random", policy));
+      }
       const tpg::AgentFile f = tpg::read_agent_file(policy);
       if (f.config.env.id != env_id)
         throw std::invalid_argument(fmt::format("{} was trained on {}, not {}", policy, f.config.env.id, env_id));
@@ -566,6 +592,10 @@ int main(int argc, char** argv) {
     }
     if (*inspect) return cmd_inspect(inspect_path, dot, inspect_seed);
     if (*analyze) return tpg_app::cmd_analyze(analyze_args);
+  } catch (const std::bad_alloc&) {
+    fmt::print(stderr, "tpg: error: out of memory (every size read from a file or config is bounded, docs/files.md "
+                       "\"Limits\"; this one was still too large for this machine)\n");
+    return 2;
   } catch (const std::exception& e) {
     fmt::print(stderr, "tpg: error: {}\n", e.what());
     return 2;

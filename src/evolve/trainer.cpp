@@ -7,8 +7,12 @@
 #include <ctime>
 #include <fstream>
 #include <limits>
+#include <charconv>
 #include <map>
+#include <optional>
 #include <set>
+#include <sstream>
+#include <string_view>
 
 #include "tpg/eval/episode.hpp"
 #include "tpg/eval/summary.hpp"
@@ -54,6 +58,49 @@ const char* log_header() {
          "sbb_learners,external_teams";
 }
 
+std::string log_preamble() { return fmt::format("# tpg log.csv schema {}\n{}\n", kLogSchemaVersion, log_header()); }
+
+std::string log_before(const std::filesystem::path& path, std::uint32_t generation) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return log_preamble();
+  const std::string text = read_file(path);
+  std::string kept;
+  std::size_t columns = 0;  // of the file's own header (schema 1 logs have fewer)
+  std::optional<std::uint32_t> next;
+  std::size_t begin = 0;
+  for (std::size_t line_no = 1; begin < text.size(); ++line_no) {
+    const std::size_t end = text.find('\n', begin);
+    if (end == std::string::npos) break;  // a partial last line: an append the interruption cut short
+    const std::string_view line(text.data() + begin, end - begin);
+    begin = end + 1;
+    auto fail = [&](const std::string& what) {
+      throw FileError(fmt::format("{}: line {}: {}; expected a tpg log.csv (docs/files.md)", path.string(), line_no, what));
+    };
+    if (line.empty() || line[0] == '#') {
+      kept += std::string(line) + "\n";
+      continue;
+    }
+    const std::size_t commas = static_cast<std::size_t>(std::count(line.begin(), line.end(), ','));
+    if (line.rfind("generation,", 0) == 0) {
+      columns = commas + 1;
+      kept += std::string(line) + "\n";
+      continue;
+    }
+    if (columns == 0) fail("a row before the header line");
+    const std::string_view field = line.substr(0, line.find(','));
+    std::uint32_t gen = 0;
+    const auto [p, err] = std::from_chars(field.data(), field.data() + field.size(), gen);
+    if (err != std::errc{} || p != field.data() + field.size() || field.empty())
+      fail(fmt::format("generation '{}' is not an integer in [0, 4294967295]", field));
+    if (commas + 1 != columns) fail(fmt::format("{} columns where the header has {}", commas + 1, columns));
+    if (next && gen != *next) fail(fmt::format("the row of generation {} follows the row of generation {}", gen, *next - 1));
+    if (gen >= generation) break;  // written after the checkpoint: the resumed run writes it again
+    next = gen + 1;
+    kept += std::string(line) + "\n";
+  }
+  return columns == 0 ? log_preamble() : kept;
+}
+
 Trainer::Trainer(RunConfig config, std::filesystem::path out_dir, int threads)
     : config_(std::move(config)), out_dir_(std::move(out_dir)), best_ever_(kNegInf) {
   init_common(threads);
@@ -81,8 +128,7 @@ Trainer::Trainer(RunConfig config, std::filesystem::path out_dir, int threads)
     initial_population(graph_, variation_, config_.seed);
   }
   write_file_atomic(out_dir_ / "config.toml", to_toml(config_));
-  std::ofstream log(out_dir_ / "log.csv", std::ios::trunc);
-  log << "# tpg log.csv schema " << kLogSchemaVersion << "\n" << log_header() << "\n";
+  write_file_atomic(out_dir_ / "log.csv", log_preamble());
 }
 
 Trainer::Trainer(CheckpointData data, std::filesystem::path out_dir, int threads)
@@ -96,23 +142,31 @@ Trainer::Trainer(CheckpointData data, std::filesystem::path out_dir, int threads
       tpg_generations_(data.tpg_generations),
       sbb_(std::move(data.sbb)) {
   init_common(threads);
-  // Drop log rows written after the checkpoint, so the resumed log equals an uninterrupted one.
   const auto log_path = out_dir_ / "log.csv";
-  std::ifstream in(log_path);
-  std::string line, kept;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line[0] != '#' && line.rfind("generation,", 0) != 0) {
-      const auto gen = std::stoul(line.substr(0, line.find(',')));
-      if (gen >= generation_) break;
-    }
-    kept += line + "\n";
-  }
-  in.close();
-  write_file_atomic(log_path, kept);
+  write_file_atomic(log_path, log_before(log_path, generation_));
+  load_top_agents();
 }
 
 std::unique_ptr<Trainer> Trainer::resume(const std::filesystem::path& out_dir, int threads) {
   CheckpointData data = read_checkpoint(checkpoint_path(out_dir));
+  // A checkpoint resumes only the run it came from: its config must be the folder's config.toml
+  // (G aside, which --generations extends), or a population would continue under another env or
+  // other parameters.
+  const auto config_path = out_dir / "config.toml";
+  std::error_code ec;
+  if (std::filesystem::exists(config_path, ec)) {
+    RunConfig folder = load_config(config_path);
+    folder.evo.G = data.config.evo.G;
+    if (!(folder == data.config)) {
+      std::istringstream a(to_toml(data.config)), b(to_toml(folder));
+      std::string la, lb;
+      while (std::getline(a, la) && std::getline(b, lb) && la == lb) {
+      }
+      throw FileError(fmt::format("{}: config_toml disagrees with {}: `{}` in the checkpoint, `{}` in config.toml; a "
+                                  "checkpoint resumes only the run it came from",
+                                  checkpoint_path(out_dir).string(), config_path.string(), la, lb));
+    }
+  }
   return std::unique_ptr<Trainer>(new Trainer(std::move(data), out_dir, threads));
 }
 
@@ -480,16 +534,16 @@ void Trainer::run(const std::atomic<bool>* stop, const std::function<void(const 
 }
 
 void Trainer::append_log(const GenerationStats& s) const {
-  std::ofstream log(out_dir_ / "log.csv", std::ios::app);
-  log << fmt::format("{},{:.3f},{:.3f},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},", s.generation,
+  // One write and an fsync per row: an interrupted run leaves at most one partial last line, which
+  // resuming drops (log_before).
+  append_file_synced(out_dir_ / "log.csv", fmt::format("{},{:.3f},{:.3f},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},", s.generation,
                      s.wall_s, s.cpu_s, s.evaluated, s.fit_min, s.fit_mean, s.fit_max, s.best_ever, s.champ_mean,
                      s.champ_sd, s.champ.teams, s.champ.learners, s.champ.learners_bidding, s.champ.learners_winning,
                      s.champ.inst_reach_all, s.champ.inst_reach_eff, s.champ.inst_exec_all, s.champ.inst_exec_eff,
-                     s.roots, s.teams, s.learners, s.hitchhikers_removed, s.deleted, s.children)
-      << fmt::format("{},{},{},{},{},{},{},{}\n", s.sbb_row ? "sbbr" : "tpg", s.phase, s.phase_generation, s.stall,
-                     s.sbb_best, s.sbb_teams, s.sbb_learners, s.external_teams);
-  log.flush();
-  if (!log) throw std::runtime_error("cannot append to " + (out_dir_ / "log.csv").string());
+                     s.roots, s.teams, s.learners, s.hitchhikers_removed, s.deleted, s.children) +
+                                                fmt::format("{},{},{},{},{},{},{},{}\n", s.sbb_row ? "sbbr" : "tpg",
+                                                            s.phase, s.phase_generation, s.stall, s.sbb_best,
+                                                            s.sbb_teams, s.sbb_learners, s.external_teams));
 }
 
 CheckpointData Trainer::checkpoint_data() const {
@@ -507,34 +561,60 @@ CheckpointData Trainer::checkpoint_data() const {
 }
 
 void Trainer::save_checkpoint() const {
-  write_file_atomic(checkpoint_path(out_dir_), checkpoint_json(checkpoint_data()));
+  // top/ first: a checkpoint.json on disk always comes with the top agents of its ranking.
   write_top_agents();
+  write_file_atomic(checkpoint_path(out_dir_), checkpoint_json(checkpoint_data()));
 }
 
-void Trainer::write_top_agents(std::size_t k) const {
-  const std::vector<TeamId> ranked = rank_roots(graph_);
+// champion.json and top/agent_1.json are one agent by construction: both are serialised from the same
+// stored ranking (write_champion), taken when the generation's roots have just been evaluated and
+// before truncation. A ranking taken after refill would miss a champion that a child now points at
+// (it is no longer a root) and break fitness ties differently.
+std::string Trainer::top_agent_json(std::size_t i) const {
+  AgentFile f = top_[i];
+  f.config = config_;  // the run's config now (G may have been extended on resume)
+  return agent_file_json(f, env_);
+}
+
+void Trainer::write_top_agents() const {
+  if (top_.empty()) return;  // no TPG generation yet: nothing ranked (first SBBr phase)
+  std::error_code ec;
+  if (std::filesystem::exists(out_dir_ / "top", ec) && !std::filesystem::is_directory(out_dir_ / "top", ec))
+    throw FileError(fmt::format("cannot write {}: it is not a directory", (out_dir_ / "top").string()));
   std::filesystem::create_directories(out_dir_ / "top");
+  for (std::size_t i = 0; i < top_.size(); ++i)
+    write_file_atomic(out_dir_ / "top" / fmt::format("agent_{}.json", i + 1), top_agent_json(i));
+  write_file_atomic(out_dir_ / "champion.json", top_agent_json(0));
+}
+
+void Trainer::write_champion(std::size_t k) {
+  const std::vector<TeamId> ranked = rank_roots(graph_);
+  if (ranked.empty()) return;
+  top_.clear();
   for (std::size_t i = 0; i < k && i < ranked.size(); ++i) {
     AgentFile f;
-    f.config = config_;
     f.graph = extract_agent(graph_, ranked[i]);
     f.root = ranked[i];
     f.generation = generation_;
     f.code_version = code_version();
-    write_file_atomic(out_dir_ / "top" / fmt::format("agent_{}.json", i + 1), agent_file_json(f, env_));
+    top_.push_back(std::move(f));
   }
+  write_file_atomic(out_dir_ / "champion.json", top_agent_json(0));
 }
 
-void Trainer::write_champion() const {
-  const TeamId c = champion();
-  if (c == kNoId) return;
-  AgentFile f;
-  f.config = config_;
-  f.graph = extract_agent(graph_, c);
-  f.root = c;
-  f.generation = generation_;
-  f.code_version = code_version();
-  write_file_atomic(out_dir_ / "champion.json", agent_file_json(f, env_));
+// After a resume the ranking is the one the checkpoint's top/ files were written from (save_checkpoint
+// writes them first); they are re-read so that a resumed run that ranks nothing new before its end
+// writes what the uninterrupted run would.
+void Trainer::load_top_agents() {
+  top_.clear();
+  for (std::size_t i = 1;; ++i) {
+    const auto path = out_dir_ / "top" / fmt::format("agent_{}.json", i);
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) break;
+    AgentFile f = read_agent_file(path);
+    f.config = RunConfig{};
+    top_.push_back(std::move(f));
+  }
 }
 
 }  // namespace tpg

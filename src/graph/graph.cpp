@@ -15,6 +15,9 @@ std::uint32_t take_slot(std::vector<T>& items, std::vector<bool>& alive, std::se
     alive[id] = true;
     return id;
   }
+  // The same bound as a file's ids (kMaxFileId), so that every population written can be read back.
+  if (items.size() >= kMaxFileId)
+    throw std::length_error(fmt::format("the population would exceed {} teams or learners (kMaxFileId)", kMaxFileId));
   items.emplace_back();
   alive.push_back(true);
   return static_cast<std::uint32_t>(items.size() - 1);

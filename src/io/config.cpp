@@ -18,12 +18,24 @@
 #include <string_view>
 
 #include "tpg/core/instruction.hpp"
+#include "tpg/io/files.hpp"
 
 namespace tpg {
 namespace {
 
 constexpr std::int64_t kU32Max = std::numeric_limits<std::uint32_t>::max();
 constexpr std::int64_t kI64Max = std::numeric_limits<std::int64_t>::max();
+
+// Limits that keep a config from asking for more memory or time than any run can use (docs/files.md,
+// "Limits"); the thesis's largest values (Table 5.1, 6.1) are far below them: N 360, e 5, team_maxInit
+// 12, prog_maxInit 128, actProg_maxInit 512 (GP), rampancy r_max 5.
+constexpr std::int64_t kMaxN = 65536;
+constexpr std::int64_t kMaxE = 65536;
+constexpr std::int64_t kMaxTeamInit = 1024;
+constexpr std::int64_t kMaxProgInit = 65536;
+constexpr std::int64_t kMaxRampancy = 1000;
+constexpr std::uint64_t kMaxEvaluationsPerGeneration = std::uint64_t{1} << 20;  // N x e episodes
+constexpr std::uint64_t kMaxInitialInstructions = std::uint64_t{1} << 25;       // initial population
 
 // Every top-level key, in the order to_toml writes them.
 constexpr std::string_view kKeys[] = {"profile",
@@ -241,13 +253,14 @@ class Reader {
     get_enum("registers", {RegisterMode::kEpisode, RegisterMode::kDecision}, c.registers);
 
     EvolutionParams& p = c.evo;
-    get_u32("N", p.N, 2, "an integer >= 2");
+    get_u32("N", p.N, 2, "an integer in [2, 65536] (docs/files.md, limits)", kMaxN);
     get_u32("G", p.G, 1, "an integer >= 1");
     get_double("gap", p.gap, "a number in (0, 1)", [](double v) { return v > 0 && v < 1; });
-    get_u32("e", p.e, 1, "an integer >= 1");
+    get_u32("e", p.e, 1, "an integer in [1, 65536] (docs/files.md, limits)", kMaxE);
     read_rampancy(p.rampancy);
-    get_u32("team_min", p.team_min, 2, "an integer >= 2");
-    get_u32("team_maxInit", p.team_maxInit, 0, "an integer >= team_min");
+    get_u32("team_min", p.team_min, 2, "an integer in [2, 1024] (docs/files.md, limits)", kMaxTeamInit);
+    get_u32("team_maxInit", p.team_maxInit, 0, "an integer >= team_min, at most 1024 (docs/files.md, limits)",
+            kMaxTeamInit);
     get_u32("team_max", p.team_max, 0, "0 (no bound) or an integer >= team_maxInit");
     get_probability("lrnr_del", p.lrnr_del);
     get_probability("lrnr_add", p.lrnr_add);
@@ -255,9 +268,10 @@ class Reader {
     get_probability("prog_mut", p.prog_mut);
     get_probability("act_mut", p.act_mut);
     get_probability("act_atom", p.act_atom);
-    get_u32("prog_maxInit", p.prog_maxInit, 1, "an integer >= 1");
+    get_u32("prog_maxInit", p.prog_maxInit, 1, "an integer in [1, 65536] (docs/files.md, limits)", kMaxProgInit);
     get_u32("prog_regs", p.prog_regs, 1, "an integer in [1, 64]", 64);
-    get_u32("actProg_maxInit", p.actProg_maxInit, 1, "an integer >= 1");
+    get_u32("actProg_maxInit", p.actProg_maxInit, 1, "an integer in [1, 65536] (docs/files.md, limits)",
+            kMaxProgInit);
     get_u32("actProg_regs", p.actProg_regs, 1, "an integer in [1, 64]", 64);
     get_probability("inst_del", p.inst_del);
     get_probability("inst_add", p.inst_add);
@@ -474,7 +488,7 @@ class Reader {
     const toml::node* n = find("rampancy");
     if (!n) return;
     const std::string_view expect =
-        "an array [freq, r_min, r_max] of integers with 1 <= r_min <= r_max (freq = 0 turns rampancy off)";
+        "an array [freq, r_min, r_max] of integers with 1 <= r_min <= r_max <= 1000 (freq = 0 turns rampancy off)";
     const auto* a = n->as_array();
     if (!a || a->size() != 3 || !a->is_homogeneous(toml::node_type::integer)) wrong_type("rampancy", *n, expect);
     std::array<std::int64_t, 3> v{};
@@ -482,12 +496,27 @@ class Reader {
       v[i] = (*a)[i].as_integer()->get();
       if (v[i] < 0 || v[i] > kU32Max) out_of_range("rampancy", render(*n), expect);
     }
-    if (v[1] < 1 || v[1] > v[2]) out_of_range("rampancy", render(*n), expect);
+    if (v[1] < 1 || v[1] > v[2] || v[2] > kMaxRampancy) out_of_range("rampancy", render(*n), expect);
     r = {static_cast<std::uint32_t>(v[0]), static_cast<std::uint32_t>(v[1]), static_cast<std::uint32_t>(v[2])};
   }
 
   void check_relations(const RunConfig& c) const {
     const EvolutionParams& p = c.evo;
+    if (std::uint64_t{p.N} * p.e > kMaxEvaluationsPerGeneration)
+      fail(fmt::format("keys 'N' = {} and 'e' = {} ask for {} episodes per generation; expected N x e <= {} "
+                       "(docs/files.md, limits)",
+                       shown("N", p.N), shown("e", p.e), std::uint64_t{p.N} * p.e, kMaxEvaluationsPerGeneration));
+    // Upper bound of the initial population's instructions: N teams (or GP programs) of up to
+    // team_maxInit learners, each a bid program and (TPGr) an action program.
+    const bool gp = c.algorithm == Algorithm::kGp;
+    const std::uint64_t per_learner =
+        gp ? p.actProg_maxInit : p.prog_maxInit + (c.action == ActionKind::kProgram ? p.actProg_maxInit : 0);
+    const std::uint64_t initial = std::uint64_t{p.N} * (gp ? 1 : p.team_maxInit) * per_learner;
+    if (initial > kMaxInitialInstructions)
+      fail(fmt::format("keys 'N' = {}, 'team_maxInit' = {}, 'prog_maxInit' = {} and 'actProg_maxInit' = {} allow an "
+                       "initial population of {} instructions; expected at most {} (docs/files.md, limits)",
+                       shown("N", p.N), shown("team_maxInit", p.team_maxInit), shown("prog_maxInit", p.prog_maxInit),
+                       shown("actProg_maxInit", p.actProg_maxInit), initial, kMaxInitialInstructions));
     if (p.team_maxInit < p.team_min)
       out_of_range("team_maxInit", shown("team_maxInit", p.team_maxInit),
                    fmt::format("an integer >= team_min ({})", p.team_min));
@@ -557,14 +586,30 @@ RunConfig parse_config(const std::string& toml_text, const std::string& source) 
   return Reader(root, source).read();
 }
 
+void check_env_params(const RunConfig& c, const std::string& source) {
+  try {
+    env_info(c.env);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(fmt::format("{}: key 'env_params': {}", source, e.what()));
+  }
+}
+
 RunConfig load_config(const std::filesystem::path& path) {
   const std::string source = path.string();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(source + ": cannot open the config file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw ConfigError(source + ": cannot read the config file");
-  return parse_config(text.str(), source);
+  std::string text;
+  try {
+    text = read_file(path, kMaxConfigBytes);
+  } catch (const FileError& e) {
+    throw ConfigError(e.what());
+  }
+  const RunConfig c = parse_config(text, source);
+  // A run's config names its environment: an empty file must not silently train CartPole-v1.
+  if (!toml::parse(text, source).contains("env"))
+    throw ConfigError(fmt::format("{}: key 'env' is missing; expected a Gymnasium id string such as \"CartPole-v1\" "
+                                  "(one of {})",
+                                  source, join_quoted(env_ids())));
+  check_env_params(c, source);
+  return c;
 }
 
 std::string to_toml(const RunConfig& c) {

@@ -1,14 +1,17 @@
 // The only translation unit (with apps/main.cpp) that includes nlohmann/json: keep it that way.
 #include "tpg/io/files.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/stat.h>
 #include <unistd.h>
+#include <cerrno>
 #include <cmath>
-#include <cstdio>
-#include <fstream>
+#include <cstring>
 #include <limits>
 #include <nlohmann/json.hpp>
-#include <sstream>
+#include <optional>
+#include <string_view>
 
 #include "tpg/core/mutation.hpp"
 
@@ -17,22 +20,105 @@ namespace {
 
 using nlohmann::json;
 
+// A JSON value and where it sits in its file, so that every message names the file and the field
+// ("checkpoint.json: field 'teams[3].id' = -1 is out of range; ...") instead of nlohmann's own text.
+// Integers are read only from JSON integers and range-checked before any cast: a float such as
+// 4294967296.0 or 1.1e74 where an integer belongs is refused, never converted.
+struct Field {
+  const json& v;
+  const std::string& file;
+  std::string path;
+
+  [[noreturn]] void fail(std::string_view what) const {
+    throw FileError(fmt::format("{}: field '{}' {}", file, path, what));
+  }
+  std::string shown() const {
+    std::string s = v.dump();
+    if (s.size() > 60) s = s.substr(0, 57) + "...";
+    return s;
+  }
+  [[noreturn]] void wrong_type(std::string_view expect) const {
+    fail(fmt::format("= {} has the wrong type; expected {}", shown(), expect));
+  }
+  [[noreturn]] void out_of_range(std::string_view expect) const {
+    fail(fmt::format("= {} is out of range; expected {}", shown(), expect));
+  }
+  std::string child(std::string_view key) const { return path.empty() ? std::string(key) : path + "." + std::string(key); }
+
+  bool has(std::string_view key) const { return v.is_object() && v.contains(key); }
+  Field at(std::string_view key) const {
+    if (!v.is_object()) wrong_type("an object");
+    const auto it = v.find(key);
+    if (it == v.end()) throw FileError(fmt::format("{}: field '{}' is missing", file, child(key)));
+    return {*it, file, child(key)};
+  }
+  Field operator[](std::size_t i) const { return {v[i], file, fmt::format("{}[{}]", path, i)}; }
+  /// The array's elements; `n` (if set) is the exact size required.
+  std::size_t array(std::string_view expect, std::optional<std::size_t> n = std::nullopt) const {
+    if (!v.is_array() || (n && v.size() != *n)) wrong_type(expect);
+    return v.size();
+  }
+  std::uint64_t integer(std::uint64_t lo, std::uint64_t hi) const {
+    const std::string expect = fmt::format("an integer in [{}, {}]", lo, hi);
+    if (v.is_number_unsigned()) {
+      const auto u = v.get<std::uint64_t>();
+      if (u < lo || u > hi) out_of_range(expect);
+      return u;
+    }
+    if (v.is_number_integer()) out_of_range(expect);  // nlohmann stores only negative values as signed
+    wrong_type(expect);
+  }
+  std::uint32_t u32(std::uint32_t lo = 0, std::uint32_t hi = std::numeric_limits<std::uint32_t>::max()) const {
+    return static_cast<std::uint32_t>(integer(lo, hi));
+  }
+  std::uint64_t u64() const { return integer(0, std::numeric_limits<std::uint64_t>::max()); }
+  std::int64_t i64(std::int64_t lo, std::int64_t hi) const {
+    const std::string expect = fmt::format("an integer in [{}, {}]", lo, hi);
+    if (v.is_number_unsigned()) {
+      const auto u = v.get<std::uint64_t>();
+      if (hi < 0 || u > static_cast<std::uint64_t>(hi)) out_of_range(expect);
+      return static_cast<std::int64_t>(u);
+    }
+    if (v.is_number_integer()) {
+      const auto i = v.get<std::int64_t>();
+      if (i < lo || i > hi) out_of_range(expect);
+      return i;
+    }
+    wrong_type(expect);
+  }
+  bool boolean() const {
+    if (!v.is_boolean()) wrong_type("true or false");
+    return v.get<bool>();
+  }
+  std::string string() const {
+    if (!v.is_string()) wrong_type("a string");
+    return v.get<std::string>();
+  }
+  // JSON has no infinities: non-finite values are the strings "inf", "-inf", "nan".
+  double number() const {
+    if (v.is_number()) return v.get<double>();
+    if (v.is_string()) {
+      const std::string& s = v.get_ref<const std::string&>();
+      if (s == "inf") return std::numeric_limits<double>::infinity();
+      if (s == "-inf") return -std::numeric_limits<double>::infinity();
+      if (s == "nan") return std::numeric_limits<double>::quiet_NaN();
+    }
+    wrong_type("a number or \"inf\"/\"-inf\"/\"nan\"");
+  }
+};
+
+// nlohmann's messages start with "[json.exception.parse_error.101] "; the rest is worth showing.
+std::string plain(const json::exception& e) {
+  std::string s = e.what();
+  if (s.rfind("[json.exception.", 0) == 0 && s.find("] ") != std::string::npos) s = s.substr(s.find("] ") + 2);
+  return s;
+}
+
 // JSON has no infinities: non-finite values are written as the strings "inf", "-inf", "nan".
 json number(double v) {
   if (std::isfinite(v)) return v;
   if (std::isnan(v)) return "nan";
   return v > 0 ? "inf" : "-inf";
-}
-
-double to_number(const json& j, const std::string& what) {
-  if (j.is_number()) return j.get<double>();
-  if (j.is_string()) {
-    const std::string s = j.get<std::string>();
-    if (s == "inf") return std::numeric_limits<double>::infinity();
-    if (s == "-inf") return -std::numeric_limits<double>::infinity();
-    if (s == "nan") return std::numeric_limits<double>::quiet_NaN();
-  }
-  throw FileError(fmt::format("{}: expected a number or \"inf\"/\"-inf\"/\"nan\", got {}", what, j.dump()));
 }
 
 json program_json(const Program& p) {
@@ -42,18 +128,20 @@ json program_json(const Program& p) {
   return a;
 }
 
-Program program_from(const json& a, const std::string& what) {
-  if (!a.is_array() || a.empty()) throw FileError(what + ": expected a non-empty array of [mode, op, dest, src]");
+Program program_from(const Field& a) {
+  const std::size_t n = a.array("a non-empty array of [mode, op, dest, src]");
+  if (n == 0) a.wrong_type("a non-empty array of [mode, op, dest, src]");
   Program p;
-  for (const json& i : a) {
-    if (!i.is_array() || i.size() != 4)
-      throw FileError(what + ": each instruction must be [mode, op, dest, src], got " + i.dump());
-    const int mode = i[0].get<int>(), op = i[1].get<int>(), dest = i[2].get<int>();
-    const std::uint64_t src = i[3].get<std::uint64_t>();
-    if (mode < 0 || mode > 1 || op < 0 || op >= kOpCount || dest < 0 || dest > 255 || src > 0xFFFFFFFFull)
-      throw FileError(what + ": instruction out of range: " + i.dump());
-    p.instructions.push_back(Instruction{static_cast<std::uint32_t>(src), static_cast<std::uint8_t>(dest),
-                                         static_cast<Op>(op), static_cast<Mode>(mode), 0});
+  p.instructions.reserve(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Field i = a[k];
+    i.array("an instruction [mode, op, dest, src]", 4);
+    const auto mode = i[0].u32(0, 1);
+    const auto op = i[1].u32(0, kOpCount - 1);
+    const auto dest = i[2].u32(0, 255);
+    const auto src = i[3].u32();
+    p.instructions.push_back(
+        Instruction{src, static_cast<std::uint8_t>(dest), static_cast<Op>(op), static_cast<Mode>(mode), 0});
   }
   return p;
 }
@@ -62,15 +150,14 @@ json meta_json(const GenomeMeta& m) {
   return {m.uid, m.created_gen, m.parent_uid, m.provenance.origin, m.provenance.phase};
 }
 
-GenomeMeta meta_from(const json& a, const std::string& what) {
-  if (!a.is_array() || a.size() != 5)
-    throw FileError(what + ": meta must be [uid, created_gen, parent_uid, origin, phase]");
+GenomeMeta meta_from(const Field& a) {
+  a.array("[uid, created_gen, parent_uid, origin, phase]", 5);
   GenomeMeta m;
-  m.uid = a[0].get<std::uint64_t>();
-  m.created_gen = a[1].get<std::uint32_t>();
-  m.parent_uid = a[2].get<std::uint64_t>();
-  m.provenance.origin = a[3].get<std::uint8_t>();
-  m.provenance.phase = a[4].get<std::uint32_t>();
+  m.uid = a[0].u64();
+  m.created_gen = a[1].u32();
+  m.parent_uid = a[2].u64();
+  m.provenance.origin = static_cast<std::uint8_t>(a[3].u32(0, 1));
+  m.provenance.phase = a[4].u32();
   return m;
 }
 
@@ -113,52 +200,70 @@ json learners_json(const Graph& g) {
   return learners;
 }
 
-void graph_from(const json& doc, Graph& g, bool gp, const std::string& file) {
+// `sbb`: an SBBr sub-population, whose learners never point at teams (act_atom = 1, section 5).
+void graph_from(const Field& doc, Graph& g, bool gp, bool sbb) {
+  const std::string& file = doc.file;
   g.set_gp(gp);
-  for (const json& j : doc.at("learners")) {
-    const std::uint32_t id = j.at("id").get<std::uint32_t>();
-    const std::string what = fmt::format("{}: learner {}", file, id);
+  const Field learners = doc.at("learners");
+  const std::size_t nl = learners.array("an array of learners");
+  for (std::size_t k = 0; k < nl; ++k) {
+    const Field j = learners[k];
+    const std::uint32_t id = j.at("id").u32(0, kMaxFileId - 1);
     Learner L;
-    L.meta = meta_from(j.at("meta"), what);
-    if (!j.at("bid").empty()) L.bid = program_from(j.at("bid"), what + " bid");
-    const json& a = j.at("action");
-    if (a.contains("atomic")) {
+    L.meta = meta_from(j.at("meta"));
+    const Field bid = j.at("bid");
+    if (bid.array("an array of instructions") > 0) L.bid = program_from(bid);
+    const Field a = j.at("action");
+    if (a.has("atomic")) {
       L.action_type = ActionType::kAtomic;
-      L.atomic = a["atomic"].get<std::int64_t>();
-    } else if (a.contains("team")) {
+      L.atomic = a.at("atomic").i64(std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::max());
+    } else if (a.has("team")) {
+      if (sbb)
+        throw FileError(fmt::format("{}: field '{}' points learner {} at a team; an SBBr learner's action is atomic "
+                                    "(act_atom = 1)",
+                                    file, a.child("team"), id));
       L.action_type = ActionType::kTeam;
-      L.team = a["team"].get<std::uint32_t>();
-    } else if (a.contains("program")) {
+      L.team = a.at("team").u32(0, kMaxFileId - 1);
+    } else if (a.has("program")) {
       L.action_type = ActionType::kProgram;
-      L.action_program = program_from(a["program"], what + " action program");
+      L.action_program = program_from(a.at("program"));
     } else {
-      throw FileError(what + ": action must hold \"atomic\", \"team\" or \"program\"");
+      a.fail("must hold \"atomic\", \"team\" or \"program\"");
     }
     try {
       g.place_learner(id, std::move(L));
     } catch (const std::invalid_argument& e) {
-      throw FileError(file + ": " + e.what());
+      throw FileError(fmt::format("{}: field '{}': {}", file, j.child("id"), e.what()));
     }
   }
-  for (const json& j : doc.at("teams")) {
-    const std::uint32_t id = j.at("id").get<std::uint32_t>();
-    const std::string what = fmt::format("{}: team {}", file, id);
+  const Field teams = doc.at("teams");
+  const std::size_t nt = teams.array("an array of teams");
+  for (std::size_t k = 0; k < nt; ++k) {
+    const Field j = teams[k];
+    const std::uint32_t id = j.at("id").u32(0, kMaxFileId - 1);
     Team T;
-    T.learners = j.at("learners").get<std::vector<LearnerId>>();
-    for (LearnerId l : T.learners)
-      if (!g.learner_alive(l)) throw FileError(fmt::format("{} holds unknown learner {}", what, l));
-    T.meta = meta_from(j.at("meta"), what);
-    if (!j.at("fitness").is_null()) T.fitness = to_number(j["fitness"], what + " fitness");
-    for (const json& e : j.at("episodes")) {
-      if (!e.is_array() || e.size() != 4) throw FileError(what + ": episodes must be [task, seed, return, length]");
-      T.episodes.push_back(EpisodeRecord{e[0].get<std::uint32_t>(), e[1].get<std::uint64_t>(),
-                                         to_number(e[2], what + " return"), e[3].get<std::uint32_t>()});
+    const Field ls = j.at("learners");
+    const std::size_t n = ls.array("an array of learner ids");
+    for (std::size_t i = 0; i < n; ++i) {
+      const LearnerId l = ls[i].u32(0, kMaxFileId - 1);
+      if (!g.learner_alive(l))
+        throw FileError(fmt::format("{}: field '{}[{}]': team {} holds unknown learner {}", file, ls.path, i, id, l));
+      T.learners.push_back(l);
     }
-    T.external = j.at("external").get<bool>();
+    T.meta = meta_from(j.at("meta"));
+    if (!j.at("fitness").v.is_null()) T.fitness = j.at("fitness").number();
+    const Field eps = j.at("episodes");
+    const std::size_t ne = eps.array("an array of [task, seed, return, length]");
+    for (std::size_t i = 0; i < ne; ++i) {
+      const Field e = eps[i];
+      e.array("an episode [task, seed, return, length]", 4);
+      T.episodes.push_back(EpisodeRecord{e[0].u32(), e[1].u64(), e[2].number(), e[3].u32()});
+    }
+    T.external = j.at("external").boolean();
     try {
       g.place_team(id, std::move(T));
     } catch (const std::invalid_argument& e) {
-      throw FileError(file + ": " + e.what());
+      throw FileError(fmt::format("{}: field '{}': {}", file, j.child("id"), e.what()));
     }
   }
   for (LearnerId l : g.learner_ids()) {
@@ -171,19 +276,33 @@ void graph_from(const json& doc, Graph& g, bool gp, const std::string& file) {
   if (!bad.empty()) throw FileError(file + ": inconsistent graph: " + bad);
 }
 
-json parse_json(const std::filesystem::path& path, const char* format, int version) {
-  const std::string text = read_file(path);
-  json doc;
+// Deeper nesting than any tpg file has is refused while parsing (nlohmann's dump and the checks here
+// recurse, and a file of a million '[' must not exhaust the stack).
+constexpr int kMaxJsonDepth = 32;
+
+json parse_json_text(const std::string& text, const std::string& file) {
   try {
-    doc = json::parse(text);
+    return json::parse(text, [&file](int depth, json::parse_event_t, json&) {
+      if (depth > kMaxJsonDepth)
+        throw FileError(fmt::format("{}: not a tpg file: JSON nested deeper than {} levels", file, kMaxJsonDepth));
+      return true;
+    });
   } catch (const json::parse_error& e) {
-    throw FileError(fmt::format("{}: not valid JSON (truncated or corrupt?): {}", path.string(), e.what()));
+    throw FileError(fmt::format("{}: not valid JSON (truncated or corrupt?): {}", file, plain(e)));
+  } catch (const json::exception& e) {  // out_of_range.406: a number beyond the double range
+    throw FileError(fmt::format("{}: not valid JSON for tpg: {}", file, plain(e)));
   }
+}
+
+json parse_json(const std::string& text, const std::string& file, const char* format, int version) {
+  json doc = parse_json_text(text, file);
   if (!doc.is_object() || !doc.contains("format") || doc["format"] != format)
-    throw FileError(fmt::format("{}: not a {} file (field \"format\" must be \"{}\")", path.string(), format, format));
-  if (doc.value("version", 0) != version)
-    throw FileError(fmt::format("{}: {} version {} is not supported (this build reads version {})", path.string(),
-                                format, doc.value("version", 0), version));
+    throw FileError(fmt::format("{}: not a {} file (field \"format\" must be \"{}\")", file, format, format));
+  const Field root{doc, file, ""};
+  const Field v = root.at("version");
+  if (!v.v.is_number_integer() || v.v != version)
+    throw FileError(fmt::format("{}: {} version {} is not supported (this build reads version {})", file, format,
+                                v.shown(), version));
   return doc;
 }
 
@@ -203,23 +322,100 @@ json action_space_json(const ActionSpace& a) {
 
 void write_file_atomic(const std::filesystem::path& path, const std::string& text) {
   const std::filesystem::path tmp = path.string() + ".tmp";
-  {
-    std::FILE* f = std::fopen(tmp.c_str(), "wb");
-    if (!f) throw FileError("cannot write " + tmp.string());
-    const bool ok =
-        std::fwrite(text.data(), 1, text.size(), f) == text.size() && std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
-    std::fclose(f);
-    if (!ok) throw FileError("failed writing " + tmp.string());
+  bool created = false;
+  // On any failure the temporary file is removed (when this call created it) and the target is left
+  // as it was.
+  auto fail = [&](const std::string& what, int err) {
+    if (created) ::unlink(tmp.c_str());
+    throw FileError(fmt::format("cannot write {}: {}{}", path.string(), what, err ? ": " + std::string(std::strerror(err)) : ""));
+  };
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) fail("it is a directory", 0);
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail("cannot create " + tmp.string(), errno);
+  created = true;
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int err = errno;
+      ::close(fd);
+      fail("writing " + tmp.string(), err);
+    }
+    done += static_cast<std::size_t>(n);
   }
-  std::filesystem::rename(tmp, path);
+  if (::fsync(fd) != 0) {
+    const int err = errno;
+    ::close(fd);
+    fail("fsync of " + tmp.string(), err);
+  }
+  if (::close(fd) != 0) fail("closing " + tmp.string(), errno);
+  if (::rename(tmp.c_str(), path.c_str()) != 0) fail("renaming " + tmp.string() + " over it", errno);
+  created = false;
+  sync_directory_of(path);
 }
 
-std::string read_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw FileError("cannot read " + path.string() + " (missing or unreadable)");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+void sync_directory_of(const std::filesystem::path& path) {
+  // The rename is durable only once the directory entry is: fsync the folder too. Filesystems that
+  // cannot fsync a directory (EINVAL) are left alone; a real I/O error is reported.
+  const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return;
+  const int rc = ::fsync(fd);
+  const int err = errno;
+  ::close(fd);
+  if (rc != 0 && err == EIO) throw FileError(fmt::format("cannot write {}: fsync of {}: {}", path.string(), dir.string(), std::strerror(err)));
+}
+
+void append_file_synced(const std::filesystem::path& path, const std::string& text) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) throw FileError(fmt::format("cannot append to {}: {}", path.string(), std::strerror(errno)));
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int err = errno;
+      ::close(fd);
+      throw FileError(fmt::format("cannot append to {}: {}", path.string(), std::strerror(err)));
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  const int rc = ::fsync(fd);
+  const int err = errno;
+  ::close(fd);
+  if (rc != 0) throw FileError(fmt::format("cannot append to {}: fsync: {}", path.string(), std::strerror(err)));
+}
+
+std::string read_file(const std::filesystem::path& path, std::size_t max_bytes) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw FileError(fmt::format("{}: cannot open ({})", path.string(), std::strerror(errno)));
+  struct stat st {};
+  if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) {
+    ::close(fd);
+    throw FileError(fmt::format("{}: cannot read: it is a directory, not a file", path.string()));
+  }
+  // Read at most max_bytes + 1 whatever the file claims to be (/dev/zero, a FIFO, a growing file).
+  std::string out;
+  char buf[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int err = errno;
+      ::close(fd);
+      throw FileError(fmt::format("{}: cannot read ({})", path.string(), std::strerror(err)));
+    }
+    if (n == 0) break;
+    out.append(buf, static_cast<std::size_t>(n));
+    if (out.size() > max_bytes) {
+      ::close(fd);
+      throw FileError(fmt::format("{}: larger than the limit of {} bytes for this kind of file", path.string(), max_bytes));
+    }
+  }
+  ::close(fd);
+  return out;
 }
 
 std::string eval_job_json(const EvalJob& j) {
@@ -243,29 +439,32 @@ std::string eval_job_json(const EvalJob& j) {
 }
 
 EvalJob eval_job_from_json(const std::string& text) {
-  try {
-    const json d = json::parse(text);
-    EvalJob j;
-    j.job_id = d.at("job_id").get<std::uint64_t>();
-    j.agent.index = d.at("agent").get<std::uint32_t>();
-    j.env.id = d.at("env").at("id").get<std::string>();
-    j.env.params = d.at("env").at("params").get<std::map<std::string, double>>();
-    const std::string periodic = d.at("env").at("periodic_inputs").get<std::string>();
-    if (!parse_periodic_inputs(periodic, j.env.periodic_inputs))
-      throw FileError("malformed evaluation job: env.periodic_inputs = \"" + periodic +
-                      "\"; expected \"none\", \"harness\" or \"text\"");
-    j.seed = d.at("seed").get<std::uint64_t>();
-    j.max_steps = d.at("max_steps").get<std::uint32_t>();
-    for (const json& v : d.at("prefix_actions")) j.prefix_actions.push_back(to_number(v, "eval job prefix_actions"));
-    j.handover_step = d.at("handover_step").get<std::uint32_t>();
-    j.task = d.at("task").get<std::uint32_t>();
-    j.action_mask = d.at("action_mask").get<std::uint64_t>();
-    j.memory_chain = d.at("memory_chain").get<std::int32_t>();
-    j.record_actions = d.at("record_actions").get<bool>();
-    return j;
-  } catch (const json::exception& e) {
-    throw FileError(std::string("malformed evaluation job: ") + e.what());
-  }
+  static const std::string kSource = "evaluation job";
+  const json d = parse_json_text(text, kSource);
+  const Field f{d, kSource, ""};
+  EvalJob j;
+  j.job_id = f.at("job_id").u64();
+  j.agent.index = f.at("agent").u32();
+  const Field env = f.at("env");
+  j.env.id = env.at("id").string();
+  const Field params = env.at("params");
+  if (!params.v.is_object()) params.wrong_type("an object of numbers");
+  for (const auto& [k, v] : params.v.items()) j.env.params[k] = Field{v, kSource, params.child(k)}.number();
+  const Field periodic = env.at("periodic_inputs");
+  if (!parse_periodic_inputs(periodic.string(), j.env.periodic_inputs))
+    periodic.out_of_range("\"none\", \"harness\" or \"text\"");
+  j.seed = f.at("seed").u64();
+  j.max_steps = f.at("max_steps").u32();
+  const Field prefix = f.at("prefix_actions");
+  const std::size_t n = prefix.array("an array of numbers");
+  for (std::size_t i = 0; i < n; ++i) j.prefix_actions.push_back(prefix[i].number());
+  j.handover_step = f.at("handover_step").u32();
+  j.task = f.at("task").u32();
+  j.action_mask = f.at("action_mask").u64();
+  j.memory_chain = static_cast<std::int32_t>(
+      f.at("memory_chain").i64(std::numeric_limits<std::int32_t>::min(), std::numeric_limits<std::int32_t>::max()));
+  j.record_actions = f.at("record_actions").boolean();
+  return j;
 }
 
 std::string eval_result_json(const EvalResult& r) {
@@ -278,20 +477,20 @@ std::string eval_result_json(const EvalResult& r) {
 }
 
 EvalResult eval_result_from_json(const std::string& text) {
-  try {
-    const json d = json::parse(text);
-    EvalResult r;
-    r.job_id = d.at("job_id").get<std::uint64_t>();
-    r.episode_return = to_number(d.at("return"), "eval result return");
-    r.length = d.at("length").get<std::uint32_t>();
-    r.terminated = d.at("terminated").get<bool>();
-    r.truncated = d.at("truncated").get<bool>();
-    r.decisions = d.at("decisions").get<std::uint64_t>();
-    for (const json& v : d.at("actions")) r.actions.push_back(to_number(v, "eval result actions"));
-    return r;
-  } catch (const json::exception& e) {
-    throw FileError(std::string("malformed evaluation result: ") + e.what());
-  }
+  static const std::string kSource = "evaluation result";
+  const json d = parse_json_text(text, kSource);
+  const Field f{d, kSource, ""};
+  EvalResult r;
+  r.job_id = f.at("job_id").u64();
+  r.episode_return = f.at("return").number();
+  r.length = f.at("length").u32();
+  r.terminated = f.at("terminated").boolean();
+  r.truncated = f.at("truncated").boolean();
+  r.decisions = f.at("decisions").u64();
+  const Field actions = f.at("actions");
+  const std::size_t n = actions.array("an array of numbers");
+  for (std::size_t i = 0; i < n; ++i) r.actions.push_back(actions[i].number());
+  return r;
 }
 
 Graph extract_agent(const Graph& g, TeamId root) {
@@ -379,38 +578,52 @@ std::string agent_file_json(const AgentFile& f, const EnvInfo& env) {
   return doc.dump(1) + "\n";
 }
 
-AgentFile read_agent_file(const std::filesystem::path& path) {
-  const std::string file = path.string();
-  const json doc = parse_json(path, "tpg-agent", kChampionFormatVersion);
-  AgentFile f;
+namespace {
+RunConfig embedded_config(const Field& doc) {
+  const Field t = doc.at("config_toml");
+  const std::string text = t.string();
+  if (text.size() > kMaxConfigBytes)
+    t.fail(fmt::format("holds {} bytes; expected a config of at most {} bytes", text.size(), kMaxConfigBytes));
   try {
-    try {
-      f.config = parse_config(doc.at("config_toml").get<std::string>(), file + " (config_toml)");
-    } catch (const ConfigError& e) {
-      throw FileError(e.what());
-    }
-    f.code_version = doc.at("code_version").get<std::string>();
-    f.generation = doc.at("generation").get<std::uint32_t>();
-    f.root = doc.at("root").get<std::uint32_t>();
-    if (doc.at("env").at("id").get<std::string>() != f.config.env.id)
-      throw FileError(file + ": env.id disagrees with config_toml");
-    if (doc.at("env").at("observation_wrappers") != observation_wrappers_json(f.config.env))
-      throw FileError(
-          fmt::format("{}: env.observation_wrappers {} disagrees with config_toml (periodic_inputs = \"{}\")", file,
-                      doc.at("env").at("observation_wrappers").dump(), to_string(f.config.env.periodic_inputs)));
-    graph_from(doc, f.graph, f.config.algorithm == Algorithm::kGp, file);
-  } catch (const json::exception& e) {
-    throw FileError(fmt::format("{}: malformed agent file: {}", file, e.what()));
+    RunConfig c = parse_config(text, doc.file + " (config_toml)");
+    check_env_params(c, doc.file + " (config_toml)");
+    return c;
+  } catch (const ConfigError& e) {
+    throw FileError(e.what());
   }
-  if (!f.graph.is_root(f.root))
-    throw FileError(fmt::format("{}: root {} is not a root team of the file", file, f.root));
+}
+}  // namespace
+
+AgentFile parse_agent_file(const std::string& text, const std::string& file) {
+  const json doc = parse_json(text, file, "tpg-agent", kChampionFormatVersion);
+  const Field d{doc, file, ""};
+  AgentFile f;
+  f.config = embedded_config(d);
+  f.code_version = d.at("code_version").string();
+  f.generation = d.at("generation").u32();
+  const Field root = d.at("root");
+  f.root = root.u32(0, kMaxFileId - 1);
+  const Field env_field = d.at("env");
+  const Field id = env_field.at("id");
+  if (id.string() != f.config.env.id)
+    id.fail(fmt::format("= {} disagrees with config_toml (env = \"{}\")", id.shown(), f.config.env.id));
+  const Field wrappers = env_field.at("observation_wrappers");
+  if (wrappers.v != observation_wrappers_json(f.config.env))
+    wrappers.fail(fmt::format("= {} disagrees with config_toml (periodic_inputs = \"{}\")", wrappers.shown(),
+                              to_string(f.config.env.periodic_inputs)));
+  graph_from(d, f.graph, f.config.algorithm == Algorithm::kGp, false);
+  if (!f.graph.is_root(f.root)) root.fail(fmt::format("= {} is not a root team of the file", f.root));
   const EnvInfo env = env_info(f.config.env);
-  if (doc["env"].value("observation_dim", std::size_t{0}) != env.observation.dim)
-    throw FileError(fmt::format("{}: observation_dim {} does not match {} ({})", file,
-                                doc["env"].value("observation_dim", 0), f.config.env.id, env.observation.dim));
+  const Field dim = env_field.at("observation_dim");
+  if (dim.integer(0, std::numeric_limits<std::uint64_t>::max()) != env.observation.dim)
+    dim.fail(fmt::format("= {} does not match {} ({})", dim.shown(), f.config.env.id, env.observation.dim));
   check_actions(f.graph, f.config, env, file);
   compile_all(f.graph, f.config, env);
   return f;
+}
+
+AgentFile read_agent_file(const std::filesystem::path& path) {
+  return parse_agent_file(read_file(path, kMaxJsonFileBytes), path.string());
 }
 
 std::string checkpoint_json(const CheckpointData& c) {
@@ -442,46 +655,51 @@ std::string checkpoint_json(const CheckpointData& c) {
   return doc.dump(1) + "\n";
 }
 
-CheckpointData read_checkpoint(const std::filesystem::path& path) {
-  const std::string file = path.string();
-  const json doc = parse_json(path, "tpg-checkpoint", kCheckpointFormatVersion);
+CheckpointData parse_checkpoint(const std::string& text, const std::string& file) {
+  const json doc = parse_json(text, file, "tpg-checkpoint", kCheckpointFormatVersion);
+  const Field d{doc, file, ""};
   CheckpointData c;
-  try {
-    try {
-      c.config = parse_config(doc.at("config_toml").get<std::string>(), file + " (config_toml)");
-    } catch (const ConfigError& e) {
-      throw FileError(e.what());
-    }
-    c.code_version = doc.at("code_version").get<std::string>();
-    c.generation = doc.at("generation").get<std::uint32_t>();
-    c.best_ever = to_number(doc.at("best_ever"), file + ": best_ever");
-    c.stall = doc.at("stall").get<std::uint32_t>();
-    c.hitchhikers_removed = doc.at("hitchhikers_removed").get<std::uint64_t>();
-    graph_from(doc, c.graph, c.config.algorithm == Algorithm::kGp, file);
-    c.graph.set_uid_counter(doc.at("uid_counter").get<std::uint64_t>());
-    c.tpg_generations = doc.at("tpg_generations").get<std::uint32_t>();
-    const json& sbb = doc.at("sbb");
-    c.sbb.phase = sbb.at("phase").get<std::uint32_t>();
-    c.sbb.active = sbb.at("active").get<bool>();
-    c.sbb.generation = sbb.at("generation").get<std::uint32_t>();
-    c.sbb.best = to_number(sbb.at("best"), file + ": sbb.best");
-    c.sbb.stall = sbb.at("stall").get<std::uint32_t>();
-    c.sbb.champion = sbb.at("champion").is_null() ? kNoId : sbb.at("champion").get<TeamId>();
-    graph_from(sbb, c.sbb.population, false, file + " (sbb)");
-    c.sbb.population.set_uid_counter(sbb.at("uid_counter").get<std::uint64_t>());
-    if (c.sbb.active && c.config.evo.G_sbb == 0)
-      throw FileError(file + ": sbb.active is true but the config has G_sbb = 0");
-    if (c.sbb.champion != kNoId && !c.graph.is_root(c.sbb.champion))
-      throw FileError(fmt::format("{}: sbb.champion {} is not a root team of the population", file, c.sbb.champion));
-  } catch (const json::exception& e) {
-    throw FileError(fmt::format("{}: malformed checkpoint: {}", file, e.what()));
-  }
+  c.config = embedded_config(d);
+  const EvolutionParams& p = c.config.evo;
+  c.code_version = d.at("code_version").string();
+  // `generation` is the next one to run: at most G (a finished run), never past it.
+  c.generation = d.at("generation").u32(0, p.G);
+  c.best_ever = d.at("best_ever").number();
+  c.stall = d.at("stall").u32(0, c.generation);
+  c.hitchhikers_removed = d.at("hitchhikers_removed").u64();
+  graph_from(d, c.graph, c.config.algorithm == Algorithm::kGp, false);
+  c.graph.set_uid_counter(d.at("uid_counter").u64());
+  c.tpg_generations = d.at("tpg_generations").u32(0, c.generation);
+  const Field sbb = d.at("sbb");
+  c.sbb.phase = sbb.at("phase").u32(0, c.generation);
+  c.sbb.active = sbb.at("active").boolean();
+  c.sbb.generation = sbb.at("generation").u32(0, p.G_sbb);
+  c.sbb.best = sbb.at("best").number();
+  c.sbb.stall = sbb.at("stall").u32(0, c.sbb.generation);
+  const Field champion = sbb.at("champion");
+  c.sbb.champion = champion.v.is_null() ? kNoId : champion.u32(0, kMaxFileId - 1);
+  graph_from(sbb, c.sbb.population, false, true);
+  c.sbb.population.set_uid_counter(sbb.at("uid_counter").u64());
+  if (c.sbb.active && p.G_sbb == 0)
+    sbb.at("active").fail("is true but the config has G_sbb = 0 (no SBBr phases)");
+  if (c.sbb.active && c.sbb.phase == 0) sbb.at("active").fail("is true but sbb.phase is 0 (no phase has started)");
+  if (c.sbb.champion != kNoId && !c.graph.is_root(c.sbb.champion))
+    champion.fail(fmt::format("= {} is not a root team of the population", c.sbb.champion));
+  // Selection draws parents among the roots: a population without one cannot evolve.
+  if (c.graph.num_roots() == 0)
+    d.at("teams").fail(fmt::format("holds no root team; expected a population of {} roots (N)", p.N));
+  if (c.sbb.active && c.sbb.population.num_roots() == 0)
+    sbb.at("teams").fail(fmt::format("holds no root team while a phase is active; expected {} roots (N)", p.N));
   const EnvInfo env = env_info(c.config.env);
   check_actions(c.graph, c.config, env, file);
   compile_all(c.graph, c.config, env);
   check_actions(c.sbb.population, c.config, env, file + " (sbb)");
   compile_all(c.sbb.population, c.config, env);
   return c;
+}
+
+CheckpointData read_checkpoint(const std::filesystem::path& path) {
+  return parse_checkpoint(read_file(path, kMaxJsonFileBytes), path.string());
 }
 
 }  // namespace tpg

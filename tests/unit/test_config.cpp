@@ -226,10 +226,10 @@ TEST(Config, RangeErrors) {
   EXPECT_ERROR("gap = 0", "key 'gap' = 0 is out of range");
   EXPECT_ERROR("lrnr_del = -0.1", "key 'lrnr_del' = -0.1 is out of range; expected a number in [0, 1]");
   EXPECT_ERROR("inst_mut = nan", "key 'inst_mut' = nan is out of range");
-  EXPECT_ERROR("N = 1", "key 'N' = 1 is out of range; expected an integer >= 2");
+  EXPECT_ERROR("N = 1", "key 'N' = 1 is out of range; expected an integer in [2, 65536]");
   EXPECT_ERROR("G = 0", "key 'G' = 0 is out of range; expected an integer >= 1");
-  EXPECT_ERROR("e = 0", "key 'e' = 0 is out of range; expected an integer >= 1");
-  EXPECT_ERROR("team_min = 1", "key 'team_min' = 1 is out of range; expected an integer >= 2");
+  EXPECT_ERROR("e = 0", "key 'e' = 0 is out of range; expected an integer in [1, 65536]");
+  EXPECT_ERROR("team_min = 1", "key 'team_min' = 1 is out of range; expected an integer in [2, 1024]");
   EXPECT_ERROR("team_min = 3",
                "key 'team_maxInit' = 2 (the default) is out of range; expected an integer >= team_min (3)");
   EXPECT_ERROR("team_maxInit = 5", "key 'team_max' = 4 (the default) is out of range",
@@ -237,8 +237,8 @@ TEST(Config, RangeErrors) {
   EXPECT_EQ(parse("team_maxInit = 5\nteam_max = 0").evo.team_max, 0u);
   EXPECT_ERROR("prog_regs = 65", "key 'prog_regs' = 65 is out of range; expected an integer in [1, 64]");
   EXPECT_ERROR("actProg_regs = 0", "key 'actProg_regs' = 0 is out of range; expected an integer in [1, 64]");
-  EXPECT_ERROR("prog_maxInit = 0", "key 'prog_maxInit' = 0 is out of range; expected an integer >= 1");
-  EXPECT_ERROR("actProg_maxInit = 0", "key 'actProg_maxInit' = 0 is out of range; expected an integer >= 1");
+  EXPECT_ERROR("prog_maxInit = 0", "key 'prog_maxInit' = 0 is out of range; expected an integer in [1, 65536]");
+  EXPECT_ERROR("actProg_maxInit = 0", "key 'actProg_maxInit' = 0 is out of range; expected an integer in [1, 65536]");
   EXPECT_ERROR("prog_max = 100", "key 'prog_max' = 100 is out of range", "prog_maxInit (128)");
   EXPECT_ERROR("G = 4294967296", "key 'G' = 4294967296 is out of range", "at most 4294967295");
   EXPECT_EQ(parse("G = 4294967295").evo.G, 4294967295u);
@@ -250,9 +250,27 @@ TEST(Config, RangeErrors) {
   EXPECT_ERROR("[env_params]\ng = inf", "key 'env_params.g' = inf is out of range; expected a finite number");
 }
 
+// Sizes that would exhaust memory or time are refused with the documented limits (docs/files.md).
+TEST(Config, ResourceLimits) {
+  EXPECT_ERROR("N = 4294967295", "key 'N' = 4294967295 is out of range; expected an integer in [2, 65536]");
+  EXPECT_ERROR("N = 100000000", "key 'N' = 100000000 is out of range");
+  EXPECT_ERROR("N = 1e8", "key 'N' = 100000000.0 has the wrong type");
+  EXPECT_ERROR("e = 4294967295", "key 'e' = 4294967295 is out of range; expected an integer in [1, 65536]");
+  EXPECT_ERROR("prog_maxInit = 4294967295", "key 'prog_maxInit' = 4294967295 is out of range");
+  EXPECT_ERROR("actProg_maxInit = 1000000000", "key 'actProg_maxInit' = 1000000000 is out of range");
+  EXPECT_ERROR("team_maxInit = 1000000\nteam_max = 0", "key 'team_maxInit' = 1000000 is out of range");
+  EXPECT_ERROR("rampancy = [1, 1, 1001]", "key 'rampancy' = [1, 1, 1001] is out of range", "r_max <= 1000");
+  EXPECT_ERROR("N = 65536\ne = 64", "keys 'N' = 65536 and 'e' = 64 ask for 4194304 episodes per generation",
+               "N x e <= 1048576");
+  EXPECT_ERROR("N = 65536\nteam_maxInit = 1024\nteam_max = 0",
+               "keys 'N' = 65536, 'team_maxInit' = 1024, 'prog_maxInit' = 128 (the default) and 'actProg_maxInit' = 128 "
+               "(the default) allow an initial population of 17179869184 instructions; expected at most 33554432");
+  EXPECT_EQ(parse("N = 65536\ne = 16").evo.N, 65536u);
+}
+
 TEST(Config, TypeErrors) {
-  EXPECT_ERROR("N = \"ten\"", "configs/x.toml: key 'N' = \"ten\" has the wrong type; expected an integer >= 2");
-  EXPECT_ERROR("N = 3.5", "key 'N' = 3.5 has the wrong type; expected an integer >= 2");
+  EXPECT_ERROR("N = \"ten\"", "configs/x.toml: key 'N' = \"ten\" has the wrong type; expected an integer in [2, 65536]");
+  EXPECT_ERROR("N = 3.5", "key 'N' = 3.5 has the wrong type; expected an integer in [2, 65536]");
   EXPECT_ERROR("N = 3.0", "key 'N' = 3.0 has the wrong type");
   EXPECT_ERROR("gap = \"0.5\"", "key 'gap' = \"0.5\" has the wrong type; expected a number in (0, 1)");
   EXPECT_ERROR("reevaluate_survivors = 1", "key 'reevaluate_survivors' = 1 has the wrong type; expected a boolean");
@@ -368,7 +386,7 @@ gap = 0.1
 lrnr_del = 0.30000000000000004
 inst_swp = 1e-300
 act_atom = 0.123456789012345678
-rampancy = [4294967295, 1, 4294967295]
+rampancy = [4294967295, 1, 1000]
 team_max = 0
 prog_max = 4294967295
 reevaluate_survivors = true

@@ -70,16 +70,18 @@ class Trainer {
 
   /// The SBBr phase state (phase count, the running phase's population and champion).
   const SbbPhase& sbb_phase() const { return sbb_; }
-  /// The 5 best roots by training fitness as RUN/top/agent_{1..5}.json (rank 1 = champion.json);
-  /// written with every checkpoint, for the post-training selection (thesis 6.4.2).
-  void write_top_agents(std::size_t k = 5) const;
+  /// The ranking stored by write_champion as RUN/top/agent_{1..k}.json, and agent_1 again as
+  /// champion.json; written with every checkpoint, for the post-training selection (thesis 6.4.2).
+  void write_top_agents() const;
 
   /// Hitchhiker removal over every root's trace on the current generation's first training seed
   /// (run automatically every g_hh generations); returns the number of (team, learner) removals.
   std::uint32_t remove_hitchhikers();
 
   void save_checkpoint() const;
-  void write_champion() const;
+  /// Ranks the roots now (best training fitness first, ties: older first), keeps the best `k` for
+  /// write_top_agents and writes the best as champion.json. Called every TPG generation before truncation.
+  void write_champion(std::size_t k = 5);
   CheckpointData checkpoint_data() const;
   std::filesystem::path out_dir() const { return out_dir_; }
 
@@ -97,6 +99,8 @@ class Trainer {
   void start_phase();
   void end_phase();
   void append_log(const GenerationStats& st) const;
+  std::string top_agent_json(std::size_t i) const;
+  void load_top_agents();
 
   RunConfig config_;
   std::filesystem::path out_dir_;
@@ -111,10 +115,18 @@ class Trainer {
   std::uint32_t tpg_generations_ = 0;
   VariationContext sbb_variation_;  ///< the TPGr parameters with act_atom = 1 (section 5)
   SbbPhase sbb_;
+  std::vector<AgentFile> top_;  ///< the last ranking's best roots (write_champion), config left empty
 };
 
 /// The log.csv header (schema kLogSchemaVersion).
 const char* log_header();
+/// The first two lines of a log.csv: the schema comment and the header.
+std::string log_preamble();
+/// The log at `path` cut before the row of `generation`: the preamble and the complete rows of
+/// generations 0..generation-1. A partial last line (an interrupted append) and later rows are dropped;
+/// a missing file gives the preamble alone; a row that is not a log row throws a FileError naming the
+/// file and line.
+std::string log_before(const std::filesystem::path& path, std::uint32_t generation);
 
 /// Mean and population SD of a team's episode returns.
 void return_stats(const Team& t, double& mean, double& sd);

@@ -10,7 +10,10 @@
 
 namespace tpg {
 
-inline constexpr std::uint32_t kMaxFileId = 1u << 26;
+/// Ids are below 2^20 (docs/files.md): a population never holds more than 1,048,576 teams or learners
+/// at once (the thesis's largest holds a few thousand), so a file's arenas and free lists stay small
+/// even when a tiny file names a large id.
+inline constexpr std::uint32_t kMaxFileId = 1u << 20;
 
 class Graph {
  public:

@@ -92,6 +92,9 @@ struct RunConfig {
 RunConfig parse_config(const std::string& toml_text, const std::string& source);
 /// Reads and parses a file; errors name the path.
 RunConfig load_config(const std::filesystem::path& path);
+/// Builds the config's environment once; unknown or illegal `env_params` throw a ConfigError naming
+/// `source` and the key.
+void check_env_params(const RunConfig& c, const std::string& source);
 /// The fully resolved config as TOML text (every key written); parse_config(to_toml(c)) == c.
 std::string to_toml(const RunConfig& config);
 

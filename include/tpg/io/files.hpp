@@ -59,11 +59,15 @@ struct CheckpointData {
 };
 
 std::string agent_file_json(const AgentFile& f, const EnvInfo& env);
-/// Reads and validates; recompiles every program's effective code. Throws FileError.
+/// Reads and validates; recompiles every program's effective code. Throws FileError, whose message
+/// names the file and the field. parse_agent_file does the same on text already read (`file` names
+/// it in messages).
 AgentFile read_agent_file(const std::filesystem::path& path);
+AgentFile parse_agent_file(const std::string& text, const std::string& file);
 
 std::string checkpoint_json(const CheckpointData& c);
 CheckpointData read_checkpoint(const std::filesystem::path& path);
+CheckpointData parse_checkpoint(const std::string& text, const std::string& file);
 
 /// The evaluation job / result schema as JSON (what an MPI backend ships); exact round trip.
 std::string eval_job_json(const EvalJob& job);
@@ -74,9 +78,19 @@ EvalResult eval_result_from_json(const std::string& text);
 /// Copies the teams and learners reachable from `root` into a new graph with the same ids.
 Graph extract_agent(const Graph& g, TeamId root);
 
-/// Writes a temporary file in the same folder, flushes it, renames it over `path`.
+/// Size limits of the files tpg reads (docs/files.md): larger files are refused, never read whole.
+inline constexpr std::size_t kMaxJsonFileBytes = std::size_t{256} << 20;  ///< agents, checkpoints
+inline constexpr std::size_t kMaxConfigBytes = std::size_t{1} << 20;      ///< TOML configs
+
+/// Writes a temporary file in the same folder, fsyncs it, renames it over `path` and fsyncs the
+/// folder. On failure the temporary file is removed and `path` is left as it was.
 void write_file_atomic(const std::filesystem::path& path, const std::string& text);
-std::string read_file(const std::filesystem::path& path);
+/// fsyncs the folder holding `path` (after a rename or the creation of `path`).
+void sync_directory_of(const std::filesystem::path& path);
+/// Appends `text` to `path` (created if missing) and fsyncs it.
+void append_file_synced(const std::filesystem::path& path, const std::string& text);
+/// The whole file; a file larger than `max_bytes` (or a directory) is refused with a FileError.
+std::string read_file(const std::filesystem::path& path, std::size_t max_bytes = kMaxJsonFileBytes);
 
 /// Recompiles the effective code of every program of `g` for the shapes given by config + env.
 void compile_all(Graph& g, const RunConfig& config, const EnvInfo& env);

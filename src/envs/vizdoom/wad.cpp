@@ -172,8 +172,9 @@ Picture decode_picture(std::span<const std::uint8_t> d, std::string_view file, s
   p.height = read_i16(d, 2);
   p.left_offset = read_i16(d, 4);
   p.top_offset = read_i16(d, 6);
-  if (p.width <= 0 || p.height <= 0 || p.width > 4096 || p.height > 4096) {
-    fail(file, lump, fmt::format("expected a picture of positive size up to 4096, got {}x{}", p.width, p.height));
+  if (p.width <= 0 || p.height <= 0 || p.width > kMaxPictureSide || p.height > kMaxPictureSide) {
+    fail(file, lump,
+         fmt::format("expected a picture of positive size up to {}, got {}x{}", kMaxPictureSide, p.width, p.height));
   }
   const std::size_t w = static_cast<std::size_t>(p.width), h = static_cast<std::size_t>(p.height);
   if (d.size() < 8 + 4 * w) fail(file, lump, fmt::format("truncated: {} column offsets do not fit in {} bytes", w, d.size()));
@@ -265,6 +266,17 @@ std::vector<TextureDef> decode_texture_defs(const Wad& wad, std::string_view tex
     if (t.width <= 0 || t.height <= 0 || count < 0 || at + 22 + std::size_t(count) * 10 > tx.size()) {
       fail(wad.source(), tname, fmt::format("texture '{}' is corrupt ({}x{}, {} patches)", t.name, t.width, t.height, count));
     }
+    // A composed texture costs 2 bytes a pixel whatever its patches cover, and each patch placed on it
+    // up to its area, so size and patch count are bounded (Freedoom: 1024x128 and 64 at most).
+    if (t.width > kMaxTextureSide || t.height > kMaxTextureSide) {
+      fail(wad.source(), tname,
+           fmt::format("texture '{}' is {}x{}; expected at most {}x{}", t.name, t.width, t.height, kMaxTextureSide,
+                       kMaxTextureSide));
+    }
+    if (count > kMaxTexturePatches) {
+      fail(wad.source(), tname,
+           fmt::format("texture '{}' has {} patches; expected at most {}", t.name, count, kMaxTexturePatches));
+    }
     for (int k = 0; k < count; ++k) {
       const std::size_t pa = at + 22 + static_cast<std::size_t>(k) * 10;
       const int patch = read_i16(tx, pa + 4);
@@ -302,13 +314,15 @@ Picture compose_texture(const TextureDef& def, const std::function<const Picture
   t.opaque.assign(t.pixels.size(), 0);
   for (const TextureDef::Patch& pd : def.patches) {
     const Picture& p = patch(pd.patch_name);
-    for (int x = 0; x < p.width; ++x) {
+    // Only the part of the patch that lands on the texture is visited (a patch may be far larger).
+    const int x0 = std::max(0, -pd.origin_x), x1 = std::min(p.width, def.width - pd.origin_x);
+    const int y0 = std::max(0, -pd.origin_y), y1 = std::min(p.height, def.height - pd.origin_y);
+    for (int x = x0; x < x1; ++x) {
       const int tx = pd.origin_x + x;
-      if (tx < 0 || tx >= def.width) continue;
-      for (int y = 0; y < p.height; ++y) {
+      for (int y = y0; y < y1; ++y) {
         const int ty = pd.origin_y + y;
         const std::size_t src = static_cast<std::size_t>(x) * static_cast<std::size_t>(p.height) + static_cast<std::size_t>(y);
-        if (ty < 0 || ty >= def.height || !p.opaque[src]) continue;
+        if (!p.opaque[src]) continue;
         const std::size_t dst = static_cast<std::size_t>(tx) * h + static_cast<std::size_t>(ty);
         t.pixels[dst] = p.pixels[src];
         t.opaque[dst] = 1;

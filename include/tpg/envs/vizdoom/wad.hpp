@@ -84,6 +84,12 @@ using Colormap = std::array<std::uint8_t, 256>;
 inline constexpr int kPlaypalCount = 14;   ///< normal, red 1..8, gold 9..12, green 13
 inline constexpr int kColormapCount = 34;  ///< 32 light levels, invulnerability, black
 inline constexpr int kFlatSize = 64;
+/// Largest picture (patch, sprite) side, composed wall texture side and patches per texture a WAD may
+/// declare (docs/vizdoom.md): Freedoom's largest texture is 1024x128 and its most patched one has 64.
+/// A 1024x1024 texture costs 2 MB once composed, and composing it touches at most 256 x 1024 x 1024 pixels.
+inline constexpr int kMaxPictureSide = 4096;
+inline constexpr int kMaxTextureSide = 1024;
+inline constexpr int kMaxTexturePatches = 256;
 
 /// Decodes a picture lump (header w, h, leftoffset, topoffset; column offsets; posts). `file` and
 /// `lump` name it in errors.
