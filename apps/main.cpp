@@ -113,8 +113,8 @@ int cmd_train(const std::string& config_path, const std::string& resume_dir, std
   if (std::filesystem::exists(champion))
     fmt::print(stderr, "champion: {}\n", champion.string());
   else
-    fmt::print(stderr, "no champion yet (no TPG generation has run; the SBBr phase's best agents are in {})\n",
-               (trainer->out_dir() / "top").string());
+    fmt::print(stderr, "no champion yet (no TPG generation has run; the SBBr phase's population is in {})\n",
+               (trainer->out_dir() / "checkpoint.json").string());
   return g_stop ? 130 : 0;
 }
 

@@ -8,6 +8,7 @@ packages=(
   libbox2d-dev libcairo2-dev libgif-dev
   python3-numpy python3-matplotlib graphviz valgrind
   freedoom
+  clang libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do
