@@ -10,6 +10,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <random>
+#include <sstream>
 #include <thread>
 
 namespace fs = std::filesystem;
@@ -184,5 +186,223 @@ TEST(Cli, PlayVizdoomScenarios) {
   o = run("play VizdoomDefendLine --policy idle");
   EXPECT_EQ(o.status, 2);
   EXPECT_NE(o.text.find("did you mean 'VizdoomDefendLine-v0'"), std::string::npos) << o.text;
+  fs::remove_all(dir);
+}
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// log.csv without wall_s and cpu_s, the only columns that differ between identical runs.
+std::string fmt_point(double ms, bool resume) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%s%.0f", resume ? " resume+" : " fresh+", ms);
+  return buf;
+}
+
+std::string log_without_times(const fs::path& p) {
+  std::istringstream in(slurp(p));
+  std::string line, out;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line[0] != '#') {
+      const auto a = line.find(','), b = line.find(',', a + 1), c = line.find(',', b + 1);
+      line = line.substr(0, a) + line.substr(c);
+    }
+    out += line + "\n";
+  }
+  return out;
+}
+
+}  // namespace
+
+// Issue 11 item 2: numbers from the command line are range-checked, never wrapped.
+TEST(Cli, SeedsAndCountsAreRangeCheckedNotWrapped) {
+  const fs::path dir = temp("wrap");
+  fs::create_directories(dir);
+  write(dir / "c.toml", kConfig);
+  const std::string cfg = (dir / "c.toml").string();
+  for (const std::string& args : std::vector<std::string>{"train " + cfg + " --out " + (dir / "r").string() + " --seed -1",
+        "train " + cfg + " --out " + (dir / "r").string() + " --seed 9223372036854775808", "play CartPole-v1 --seed -1",
+        "play CartPole-v1 --seed 18446744073709551615", "play CartPole-v1 --seed 1e3"}) {
+    const Output o = run(args);
+    EXPECT_NE(o.status, 0) << args;
+    EXPECT_NE(o.text.find("--seed: "), std::string::npos) << args << "\n" << o.text;
+    EXPECT_NE(o.text.find("is not an integer in [0, 9223372036854775807]"), std::string::npos) << args << "\n" << o.text;
+  }
+  EXPECT_FALSE(fs::exists(dir / "r"));
+  Output o = run("play CartPole-v1 --episodes -1");
+  EXPECT_NE(o.text.find("--episodes: '-1' is not an integer in [1, 4294967295]"), std::string::npos) << o.text;
+  o = run("train " + cfg + " --out " + (dir / "r").string() + " --generations 4294967296");
+  EXPECT_NE(o.text.find("--generations: '4294967296' is not an integer in [1, 4294967295]"), std::string::npos)
+      << o.text;
+  o = run("train " + cfg + " --out " + (dir / "r").string() + " --threads -1");
+  EXPECT_NE(o.text.find("--threads: '-1' is not an integer in [0, 1024]"), std::string::npos) << o.text;
+  // The largest seed trains and is read back from config.toml by --resume.
+  ASSERT_EQ(run("train " + cfg + " --out " + (dir / "r").string() + " --seed 9223372036854775807 --generations 2").status,
+            0);
+  EXPECT_NE(slurp(dir / "r" / "config.toml").find("seed = 9223372036854775807\n"), std::string::npos);
+  o = run("train --resume " + (dir / "r").string() + " --generations 3");
+  EXPECT_EQ(o.status, 0) << o.text;
+  // --generations below the checkpoint's generation is refused, not run as nothing.
+  o = run("train --resume " + (dir / "r").string() + " --generations 1");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.text.find("--generations 1 is below the checkpoint's generation 3"), std::string::npos) << o.text;
+  o = run("eval " + (dir / "r" / "champion.json").string() + " --seed -1");
+  EXPECT_NE(o.text.find("--seed: '-1' is not an integer"), std::string::npos) << o.text;
+  o = run("inspect " + (dir / "r" / "champion.json").string() + " --seed -1");
+  EXPECT_NE(o.text.find("--seed: '-1' is not an integer"), std::string::npos) << o.text;
+  fs::remove_all(dir);
+}
+
+// Issue 11 items 3-5: messages that name the file or the choices; files of the wrong kind.
+TEST(Cli, WrongKindsOfFilesAndPoliciesAreNamed) {
+  const fs::path dir = temp("kinds");
+  fs::create_directories(dir);
+  write(dir / "c.toml", kConfig);
+  const fs::path r = dir / "r";
+  ASSERT_EQ(run("train " + (dir / "c.toml").string() + " --out " + r.string()).status, 0);
+  Output o = run("play CartPole-v1 --policy scripted");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.text.find("--policy for CartPole-v1 is random or a CHAMPION file; there is no file 'scripted'"),
+            std::string::npos)
+      << o.text;
+  fs::create_directories(dir / "dotdir");
+  o = run("inspect " + (r / "champion.json").string() + " --dot " + (dir / "dotdir").string());
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.text.find("cannot write " + (dir / "dotdir").string() + ": it is a directory"), std::string::npos)
+      << o.text;
+  EXPECT_FALSE(fs::exists(dir / "dotdir.tmp"));
+  write(dir / "empty.toml", "");
+  o = run("train " + (dir / "empty.toml").string() + " --out " + (dir / "e").string());
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.text.find("empty.toml: key 'env' is missing"), std::string::npos) << o.text;
+  write(dir / "bogus.toml", std::string(kConfig) + "[env_params]\nbogus = 1.0\n");
+  o = run("train " + (dir / "bogus.toml").string() + " --out " + (dir / "b").string());
+  EXPECT_NE(o.text.find("bogus.toml: key 'env_params': CartPole-v1: unknown parameter 'bogus'"), std::string::npos)
+      << o.text;
+  // A checkpoint whose config names another env than the run's config.toml.
+  const std::string good = slurp(r / "checkpoint.json");
+  std::string other = good;
+  const std::string from = "env = \\\"CartPole-v1\\\"", to = "env = \\\"Acrobot-v1\\\"";
+  ASSERT_NE(other.find(from), std::string::npos);
+  other.replace(other.find(from), from.size(), to);
+  write(r / "checkpoint.json", other);
+  o = run("train --resume " + r.string());
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.text.find("config_toml disagrees with " + (r / "config.toml").string() +
+                        ": `env = \"Acrobot-v1\"` in the checkpoint, `env = \"CartPole-v1\"` in config.toml"),
+            std::string::npos)
+      << o.text;
+  write(r / "checkpoint.json", good);
+  // log.csv or top/ of the wrong kind.
+  fs::rename(r / "log.csv", r / "log.keep");
+  fs::create_directories(r / "log.csv");
+  o = run("train --resume " + r.string() + " --generations 6");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.text.find((r / "log.csv").string() + ": cannot read: it is a directory"), std::string::npos) << o.text;
+  fs::remove(r / "log.csv");
+  fs::rename(r / "log.keep", r / "log.csv");
+  fs::rename(r / "top", r / "top.keep");
+  write(r / "top", "not a folder");
+  o = run("train --resume " + r.string() + " --generations 6");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.text.find("cannot write " + (r / "top").string() + ": it is not a directory"), std::string::npos)
+      << o.text;
+  fs::remove_all(dir);
+}
+
+// Issue 11 item 5: a missing log.csv is re-created with its header; a partial last line (an
+// interrupted append) and rows after the checkpoint are dropped; champion.json is top/agent_1.json.
+TEST(Cli, ResumeRepairsTheLogAndChampionIsTopAgentOne) {
+  const fs::path dir = temp("logfix");
+  fs::create_directories(dir);
+  write(dir / "c.toml", kConfig);  // G = 5, checkpoint_every = 2
+  const fs::path r = dir / "r", whole = dir / "whole";
+  ASSERT_EQ(run("train " + (dir / "c.toml").string() + " --out " + whole.string()).status, 0);
+  EXPECT_EQ(slurp(whole / "champion.json"), slurp(whole / "top" / "agent_1.json"));
+  ASSERT_EQ(run("train " + (dir / "c.toml").string() + " --out " + r.string() + " --generations 4").status, 0);
+  // The checkpoint is at generation 4; add what an interruption during generation 4 would leave.
+  std::string log = slurp(r / "log.csv");
+  const std::string row4 = log.substr(log.rfind('\n', log.size() - 2) + 1);
+  std::ofstream(r / "log.csv", std::ios::app) << "4" << row4.substr(1) << "5,0.0";
+  ASSERT_EQ(run("train --resume " + r.string() + " --generations 5").status, 0);
+  EXPECT_EQ(log_without_times(r / "log.csv"), log_without_times(whole / "log.csv"));
+  EXPECT_EQ(slurp(r / "champion.json"), slurp(whole / "champion.json"));
+  EXPECT_EQ(slurp(r / "champion.json"), slurp(r / "top" / "agent_1.json"));
+  // A missing log is re-created with its two header lines.
+  fs::remove(r / "log.csv");
+  ASSERT_EQ(run("train --resume " + r.string() + " --generations 6").status, 0);
+  const std::string fresh = slurp(r / "log.csv");
+  EXPECT_EQ(fresh.rfind("# tpg log.csv schema 2\ngeneration,wall_s,", 0), 0u) << fresh;
+  EXPECT_EQ(log_rows(r / "log.csv"), 1u);
+  // A log row that is not one is refused with the file and line.
+  write(r / "log.csv", slurp(whole / "log.csv").substr(0, slurp(whole / "log.csv").find('\n', 30) + 1) + "x,1,2\n");
+  const Output o = run("train --resume " + r.string() + " --generations 7");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.text.find((r / "log.csv").string() + ": line 3: generation 'x' is not an integer"), std::string::npos)
+      << o.text;
+  fs::remove_all(dir);
+}
+
+// Issue 11 tests: SIGKILL at points drawn from a fixed, printed seed, resume after each, and the end
+// files are byte-identical to an uninterrupted run's (log.csv up to its timing columns).
+TEST(Cli, SigkillAtSeededPointsThenResumeGivesByteIdenticalFiles) {
+  const std::uint64_t seed = 11;
+  const fs::path dir = temp("sigkill");
+  fs::create_directories(dir);
+  write(dir / "c.toml",
+        "env = \"CartPole-v1\"\naction = \"discrete\"\nN = 20\nG = 16\ne = 2\nseed = 5\ncheckpoint_every = 3\n");
+  const fs::path whole = dir / "whole", part = dir / "part";
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(run("train " + (dir / "c.toml").string() + " --out " + whole.string() + " --threads 2").status, 0);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> when(0.0, ms / 2);  // several kills land inside the run
+  std::string points;
+  int kills = 0;
+  for (int attempt = 0; attempt < 40; ++attempt) {
+    const bool resume = fs::exists(part / "checkpoint.json");
+    const double delay = attempt < 8 ? when(rng) : 1e9;  // 8 kills at most, then run to the end
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      const int devnull = ::open("/dev/null", O_WRONLY);
+      ::dup2(devnull, 1);
+      ::dup2(devnull, 2);
+      if (resume)
+        ::execl(TPG_BINARY, TPG_BINARY, "train", "--resume", part.c_str(), "--threads", "2", nullptr);
+      else
+        ::execl(TPG_BINARY, TPG_BINARY, "train", (dir / "c.toml").c_str(), "--out", part.c_str(), "--threads", "2",
+                nullptr);
+      ::_exit(127);
+    }
+    const auto start = std::chrono::steady_clock::now();
+    int st = 0;
+    pid_t done = 0;
+    while ((done = ::waitpid(pid, &st, WNOHANG)) == 0 &&
+           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() < delay)
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    if (done == 0) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &st, 0);
+      ++kills;
+      points += fmt_point(delay, resume);
+      continue;
+    }
+    ASSERT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << "attempt " << attempt << " failed; kill points " << points;
+    break;
+  }
+  std::printf("[sigkill] seed %llu, whole run %.0f ms, %d kills at (ms after start): %s\n",
+              static_cast<unsigned long long>(seed), ms, kills, points.c_str());
+  EXPECT_GE(kills, 1);
+  for (const char* f : {"config.toml", "checkpoint.json", "champion.json"})
+    EXPECT_EQ(slurp(part / f), slurp(whole / f)) << f << "; kill points " << points;
+  for (int k = 1; k <= 5; ++k) {
+    const std::string f = "top/agent_" + std::to_string(k) + ".json";
+    EXPECT_EQ(slurp(part / f), slurp(whole / f)) << f << "; kill points " << points;
+  }
+  EXPECT_EQ(log_without_times(part / "log.csv"), log_without_times(whole / "log.csv")) << "kill points " << points;
   fs::remove_all(dir);
 }
