@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer harnesses (clang, ASan + UBSan) into build-fuzz/ and runs each on its committed
 # seed corpus (fuzz/corpus/<reader>/). New inputs go to a scratch folder, never into the corpus.
-#   scripts/fuzz.sh              the CI run: fixed -seed and -runs (deterministic, about a minute each)
+#   scripts/fuzz.sh              the CI run: fixed -seed and -runs (deterministic, under a minute each)
 #   TPG_FUZZ_SECONDS=3600 scripts/fuzz.sh   the long run: that many seconds per reader
 # A crash, sanitizer report, leak, timeout (10 s an input) or memory use above 2 GB is a finding:
 # libFuzzer stops, writes the input as build-fuzz/findings/<reader>/crash-* (or oom-*, timeout-*) and
@@ -11,8 +11,10 @@ cd "$(dirname "$0")/.."
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTPG_FUZZ=ON \
   -DTPG_BUILD_TESTS=OFF -DTPG_BUILD_BENCH=OFF >/dev/null
 cmake --build build-fuzz -j "$(nproc)" --target fuzz_config fuzz_agent fuzz_wad
-runs=${TPG_FUZZ_RUNS:-20000}
+# Runs per reader for about 40 s each on one core (the agent reader builds an environment per input).
+declare -A default_runs=([config]=200000 [agent]=60000 [wad]=200000)
 for reader in config agent wad; do
+  runs=${TPG_FUZZ_RUNS:-${default_runs[$reader]}}
   scratch=build-fuzz/scratch/$reader
   findings=build-fuzz/findings/$reader
   rm -rf "$scratch"
