@@ -592,6 +592,13 @@ int main(int argc, char** argv) {
     }
     if (*inspect) return cmd_inspect(inspect_path, dot, inspect_seed);
     if (*analyze) return tpg_app::cmd_analyze(analyze_args);
+  } catch (const std::filesystem::filesystem_error& e) {
+    // "filesystem error: cannot create directories: Not a directory [afile]" -> "afile: cannot ...".
+    std::string what = e.what();
+    if (what.rfind("filesystem error: ", 0) == 0) what = what.substr(18);
+    if (const auto bracket = what.find(" ["); bracket != std::string::npos) what = what.substr(0, bracket);
+    fmt::print(stderr, "tpg: error: {}: {}\n", e.path1().string(), what);
+    return 2;
   } catch (const std::bad_alloc&) {
     fmt::print(stderr, "tpg: error: out of memory (every size read from a file or config is bounded, docs/files.md "
                        "\"Limits\"; this one was still too large for this machine)\n");

@@ -275,6 +275,12 @@ TEST(Cli, WrongKindsOfFilesAndPoliciesAreNamed) {
   EXPECT_NE(o.text.find("cannot write " + (dir / "dotdir").string() + ": it is a directory"), std::string::npos)
       << o.text;
   EXPECT_FALSE(fs::exists(dir / "dotdir.tmp"));
+  write(dir / "afile", "x");
+  o = run("train " + (dir / "c.toml").string() + " --out " + (dir / "afile" / "run").string());
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.text.find("tpg: error: " + (dir / "afile" / "run").string() + ": cannot create directories: Not a directory"),
+            std::string::npos)
+      << o.text;
   write(dir / "empty.toml", "");
   o = run("train " + (dir / "empty.toml").string() + " --out " + (dir / "e").string());
   EXPECT_EQ(o.status, 2);
