@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 #include <limits>
 
 #include "tpg/io/files.hpp"
@@ -62,9 +63,10 @@ double LogTable::number(std::size_t row, const std::string& name) const {
 }
 
 LogTable read_log_csv(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in)
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec))
     throw FileError(fmt::format("{}: cannot read the run's log (is this a run folder of `tpg train`?)", path.string()));
+  std::istringstream in(read_file(path));  // bounded (kMaxJsonFileBytes): never a whole /dev/zero
   LogTable t;
   t.path = path;
   std::string line;

@@ -611,9 +611,15 @@ void Trainer::load_top_agents() {
     const auto path = out_dir_ / "top" / fmt::format("agent_{}.json", i);
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) break;
-    AgentFile f = read_agent_file(path);
-    f.config = RunConfig{};
-    top_.push_back(std::move(f));
+    try {
+      AgentFile f = read_agent_file(path);
+      f.config = RunConfig{};
+      top_.push_back(std::move(f));
+    } catch (const FileError&) {
+      // Unreadable (an older format, damage): rank afresh at the next TPG generation instead.
+      top_.clear();
+      return;
+    }
   }
 }
 
