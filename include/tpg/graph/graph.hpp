@@ -11,8 +11,8 @@
 namespace tpg {
 
 /// Ids are below 2^20 (docs/files.md): a population never holds more than 1,048,576 teams or learners
-/// at once (the thesis's largest holds a few thousand), so a file's arenas and free lists stay small
-/// even when a tiny file names a large id.
+/// at once (the thesis's largest holds a few thousand). The arenas are sized by the largest id, so a
+/// tiny file naming ids near the limit still costs about 0.4 GB and 2 s to load (at 2^26: 10 GB, 65 s).
 inline constexpr std::uint32_t kMaxFileId = 1u << 20;
 
 class Graph {
