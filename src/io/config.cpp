@@ -700,8 +700,12 @@ std::string to_toml(const RunConfig& c) {
   line("e", u(p.e));
   line("rampancy", fmt::format("[{}, {}, {}]", p.rampancy.freq, p.rampancy.r_min, p.rampancy.r_max));
   line("population", s(to_string(p.population)));
-  // Only TPGd has atomic actions to keep distinct; other runs keep the files they had before the key.
-  if (c.action == ActionKind::kDiscrete) line("distinct_actions", s(to_string(p.distinct_actions)));
+  // Only TPGd has atomic actions to keep distinct; other runs keep the files they had before the key,
+  // unless the key was set away from its profile default (so the file still parses back to c).
+  const DistinctActions distinct_default =
+      c.profile == Profile::kPytpg ? DistinctActions::kInitial : DistinctActions::kKept;
+  if (c.action == ActionKind::kDiscrete || p.distinct_actions != distinct_default)
+    line("distinct_actions", s(to_string(p.distinct_actions)));
   line("reevaluate_survivors", p.reevaluate_survivors ? "true" : "false");
   line("g_hh", u(p.g_hh));
 
@@ -721,7 +725,11 @@ std::string to_toml(const RunConfig& c) {
   line("act_mut", d(p.act_mut));
   line("act_atom", d(p.act_atom));
 
-  if (c.memory.on()) {
+  // The memory keys appear when the memory is on, or when one was set away from its default (so the
+  // file still parses back to c); files of runs without memory stay as they were.
+  MemoryConfig memory_default;
+  memory_default.write = c.profile == Profile::kPytpg ? MemoryWrite::kCell : MemoryWrite::kColumn;
+  if (c.memory.on() || !(c.memory == memory_default)) {
     const MemoryConfig& m = c.memory;
     out += "\n# Probabilistic indexed memory (thesis 5.4, eq. 5.1): L columns of prog_regs cells\n";
     line("memory_scope", s(to_string(m.scope)));

@@ -211,6 +211,13 @@ TEST(IndexedMemory, ConfigKeysAndRefusals) {
   EXPECT_EQ(on.memory.write, MemoryWrite::kColumn);  // the thesis: whole columns
   EXPECT_EQ(parse_config("ops = \"memory\"\nmemory_scope = \"agent\"\n", "t.toml").memory.write, MemoryWrite::kCell);
   EXPECT_EQ(parse_config(to_toml(on), "round.toml"), on);
+  // A memory key set while the memory is off still round-trips (found by fuzz_config), and so does
+  // distinct_actions set away from its profile default on a TPGr run.
+  for (const char* text : {"memory_beta = 0", "memory_chains = 3", "profile = \"thesis-text\"\nmemory_write = \"cell\"",
+                           "distinct_actions = \"kept\"", "profile = \"thesis-text\"\ndistinct_actions = \"initial\""}) {
+    const RunConfig c = parse_config(text, "t.toml");
+    EXPECT_EQ(parse_config(to_toml(c), "round.toml"), c) << text;
+  }
   auto error = [](const std::string& text) {
     try {
       parse_config(text, "m.toml");
