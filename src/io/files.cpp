@@ -318,6 +318,18 @@ json action_space_json(const ActionSpace& a) {
   return {};
 }
 
+// Writes all of `text` to `fd`, retrying short writes and EINTR; 0 or the errno of the failure.
+int write_all(int fd, const std::string& text) {
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return n < 0 ? errno : EIO;
+    done += static_cast<std::size_t>(n);
+  }
+  return 0;
+}
+
 }  // namespace
 
 void write_file_atomic(const std::filesystem::path& path, const std::string& text) {
@@ -334,16 +346,9 @@ void write_file_atomic(const std::filesystem::path& path, const std::string& tex
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) fail("cannot create " + tmp.string(), errno);
   created = true;
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const int err = errno;
-      ::close(fd);
-      fail("writing " + tmp.string(), err);
-    }
-    done += static_cast<std::size_t>(n);
+  if (const int err = write_all(fd, text); err != 0) {
+    ::close(fd);
+    fail("writing " + tmp.string(), err);
   }
   if (::fsync(fd) != 0) {
     const int err = errno;
@@ -371,16 +376,9 @@ void sync_directory_of(const std::filesystem::path& path) {
 void append_file_synced(const std::filesystem::path& path, const std::string& text) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
   if (fd < 0) throw FileError(fmt::format("cannot append to {}: {}", path.string(), std::strerror(errno)));
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const int err = errno;
-      ::close(fd);
-      throw FileError(fmt::format("cannot append to {}: {}", path.string(), std::strerror(err)));
-    }
-    done += static_cast<std::size_t>(n);
+  if (const int err = write_all(fd, text); err != 0) {
+    ::close(fd);
+    throw FileError(fmt::format("cannot append to {}: {}", path.string(), std::strerror(err)));
   }
   const int rc = ::fsync(fd);
   const int err = errno;
