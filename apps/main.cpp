@@ -58,6 +58,13 @@ std::string hms(double s) {
   return fmt::format("{}:{:02}:{:02}", t / 3600, (t / 60) % 60, t % 60);
 }
 
+// An environment as a user reads it: "Pendulum-v1 (g=2)".
+std::string env_text(const tpg::EnvSpec& e) {
+  std::string params;
+  for (const auto& [k, v] : e.params) params += fmt::format("{}{}={}", params.empty() ? "" : ", ", k, tpg::env_param_text(k, v));
+  return params.empty() ? e.id : fmt::format("{} ({})", e.id, params);
+}
+
 int cmd_train(const std::string& config_path, const std::string& resume_dir, std::string out, int threads,
               std::optional<std::uint64_t> seed, std::optional<std::uint32_t> generations) {
   std::unique_ptr<tpg::Trainer> trainer;
@@ -82,10 +89,15 @@ int cmd_train(const std::string& config_path, const std::string& resume_dir, std
   const bool tty = ::isatty(fileno(stderr));
   const auto start = std::chrono::steady_clock::now();
   const std::uint32_t first = trainer->generation(), total = trainer->config().evo.G;
+  const tpg::CurriculumConfig& cur = trainer->config().curriculum;
+  std::string on = trainer->config().env.id;
+  if (cur.on()) {
+    on = fmt::format("a curriculum of {} tasks (tau {}, R {}):", cur.tasks.size(), cur.tau, cur.R);
+    for (std::size_t i = 0; i < cur.tasks.size(); ++i) on += fmt::format(" [{}] {}", i, env_text(cur.tasks[i]));
+  }
   fmt::print(stderr, "tpg {}: training {} ({} {}) on {} into {}, generations {}..{}\n", tpg::code_version(),
              tpg::to_string(trainer->config().algorithm), tpg::to_string(trainer->config().action),
-             tpg::to_string(trainer->config().profile), trainer->config().env.id, trainer->out_dir().string(), first,
-             total);
+             tpg::to_string(trainer->config().profile), on, trainer->out_dir().string(), first, total);
   trainer->run(&g_stop, [&](const tpg::GenerationStats& s) {
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double done = s.generation + 1 - first;
@@ -93,7 +105,11 @@ int cmd_train(const std::string& config_path, const std::string& resume_dir, std
     // SBBr rows (TPGr+SBBr) show the phase and its sub-population's best instead of the TPG mean.
     const std::string what =
         s.sbb_row ? fmt::format("SBBr phase {} gen {:>3}  phase best {:>9.3f}", s.phase, s.phase_generation, s.sbb_best)
-                  : fmt::format("mean {:>10.3f}  champ {:>9.3f}", s.fit_mean, s.champ_mean);
+        : cur.on()
+            // A curriculum: fitness is eq. 4.3's; the game scores are those of the task in play.
+            ? fmt::format("mean {:>7.3f}  task {} score best {:>9.3f} mean {:>9.3f}", s.fit_mean, s.task, s.task_best,
+                          s.task_mean)
+            : fmt::format("mean {:>10.3f}  champ {:>9.3f}", s.fit_mean, s.champ_mean);
     const std::string line =
         fmt::format("gen {:>5}/{}  best {:>10.3f}  {}  roots {:>4}  teams {:>5}  {:.2f}s/gen  ETA {}", s.generation + 1,
                     total, s.best_ever, what, s.roots, s.teams, s.wall_s, hms(eta));
@@ -131,12 +147,27 @@ void print_summary(const std::vector<double>& returns, const std::vector<std::ui
              returns.size(), s.mean, s.median, s.std, s.min, s.max);
 }
 
+// The returns and lengths of `episodes` episodes of the agent on `env`, seeds seed..seed+episodes-1.
+void play_episodes(const tpg::AgentFile& f, const tpg::EnvSpec& env, std::uint32_t episodes, std::uint64_t seed,
+                   tpg::EvalMemory& memory, std::vector<double>& returns, std::vector<std::uint32_t>& lengths) {
+  const tpg::Policy p = tpg::agent_policy(f.graph, f.root, f.config);
+  auto runner = tpg::make_runner(env);
+  std::vector<double> cells;
+  for (std::uint32_t k = 0; k < episodes; ++k) {
+    tpg::EvalJob job;
+    job.env = env;
+    job.seed = seed + k;
+    job.max_steps = f.config.frames;
+    tpg::MemoryView view;
+    const tpg::EvalResult r = runner->run(p, job, memory.cold(job.seed, cells, view));
+    returns.push_back(r.episode_return);
+    lengths.push_back(r.length);
+  }
+}
+
+
 int play_agent(const tpg::AgentFile& f, std::uint32_t episodes, std::uint64_t seed, bool json,
                const std::string& memory_file = "") {
-  const tpg::Policy p = tpg::agent_policy(f.graph, f.root, f.config);
-  auto runner = tpg::make_runner(f.config.env);
-  std::vector<double> returns;
-  std::vector<std::uint32_t> lengths;
   // A memory agent plays every episode from a cold memory (tpg::EvalMemory).
   tpg::EvalMemory memory(f.config);
   if (!memory_file.empty()) {
@@ -146,19 +177,51 @@ int play_agent(const tpg::AgentFile& f, std::uint32_t episodes, std::uint64_t se
     memory.set_start(tpg::read_memory_snapshot(memory_file, memory.layout()->columns, memory.layout()->rows).at(0));
     if (!json) fmt::print("memory: every episode starts from chain 0 of {}\n", memory_file);
   }
-  std::vector<double> cells;
-  for (std::uint32_t k = 0; k < episodes; ++k) {
-    tpg::EvalJob job;
-    job.env = f.config.env;
-    job.seed = seed + k;
-    job.max_steps = f.config.frames;
-    tpg::MemoryView view;
-    const tpg::EvalResult r = runner->run(p, job, memory.cold(job.seed, cells, view));
-    returns.push_back(r.episode_return);
-    lengths.push_back(r.length);
+  if (!f.config.curriculum.on()) {
+    std::vector<double> returns;
+    std::vector<std::uint32_t> lengths;
+    play_episodes(f, f.config.env, episodes, seed, memory, returns, lengths);
+    print_summary(returns, lengths, json);
+    return 0;
   }
-  print_summary(returns, lengths, json);
+  // A multi-task agent (thesis 4.3) plays every task of its curriculum on the same seeds.
+  nlohmann::json all = nlohmann::json::array();
+  const auto& tasks = f.config.curriculum.tasks;
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    std::vector<double> returns;
+    std::vector<std::uint32_t> lengths;
+    play_episodes(f, tasks[i], episodes, seed, memory, returns, lengths);
+    if (json) {
+      const tpg::ReturnSummary s = tpg::summarize(returns);
+      all.push_back({{"task", i}, {"env", tasks[i].id}, {"returns", returns}, {"lengths", lengths}, {"mean", s.mean},
+                     {"std", s.std}, {"median", s.median}, {"min", s.min}, {"max", s.max}});
+    } else {
+      fmt::print("{}task {}: {}\n", i ? "\n" : "", i, env_text(tasks[i]));
+      print_summary(returns, lengths, false);
+    }
+  }
+  if (json) std::cout << nlohmann::json{{"tasks", all}}.dump() << "\n";
   return 0;
+}
+
+// `tpg play ENV --policy CHAMPION`: a single-task champion must have been trained on ENV; a curriculum
+// champion plays its first task on ENV (the others are `tpg eval`'s).
+void narrow_to_env(tpg::AgentFile& f, const std::string& env_id, const std::string& policy) {
+  if (!f.config.curriculum.on()) {
+    if (f.config.env.id != env_id)
+      throw std::invalid_argument(fmt::format("{} was trained on {}, not {}", policy, f.config.env.id, env_id));
+    return;
+  }
+  std::string ids;
+  for (const tpg::EnvSpec& t : f.config.curriculum.tasks) {
+    if (t.id == env_id) {
+      f.config.env = t;
+      f.config.curriculum = {};
+      return;
+    }
+    ids += (ids.empty() ? "" : ", ") + t.id;
+  }
+  throw std::invalid_argument(fmt::format("{} was trained on the tasks {}, not {}", policy, ids, env_id));
 }
 
 // Plays episodes of `env_id` with a built-in policy: `act(obs, action, step)` fills the action for
@@ -581,7 +644,12 @@ int main(int argc, char** argv) {
     if (*train) return cmd_train(config_path, resume_dir, out, threads, seed, generations);
     if (*eval) {
       tpg::AgentFile f = tpg::read_agent_file(champion);
-      apply_env_params(f.config.env, env_params, champion);
+      if (f.config.curriculum.on()) {
+        for (tpg::EnvSpec& t : f.config.curriculum.tasks) apply_env_params(t, env_params, champion + " (" + t.id + ")");
+        f.config.env = f.config.curriculum.tasks.front();
+      } else {
+        apply_env_params(f.config.env, env_params, champion);
+      }
       return play_agent(f, episodes, eval_seed, json, memory_file);
     }
     if (*play) {
@@ -597,9 +665,8 @@ int main(int argc, char** argv) {
                                       " is idle, random, scripted or a CHAMPION file; there is no file '" + policy +
                                       "'");
         tpg::AgentFile f = tpg::read_agent_file(policy);
+        narrow_to_env(f, env_id, policy);
         apply_env_params(f.config.env, env_params, policy);
-        if (f.config.env.id != env_id)
-          throw std::invalid_argument(fmt::format("{} was trained on {}, not {}", policy, f.config.env.id, env_id));
         return render ? render_vizdoom_champion(f, play_episodes, play_seed, play_json, render_dir)
                       : play_agent(f, play_episodes, play_seed, play_json);
       }
@@ -622,9 +689,8 @@ int main(int argc, char** argv) {
                                                 walker ? "random, heuristic" : "random", policy));
       }
       tpg::AgentFile f = tpg::read_agent_file(policy);
+      narrow_to_env(f, env_id, policy);
       apply_env_params(f.config.env, env_params, policy);
-      if (f.config.env.id != env_id)
-        throw std::invalid_argument(fmt::format("{} was trained on {}, not {}", policy, f.config.env.id, env_id));
       if (render)
         return env_id == tpg::BipedalWalker::kId
                    ? render_champion_on<tpg::BipedalWalker>(f, play_episodes, play_seed, play_json, render_dir)

@@ -18,7 +18,7 @@ std::vector<TeamId> rank_roots(const Graph& g) {
   return roots;
 }
 
-std::uint32_t truncate_roots(Graph& g, double gap) {
+std::uint32_t truncate_roots(Graph& g, double gap, const std::vector<TeamId>& elites) {
   // Roots without a fitness (sub-teams orphaned since the evaluation, for example by hitchhiker
   // removal, or an absorbed SBBr team that became a root) are not ranked: they are evaluated in the
   // next generation (tpg-semantics.md section 4), so only evaluated roots face deletion.
@@ -28,8 +28,15 @@ std::uint32_t truncate_roots(Graph& g, double gap) {
   const auto n_del = static_cast<std::size_t>(std::floor(static_cast<double>(ranked.size()) * gap));
   const std::size_t keep = std::max<std::size_t>(1, ranked.size() - std::min(n_del, ranked.size()));
   // Decide the whole deletion list first, so that sub-teams orphaned now are not deleted with it.
-  for (std::size_t i = keep; i < ranked.size(); ++i) g.remove_team(ranked[i]);
-  return static_cast<std::uint32_t>(ranked.size() - keep);
+  // Elites (the per-task bests of a curriculum) are passed over: the next worse root goes instead,
+  // so the number deleted stays floor(R * gap).
+  std::vector<TeamId> doomed;
+  for (std::size_t i = ranked.size(); i-- > 0 && doomed.size() < ranked.size() - keep;)
+    if (std::find(elites.begin(), elites.end(), ranked[i]) == elites.end()) doomed.push_back(ranked[i]);
+  // Removed best first, as before elites existed: the order decides which ids are reused first.
+  std::reverse(doomed.begin(), doomed.end());
+  for (TeamId t : doomed) g.remove_team(t);
+  return static_cast<std::uint32_t>(doomed.size());
 }
 
 std::vector<TeamId> inject_phase_champions(Graph& g, const Graph& pop, std::uint32_t n) {

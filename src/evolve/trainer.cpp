@@ -16,6 +16,7 @@
 
 #include "tpg/eval/episode.hpp"
 #include "tpg/eval/summary.hpp"
+#include "tpg/evolve/curriculum.hpp"
 #include "tpg/evolve/selection.hpp"
 #include "tpg/version.hpp"
 
@@ -50,19 +51,23 @@ void return_stats(const Team& t, double& mean, double& sd) {
   sd = std::sqrt(sd / static_cast<double>(t.episodes.size()));
 }
 
-const char* log_header() {
-  return "generation,wall_s,cpu_s,evaluated,fit_min,fit_mean,fit_max,best_ever,champ_mean,champ_sd,"
+std::string log_header(bool curriculum) {
+  return std::string("generation,wall_s,cpu_s,evaluated,fit_min,fit_mean,fit_max,best_ever,champ_mean,champ_sd,"
          "champ_teams,champ_learners,champ_learners_bidding,champ_learners_winning,champ_inst_reach_all,"
          "champ_inst_reach_eff,champ_inst_exec_all,champ_inst_exec_eff,roots,teams,learners,"
          "hitchhikers_removed,deleted,children,population,phase,phase_generation,stall,sbb_best,sbb_teams,"
-         "sbb_learners,external_teams";
+         "sbb_learners,external_teams") +
+         (curriculum ? ",task,window,task_best,task_mean" : "");
 }
 
-std::string log_preamble() { return fmt::format("# tpg log.csv schema {}\n{}\n", kLogSchemaVersion, log_header()); }
+std::string log_preamble(bool curriculum) {
+  return fmt::format("# tpg log.csv schema {}\n{}\n", curriculum ? kCurriculumLogSchemaVersion : kLogSchemaVersion,
+                     log_header(curriculum));
+}
 
-std::string log_before(const std::filesystem::path& path, std::uint32_t generation) {
+std::string log_before(const std::filesystem::path& path, std::uint32_t generation, bool curriculum) {
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) return log_preamble();
+  if (!std::filesystem::exists(path, ec)) return log_preamble(curriculum);
   const std::string text = read_file(path);
   std::string kept;
   std::size_t columns = 0;  // of the file's own header (schema 1 logs have fewer)
@@ -98,7 +103,7 @@ std::string log_before(const std::filesystem::path& path, std::uint32_t generati
     next = gen + 1;
     kept += std::string(line) + "\n";
   }
-  return columns == 0 ? log_preamble() : kept;
+  return columns == 0 ? log_preamble(curriculum) : kept;
 }
 
 Trainer::Trainer(RunConfig config, std::filesystem::path out_dir, int threads)
@@ -128,7 +133,7 @@ Trainer::Trainer(RunConfig config, std::filesystem::path out_dir, int threads)
     initial_population(graph_, variation_, config_.seed);
   }
   write_file_atomic(out_dir_ / "config.toml", to_toml(config_));
-  write_file_atomic(out_dir_ / "log.csv", log_preamble());
+  write_file_atomic(out_dir_ / "log.csv", log_preamble(config_.curriculum.on()));
 }
 
 Trainer::Trainer(CheckpointData data, std::filesystem::path out_dir, int threads)
@@ -144,7 +149,7 @@ Trainer::Trainer(CheckpointData data, std::filesystem::path out_dir, int threads
       memory_chains_(std::move(data.memory_chains)) {
   init_common(threads);
   const auto log_path = out_dir_ / "log.csv";
-  write_file_atomic(log_path, log_before(log_path, generation_));
+  write_file_atomic(log_path, log_before(log_path, generation_, config_.curriculum.on()));
   load_top_agents();
 }
 
@@ -243,6 +248,16 @@ MemoryView Trainer::trace_view(std::vector<double>& cells, std::uint64_t index) 
 
 Policy Trainer::policy_for(TeamId root) const { return agent_policy(graph_, root, config_); }
 
+std::uint32_t Trainer::current_task() const {
+  const CurriculumConfig& c = config_.curriculum;
+  if (!c.on()) return 0;
+  return curriculum_task(config_.seed, static_cast<std::uint32_t>(c.tasks.size()), tpg_generations_ / c.tau);
+}
+
+const EnvSpec& Trainer::current_env() const {
+  return config_.curriculum.on() ? config_.curriculum.tasks[current_task()] : config_.env;
+}
+
 TeamId Trainer::champion() const {
   const std::vector<TeamId> ranked = rank_roots(graph_);
   return ranked.empty() ? kNoId : ranked.front();
@@ -279,7 +294,7 @@ void Trainer::evaluate(Graph& g, const std::vector<TeamId>& agents, const std::v
     double f = 0;
     for (std::uint32_t k = 0; k < e; ++k) {
       const EvalResult& r = results[a * e + k];
-      T.episodes.push_back(EpisodeRecord{0, jobs[a * e + k].seed, r.episode_return, r.length});
+      T.episodes.push_back(EpisodeRecord{jobs[a * e + k].task, jobs[a * e + k].seed, r.episode_return, r.length});
       f += r.episode_return;
     }
     f /= e;
@@ -302,13 +317,13 @@ std::uint32_t Trainer::remove_hitchhikers() {
   const std::vector<TeamId> roots = graph_.roots();
   std::set<std::pair<TeamId, LearnerId>> won;
   std::set<TeamId> visited;
-  auto runner = make_runner(config_.env);
+  auto runner = make_runner(current_env());
   for (std::size_t k = 0; k < roots.size(); ++k) {
     const TeamId r = roots[k];
     const Policy p = policy_for(r);
     RecordingTracer tr;
     EvalJob job;
-    job.env = config_.env;
+    job.env = current_env();
     job.seed = training_episode_seed(config_.seed, generation_, 0);
     job.max_steps = config_.frames;
     // With the memory on, each trace starts from a copy of the memory (trace_memory), never a chain.
@@ -420,6 +435,35 @@ GenerationStats Trainer::run_generation() {
   return st;
 }
 
+// Eqs 4.1-4.3 after a curriculum generation's evaluation: `evaluate` left each agent's mean game score
+// of this generation as its fitness; it joins the agent's record of the window (eq. 4.1), and then
+// every root's fitness becomes eq. 4.3 over the last R windows. The per-window bests are the elites.
+void Trainer::curriculum_step(const std::vector<TeamId>& evaluated, GenerationStats& st, std::vector<TeamId>& elites) {
+  const CurriculumConfig& cur = config_.curriculum;
+  st.task = current_task();
+  st.window = tpg_generations_ / cur.tau;
+  st.task_best = st.fit_max;
+  st.task_mean = st.fit_mean;
+  for (TeamId t : evaluated) {
+    Team& T = graph_.team(t);
+    double sum = 0;
+    for (const EpisodeRecord& e : T.episodes) sum += e.episode_return;
+    add_task_score(T, st.window, st.task, sum, static_cast<std::uint32_t>(T.episodes.size()), cur.R);
+  }
+  curriculum_fitness(graph_, graph_.roots(), st.window, cur, &elites);
+  if (evaluated.empty()) return;
+  double total = 0;
+  st.fit_min = std::numeric_limits<double>::infinity();
+  st.fit_max = kNegInf;
+  for (TeamId t : evaluated) {
+    const double f = graph_.team(t).fitness.value();
+    total += f;
+    st.fit_min = std::min(st.fit_min, f);
+    st.fit_max = std::max(st.fit_max, f);
+  }
+  st.fit_mean = total / static_cast<double>(evaluated.size());
+}
+
 // The training champion and its complexity over one traced episode (the first training seed).
 void Trainer::trace_champion(GenerationStats& st) {
   st.champion = champion();
@@ -429,12 +473,12 @@ void Trainer::trace_champion(GenerationStats& st) {
   const Policy p = policy_for(st.champion);
   RecordingTracer tr;
   EvalJob job;
-  job.env = config_.env;
+  job.env = current_env();
   job.seed = training_episode_seed(config_.seed, generation_, 0);
   job.max_steps = config_.frames;
   std::vector<double> cells = trace_memory();
   MemoryView view = trace_view(cells, 0);
-  make_runner(config_.env)->run_traced(p, job, tr, cells.empty() ? nullptr : &view);
+  make_runner(job.env)->run_traced(p, job, tr, cells.empty() ? nullptr : &view);
   st.champ = complexity(graph_, p, tr);
   st.trace_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -442,17 +486,23 @@ void Trainer::trace_champion(GenerationStats& st) {
 GenerationStats Trainer::run_tpg_generation() {
   GenerationStats st;
   st.generation = generation_;
+  const CurriculumConfig& cur = config_.curriculum;
   std::vector<TeamId> todo;
+  // In a curriculum every root plays every generation: a survivor's fitness is on another window's
+  // task, or on fewer encounters of this one (tpg-semantics.md section 6).
   for (TeamId r : graph_.roots())
-    if (config_.evo.reevaluate_survivors || !graph_.team(r).fitness) todo.push_back(r);
+    if (cur.on() || config_.evo.reevaluate_survivors || !graph_.team(r).fitness) todo.push_back(r);
   std::vector<EvalJob> slots(config_.evo.e);
   for (std::uint32_t k = 0; k < slots.size(); ++k) {
-    slots[k].env = config_.env;
+    slots[k].env = current_env();
+    slots[k].task = current_task();
     // Common random numbers: every agent of a generation sees the same e seeds.
     slots[k].seed = training_episode_seed(config_.seed, generation_, k);
     slots[k].max_steps = config_.frames;
   }
   evaluate(graph_, todo, slots, st);
+  std::vector<TeamId> elites;
+  if (cur.on()) curriculum_step(todo, st, elites);
   track_best(st, best_ever_, stall_);
   st.best_ever = best_ever_;
 
@@ -464,9 +514,9 @@ GenerationStats Trainer::run_tpg_generation() {
     hitchhikers_removed_ += st.hitchhikers_removed;
   }
   trace_champion(st);
-  if (st.champion != kNoId) write_champion();
+  if (st.champion != kNoId) write_champion(config_.top_k);
 
-  st.deleted = truncate_roots(graph_, config_.evo.gap);
+  st.deleted = truncate_roots(graph_, config_.evo.gap, elites);
   // Rampancy counts TPG generations only, as hitchhiker removal does (SBBr rows are another population's).
   refill(graph_, variation_, Purpose::kMutation, config_.evo.population, tpg_generations_, st);
   ++tpg_generations_;
@@ -594,16 +644,19 @@ void Trainer::run(const std::atomic<bool>* stop, const std::function<void(const 
 }
 
 void Trainer::append_log(const GenerationStats& s) const {
+  std::string row =
+      fmt::format("{},{:.3f},{:.3f},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},", s.generation,
+                  s.wall_s, s.cpu_s, s.evaluated, s.fit_min, s.fit_mean, s.fit_max, s.best_ever, s.champ_mean,
+                  s.champ_sd, s.champ.teams, s.champ.learners, s.champ.learners_bidding, s.champ.learners_winning,
+                  s.champ.inst_reach_all, s.champ.inst_reach_eff, s.champ.inst_exec_all, s.champ.inst_exec_eff,
+                  s.roots, s.teams, s.learners, s.hitchhikers_removed, s.deleted, s.children) +
+      fmt::format("{},{},{},{},{},{},{},{}", s.sbb_row ? "sbbr" : "tpg", s.phase, s.phase_generation, s.stall,
+                  s.sbb_best, s.sbb_teams, s.sbb_learners, s.external_teams);
+  // Curriculum runs (log schema 3): the task in play and its game scores.
+  if (config_.curriculum.on()) row += fmt::format(",{},{},{},{}", s.task, s.window, s.task_best, s.task_mean);
   // One write and an fsync per row: an interrupted run leaves at most one partial last line, which
   // resuming drops (log_before).
-  append_file_synced(out_dir_ / "log.csv", fmt::format("{},{:.3f},{:.3f},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},", s.generation,
-                     s.wall_s, s.cpu_s, s.evaluated, s.fit_min, s.fit_mean, s.fit_max, s.best_ever, s.champ_mean,
-                     s.champ_sd, s.champ.teams, s.champ.learners, s.champ.learners_bidding, s.champ.learners_winning,
-                     s.champ.inst_reach_all, s.champ.inst_reach_eff, s.champ.inst_exec_all, s.champ.inst_exec_eff,
-                     s.roots, s.teams, s.learners, s.hitchhikers_removed, s.deleted, s.children) +
-                                                fmt::format("{},{},{},{},{},{},{},{}\n", s.sbb_row ? "sbbr" : "tpg",
-                                                            s.phase, s.phase_generation, s.stall, s.sbb_best,
-                                                            s.sbb_teams, s.sbb_learners, s.external_teams));
+  append_file_synced(out_dir_ / "log.csv", row + "\n");
 }
 
 CheckpointData Trainer::checkpoint_data() const {

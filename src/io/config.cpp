@@ -86,7 +86,12 @@ constexpr std::string_view kKeys[] = {"profile",
                                       "memory_alpha",
                                       "memory_beta",
                                       "memory_chains",
-                                      "env_params"};
+                                      "tau",
+                                      "R",
+                                      "curriculum_missing",
+                                      "top_k",
+                                      "env_params",
+                                      "tasks"};
 
 constexpr std::array<std::string_view, 4> kPresetNames{"pytpg", "thesis-text", "full", "memory"};
 
@@ -254,6 +259,7 @@ class Reader {
     read_env(c.env);
     get_enum("periodic_inputs", {PeriodicInputs::kNone, PeriodicInputs::kHarness, PeriodicInputs::kText},
              c.env.periodic_inputs);
+    read_curriculum(c);
     get_u32("frames", c.frames, 0, "a non-negative integer (0 = the environment's time limit)");
     read_seed(c.seed);
     get_u32("checkpoint_every", c.checkpoint_every, 0, "a non-negative integer (0 = only at the end)");
@@ -311,6 +317,7 @@ class Reader {
     get_double("memory_alpha", m.alpha, "a number in [0, 1]", [](double v) { return v >= 0 && v <= 1; });
     get_double("memory_beta", m.beta, "a number >= 0", [](double v) { return v >= 0 && v < 1e6; });
     get_u32("memory_chains", m.chains, 1, "an integer in [1, 65536]", 65536);
+    get_u32("top_k", c.top_k, 1, "an integer in [1, 1000] (the top agents written to RUN/top/)", 1000);
 
     check_relations(c);
     return c;
@@ -441,47 +448,98 @@ class Reader {
   }
 
   void read_env(EnvSpec& env) const {
-    if (const toml::node* n = find("env")) {
-      const std::string_view expect = "a Gymnasium id string such as \"CartPole-v1\"";
-      if (!n->is_string()) wrong_type("env", *n, expect);
-      const std::string& id = n->as_string()->get();
-      if (!is_env_id(id)) {
-        const std::vector<std::string> ids = env_ids();
-        std::string msg =
-            fmt::format("key 'env' = {} is not a known environment; expected one of {}", quote(id), join_quoted(ids));
-        if (auto s = closest(id, ids)) msg += fmt::format("; did you mean {}?", quote(*s));
-        fail(msg);
+    if (const toml::node* n = find("env")) read_env_id(*n, "env", env);
+    if (const toml::node* n = find("env_params")) read_env_params(*n, "env_params", env);
+  }
+
+  // Names are the environment's business (make_env checks them); here only the values' types.
+  void read_env_params(const toml::node& n, const std::string& where, EnvSpec& env) const {
+    const auto* t = n.as_table();
+    if (!t) wrong_type(where, n, "a table of numbers, e.g. [env_params] g = 10.0");
+    for (auto&& [k, v] : *t) {
+      const std::string key = where + "." + std::string(k.str());
+      if (is_named_env_param(k.str())) {
+        // A parameter whose values are names (BipedalWalker's physics = "2.3" or "2.4.1").
+        const std::string expect = "one of " + named_env_param_choices(k.str());
+        const auto* s = v.as_string();
+        if (!s) wrong_type(key, v, expect);
+        const auto code = named_env_param_code(k.str(), s->get());
+        if (!code) out_of_range(key, render(v), expect);
+        env.params[std::string(k.str())] = *code;
+        continue;
       }
-      env.id = id;
+      const std::string_view expect = "a finite number";
+      double x = 0;
+      if (const auto* f = v.as_floating_point())
+        x = f->get();
+      else if (const auto* i = v.as_integer())
+        x = static_cast<double>(i->get());
+      else
+        wrong_type(key, v, expect);
+      if (!std::isfinite(x)) out_of_range(key, render(v), expect);
+      env.params[std::string(k.str())] = x;
     }
-    // Names are the environment's business (make_env checks them); here only the values' types.
-    if (const toml::node* n = find("env_params")) {
-      const auto* t = n->as_table();
-      if (!t) wrong_type("env_params", *n, "a table of numbers, e.g. [env_params] g = 10.0");
-      for (auto&& [k, v] : *t) {
-        const std::string key = "env_params." + std::string(k.str());
-        if (is_named_env_param(k.str())) {
-          // A parameter whose values are names (BipedalWalker's physics = "2.3" or "2.4.1").
-          const std::string expect = "one of " + named_env_param_choices(k.str());
-          const auto* s = v.as_string();
-          if (!s) wrong_type(key, v, expect);
-          const auto code = named_env_param_code(k.str(), s->get());
-          if (!code) out_of_range(key, render(v), expect);
-          env.params[std::string(k.str())] = *code;
-          continue;
-        }
-        const std::string_view expect = "a finite number";
-        double x = 0;
-        if (const auto* f = v.as_floating_point())
-          x = f->get();
-        else if (const auto* i = v.as_integer())
-          x = static_cast<double>(i->get());
-        else
-          wrong_type(key, v, expect);
-        if (!std::isfinite(x)) out_of_range(key, render(v), expect);
-        env.params[std::string(k.str())] = x;
+  }
+
+  // The curriculum (thesis 4.3): `tasks` is an array of tables {env = "...", env_params = {...}}; it
+  // replaces the top-level env / env_params, and c.env becomes the first task (whose spaces every
+  // task must share, checked by check_env_params where the environments are built).
+  void read_curriculum(RunConfig& c) const {
+    CurriculumConfig& k = c.curriculum;
+    const toml::node* n = find("tasks");
+    const std::string_view expect =
+        "a non-empty array of tables, each {env = \"<id>\", env_params = {...}} (env_params optional)";
+    if (n) {
+      const auto* a = n->as_array();
+      if (!a || a->empty()) wrong_type("tasks", *n, expect);
+      if (a->size() > 64) out_of_range("tasks", fmt::format("an array of {} tasks", a->size()), "at most 64 tasks");
+      if (find("env")) fail("keys 'env' and 'tasks' are both set; expected one of them (a curriculum names its environments in 'tasks')");
+      if (find("env_params"))
+        fail("keys 'env_params' and 'tasks' are both set; expected each task's parameters in its own env_params");
+      for (std::size_t i = 0; i < a->size(); ++i) {
+        const std::string key = fmt::format("tasks[{}]", i);
+        const auto* t = (*a)[i].as_table();
+        if (!t) wrong_type(key, (*a)[i], expect);
+        for (auto&& [tk, tv] : *t)
+          if (tk.str() != "env" && tk.str() != "env_params")
+            fail(fmt::format("unknown key '{}.{}'; a task has the keys 'env' and 'env_params'", key, tk.str()));
+        EnvSpec spec;
+        const toml::node* id = t->get("env");
+        if (!id) fail(fmt::format("key '{}.env' is missing; expected a Gymnasium id string", key));
+        read_env_id(*id, key + ".env", spec);
+        if (const toml::node* params = t->get("env_params")) read_env_params(*params, key + ".env_params", spec);
+        spec.periodic_inputs = c.env.periodic_inputs;
+        k.tasks.push_back(std::move(spec));
       }
+      c.env = k.tasks.front();
     }
+    const bool on = k.on();
+    auto only_with_tasks = [&](std::string_view key) {
+      if (!on && find(key))
+        fail(fmt::format("key '{}' is set, but the config has no 'tasks'; expected it only in a curriculum run "
+                         "(thesis 4.3)",
+                         key));
+    };
+    only_with_tasks("tau");
+    only_with_tasks("R");
+    only_with_tasks("curriculum_missing");
+    get_u32("tau", k.tau, 1, "an integer in [1, 1000000] (generations per task)", 1000000);
+    get_u32("R", k.R, 1, "an integer in [1, 1000] (the windows eq. 4.3 sums over)", 1000);
+    get_enum("curriculum_missing", {CurriculumMissing::kMean, CurriculumMissing::kZero}, k.missing);
+  }
+
+  void read_env_id(const toml::node& n, const std::string& key, EnvSpec& env) const {
+    const std::string_view expect = "a Gymnasium id string such as \"CartPole-v1\"";
+    if (!n.is_string()) wrong_type(key, n, expect);
+    const std::string& id = n.as_string()->get();
+    if (!is_env_id(id)) {
+      const std::vector<std::string> ids = env_ids();
+      std::string msg =
+          fmt::format("key '{}' = {} is not a known environment; expected one of {}", key, quote(id), join_quoted(ids));
+      if (auto s = closest(id, ids)) msg += fmt::format("; did you mean {}?", quote(*s));
+      fail(msg);
+    }
+    env.id = id;
   }
 
   void read_ops(std::vector<std::string>& ops, Profile profile) const {
@@ -574,6 +632,11 @@ class Reader {
           "key 'G_sbb' = {} is not allowed with algorithm = \"{}\"; expected 0 (intermittent SBBr phases feed a "
           "TPG population: TPGr+SBBr is algorithm = \"tpg\" with G_sbb > 0)",
           p.G_sbb, to_string(c.algorithm)));
+    if (p.G_sbb > 0 && c.curriculum.on())
+      fail(fmt::format(
+          "keys 'G_sbb' = {} and 'tasks' are both set; expected G_sbb = 0 in a curriculum run (SBBr phases and the "
+          "multi-task curriculum are not combined: the thesis uses them in separate studies, chapters 5 and 6)",
+          p.G_sbb));
     if (p.G_sbb > 0 && p.n_sbb > p.N)
       out_of_range("n_sbb", shown("n_sbb", p.n_sbb),
                    fmt::format("an integer in [1, N] (N = {}): the phase's best n_sbb of its N teams", p.N));
@@ -627,14 +690,44 @@ RunConfig parse_config(const std::string& toml_text, const std::string& source, 
   }
   RunConfig c = Reader(root, source).read();
   fill_env_param_defaults(c.env, origin == ConfigOrigin::kRecorded);
+  for (EnvSpec& t : c.curriculum.tasks) fill_env_param_defaults(t, origin == ConfigOrigin::kRecorded);
   return c;
 }
 
+namespace {
+
+bool same_spaces(const EnvInfo& a, const EnvInfo& b) {
+  return a.observation.dim == b.observation.dim && a.action.kind == b.action.kind && a.action.dim == b.action.dim &&
+         a.action.n == b.action.n && a.action.low == b.action.low && a.action.high == b.action.high;
+}
+
+}  // namespace
+
 void check_env_params(const RunConfig& c, const std::string& source) {
-  try {
-    env_info(c.env);
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(fmt::format("{}: key 'env_params': {}", source, e.what()));
+  if (!c.curriculum.on()) {
+    try {
+      env_info(c.env);
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(fmt::format("{}: key 'env_params': {}", source, e.what()));
+    }
+    return;
+  }
+  // A curriculum's tasks share one observation size and one action space (thesis 5.1: for ViZDoom the
+  // six-button union, each task's own buttons masked by its environment); the first task sets them.
+  const auto& tasks = c.curriculum.tasks;
+  std::vector<EnvInfo> infos;
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    try {
+      infos.push_back(env_info(tasks[i]));
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError(fmt::format("{}: key 'tasks[{}].env_params' ({}): {}", source, i, tasks[i].id, e.what()));
+    }
+    if (!same_spaces(infos[i], infos[0]))
+      throw ConfigError(fmt::format(
+          "{}: key 'tasks[{}]' ({}) has observations of {} values and actions {}, but tasks[0] ({}) has {} and {}; "
+          "expected every task of a curriculum to share one observation size and one action space",
+          source, i, tasks[i].id, infos[i].observation.dim, infos[i].action.describe(), tasks[0].id,
+          infos[0].observation.dim, infos[0].action.describe()));
   }
 }
 
@@ -648,9 +741,10 @@ RunConfig load_config(const std::filesystem::path& path) {
   }
   const RunConfig c = parse_config(text, source);
   // A run's config names its environment: an empty file must not silently train CartPole-v1.
-  if (!toml::parse(text, source).contains("env"))
+  const toml::table root = toml::parse(text, source);
+  if (!root.contains("env") && !root.contains("tasks"))
     throw ConfigError(fmt::format("{}: key 'env' is missing; expected a Gymnasium id string such as \"CartPole-v1\" "
-                                  "(one of {})",
+                                  "(one of {}), or 'tasks' for a curriculum",
                                   source, join_quoted(env_ids())));
   check_env_params(c, source);
   return c;
@@ -671,7 +765,7 @@ std::string to_toml(const RunConfig& c) {
   line("profile", s(to_string(c.profile)));
   line("algorithm", s(to_string(c.algorithm)));
   line("action", s(to_string(c.action)));
-  line("env", quote(c.env.id));
+  if (!c.curriculum.on()) line("env", quote(c.env.id));
   line("periodic_inputs", quote(std::string(to_string(c.env.periodic_inputs))));
   line("frames", u(c.frames));
   line("seed", u(c.seed));
@@ -741,9 +835,30 @@ std::string to_toml(const RunConfig& c) {
     line("memory_chains", u(m.chains));
   }
 
-  // A table header captures every key after it, so the table goes last.
-  out += "\n# Environment parameters (checked by the environment)\n[env_params]\n";
-  for (const auto& [k, v] : c.env.params) line(toml_key(k), is_named_env_param(k) ? quote(env_param_text(k, v)) : d(v));
+  if (c.curriculum.on()) {
+    out += "\n# Multi-task curriculum (thesis 4.3, eqs 4.1-4.3): a task every tau generations, fitness over the last R\n";
+    line("tau", u(c.curriculum.tau));
+    line("R", u(c.curriculum.R));
+    line("curriculum_missing", s(to_string(c.curriculum.missing)));
+  }
+  if (c.top_k != 5) line("top_k", u(c.top_k));
+
+  auto params = [&](const EnvSpec& e) {
+    for (const auto& [k, v] : e.params) line(toml_key(k), is_named_env_param(k) ? quote(env_param_text(k, v)) : d(v));
+  };
+  // A table header captures every key after it, so the tables go last.
+  if (!c.curriculum.on()) {
+    out += "\n# Environment parameters (checked by the environment)\n[env_params]\n";
+    params(c.env);
+    return out;
+  }
+  out += "\n# The curriculum's tasks (one observation size and action space)\n";
+  for (const EnvSpec& t : c.curriculum.tasks) {
+    out += "[[tasks]]\n";
+    line("env", quote(t.id));
+    out += "[tasks.env_params]\n";
+    params(t);
+  }
   return out;
 }
 
@@ -805,6 +920,16 @@ const char* to_string(DistinctActions d) {
       return "initial";
     case DistinctActions::kKept:
       return "kept";
+  }
+  return "?";
+}
+
+const char* to_string(CurriculumMissing m) {
+  switch (m) {
+    case CurriculumMissing::kMean:
+      return "mean";
+    case CurriculumMissing::kZero:
+      return "zero";
   }
   return "?";
 }

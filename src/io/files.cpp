@@ -173,6 +173,12 @@ json teams_json(const Graph& g) {
                      {"fitness", T.fitness ? number(*T.fitness) : json(nullptr)},
                      {"episodes", eps},
                      {"external", T.external}});
+    // Curriculum runs only, so other runs' files stay as they were.
+    if (!T.task_scores.empty()) {
+      json scores = json::array();
+      for (const TaskScore& s : T.task_scores) scores.push_back({s.window, s.task, number(s.sum), s.count});
+      teams.back()["task_scores"] = scores;
+    }
   }
   return teams;
 }
@@ -260,6 +266,19 @@ void graph_from(const Field& doc, Graph& g, bool gp, bool sbb) {
       T.episodes.push_back(EpisodeRecord{e[0].u32(), e[1].u64(), e[2].number(), e[3].u32()});
     }
     T.external = j.at("external").boolean();
+    if (j.has("task_scores")) {
+      const Field ts = j.at("task_scores");
+      const std::size_t n_ts = ts.array("an array of [window, task, sum, count]");
+      for (std::size_t i = 0; i < n_ts; ++i) {
+        const Field e = ts[i];
+        e.array("a task score [window, task, sum, count]", 4);
+        TaskScore s{e[0].u32(), e[1].u32(0, 63), e[2].number(), e[3].u32()};
+        if (i > 0 && s.window <= T.task_scores.back().window)
+          e.fail(fmt::format("has window {} after window {}; expected windows in increasing order", s.window,
+                             T.task_scores.back().window));
+        T.task_scores.push_back(s);
+      }
+    }
     try {
       g.place_team(id, std::move(T));
     } catch (const std::invalid_argument& e) {
@@ -568,6 +587,13 @@ std::string agent_file_json(const AgentFile& f, const EnvInfo& env) {
                 {"action_space", action_space_json(env.action)},
                 {"max_episode_steps", env.max_episode_steps},
                 {"frames", f.config.frames}};
+  // A curriculum agent (thesis 4.3): the tasks it was trained on, in the config's order (informative:
+  // config_toml is what a reader builds them from, and they are checked against it).
+  if (f.config.curriculum.on()) {
+    json tasks = json::array();
+    for (const EnvSpec& t : f.config.curriculum.tasks) tasks.push_back(t.id);
+    doc["tasks"] = tasks;
+  }
   doc["algorithm"] = to_string(f.config.algorithm);
   doc["action"] = to_string(f.config.action);
   doc["ops"] = f.config.ops;
@@ -625,6 +651,12 @@ AgentFile parse_agent_file(const std::string& text, const std::string& file) {
   if (wrappers.v != observation_wrappers_json(f.config.env))
     wrappers.fail(fmt::format("= {} disagrees with config_toml (periodic_inputs = \"{}\")", wrappers.shown(),
                               to_string(f.config.env.periodic_inputs)));
+  if (f.config.curriculum.on() || d.has("tasks")) {
+    json ids = json::array();
+    for (const EnvSpec& t : f.config.curriculum.tasks) ids.push_back(t.id);
+    const Field tasks = d.at("tasks");
+    if (tasks.v != ids) tasks.fail(fmt::format("= {} disagrees with config_toml (tasks {})", tasks.shown(), ids.dump()));
+  }
   graph_from(d, f.graph, f.config.algorithm == Algorithm::kGp, false);
   if (!f.graph.is_root(f.root)) root.fail(fmt::format("= {} is not a root team of the file", f.root));
   const EnvInfo env = env_info(f.config.env);
@@ -763,6 +795,19 @@ CheckpointData parse_checkpoint(const std::string& text, const std::string& file
   if (c.config.memory.scope == MemoryScope::kPopulation)
     c.memory_chains = chains_from(d.at("memory_chains"), c.config.memory.chains, c.config.memory.columns,
                                   c.config.evo.prog_regs);
+  // Task ids index the config's tasks (a run without a curriculum has task 0 only).
+  const std::size_t tasks = std::max<std::size_t>(1, c.config.curriculum.tasks.size());
+  for (TeamId t : c.graph.team_ids()) {
+    const Team& T = c.graph.team(t);
+    for (const TaskScore& s : T.task_scores)
+      if (s.task >= tasks)
+        throw FileError(fmt::format("{}: team {} has a task score of task {}, but the config has {} task(s)", file, t,
+                                    s.task, tasks));
+    for (const EpisodeRecord& e : T.episodes)
+      if (e.task >= tasks)
+        throw FileError(fmt::format("{}: team {} has an episode of task {}, but the config has {} task(s)", file, t,
+                                    e.task, tasks));
+  }
   const EnvInfo env = env_info(c.config.env);
   check_actions(c.graph, c.config, env, file);
   compile_all(c.graph, c.config, env);

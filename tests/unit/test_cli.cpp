@@ -127,6 +127,40 @@ TEST(Cli, TrainEvalPlayInspect) {
   fs::remove_all(dir);
 }
 
+// A curriculum (thesis 4.3) as a user runs one: train, then `tpg eval` reports every task on the same
+// seeds, `tpg play` plays the task named on the command line, and a task outside it is refused.
+TEST(Cli, CurriculumTrainsAndEvalReportsEveryTask) {
+  const fs::path dir = temp("curriculum");
+  fs::create_directories(dir);
+  write(dir / "c.toml",
+        "N = 10\nG = 4\ne = 2\ntau = 2\nframes = 50\nseed = 5\nprog_maxInit = 8\nactProg_maxInit = 8\n"
+        "[[tasks]]\nenv = \"Pendulum-v1\"\nenv_params = { g = 10.0 }\n"
+        "[[tasks]]\nenv = \"Pendulum-v1\"\nenv_params = { g = 2.0 }\n");
+  ASSERT_EQ(run("train " + (dir / "c.toml").string() + " --out " + (dir / "run").string()).status, 0);
+  const std::string champ = (dir / "run" / "champion.json").string();
+  Output o = run("eval " + champ + " --episodes 3 --seed 1");
+  ASSERT_EQ(o.status, 0) << o.text;
+  EXPECT_NE(o.text.find("task 0: Pendulum-v1 (g=10)"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("task 1: Pendulum-v1 (g=2)"), std::string::npos) << o.text;
+  o = run("eval " + champ + " --episodes 3 --seed 1 --json");
+  ASSERT_EQ(o.status, 0) << o.text;
+  const auto j = nlohmann::json::parse(o.text);
+  ASSERT_EQ(j["tasks"].size(), 2u);
+  EXPECT_EQ(j["tasks"][1]["env"], "Pendulum-v1");
+  EXPECT_EQ(j["tasks"][1]["returns"].size(), 3u);
+  // Two gravities, one agent: the scores differ.
+  EXPECT_NE(j["tasks"][0]["returns"], j["tasks"][1]["returns"]);
+  // `tpg play` plays the first task with that id, and its summary is eval's task 0.
+  o = run("play Pendulum-v1 --policy " + champ + " --episodes 3 --seed 1 --json");
+  ASSERT_EQ(o.status, 0) << o.text;
+  EXPECT_EQ(nlohmann::json::parse(o.text)["returns"], j["tasks"][0]["returns"]);
+  o = run("play CartPole-v1 --policy " + champ);
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.text.find("was trained on the tasks Pendulum-v1, Pendulum-v1, not CartPole-v1"), std::string::npos)
+      << o.text;
+  fs::remove_all(dir);
+}
+
 TEST(Cli, SigintCheckpointsAndResumeMatchesAnUninterruptedRun) {
   const fs::path dir = temp("sigint");
   fs::create_directories(dir);

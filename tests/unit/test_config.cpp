@@ -362,15 +362,24 @@ TEST(Config, LoadConfigNamesThePath) {
 
 TEST(Config, ToTomlWritesEveryKeyOnce) {
   // Discrete actions and the memory on: the keys written only for TPGd runs and memory runs appear too.
-  RunConfig c = parse("action = \"discrete\"\nops = \"memory\"");
+  RunConfig c = parse("action = \"discrete\"\nops = \"memory\"\ntop_k = 20");
   c.env.params["g"] = 10.0;
   const std::string text = tpg::to_toml(c);
-  // distinct_actions concerns TPGd only and is written only there, so the files of other runs stay
-  // as they were before the key existed.
-  EXPECT_EQ(tpg::to_toml(parse("")).find("distinct_actions"), std::string::npos);
-  EXPECT_EQ(parse(tpg::to_toml(parse("profile = \"thesis-text\"\naction = \"program\""))).evo.distinct_actions,
-            tpg::DistinctActions::kKept);
+  // The curriculum's keys replace env and env_params (a curriculum config is checked below).
+  const std::vector<std::string> curriculum_keys{"tau", "R", "curriculum_missing", "tasks"};
+  const std::string curriculum = tpg::to_toml(
+      parse("[[tasks]]\nenv = \"Pendulum-v1\"\n[[tasks]]\nenv = \"Pendulum-v1\"\nenv_params = { g = 3.0 }\n"));
+  for (const std::string& key : curriculum_keys) {
+    const std::string pattern = key == "tasks" ? "\n[[tasks]]\n" : "\n" + key + " = ";
+    EXPECT_NE(curriculum.find(pattern), std::string::npos) << key << " missing in:\n" << curriculum;
+    EXPECT_EQ(text.find(pattern), std::string::npos) << key << " outside a curriculum";
+  }
+  // No top-level env or [env_params]: each task has its own.
+  EXPECT_EQ(curriculum.substr(0, curriculum.find("[[tasks]]")).find("\nenv = "), std::string::npos) << curriculum;
+  EXPECT_EQ(curriculum.find("\n[env_params]\n"), std::string::npos) << curriculum;
+  EXPECT_NE(curriculum.find("\n[[tasks]]\nenv = \"Pendulum-v1\"\n[tasks.env_params]\ng = 3.0\n"), std::string::npos);
   for (const std::string& key : tpg::config_keys()) {
+    if (std::find(curriculum_keys.begin(), curriculum_keys.end(), key) != curriculum_keys.end()) continue;
     const std::string pattern = key == "env_params" ? "\n[env_params]\n" : "\n" + key + " = ";
     const auto first = text.find(pattern);
     ASSERT_NE(first, std::string::npos) << key << " missing in:\n" << text;

@@ -16,8 +16,9 @@ std::vector<TeamId> rank_roots(const Graph& g);
 /// evaluation in the next generation (the best root, the elite, always survives since gap < 1).
 /// Deleting a root releases learners nothing else holds; sub-teams left without an incoming pointer
 /// become roots again and keep the fitness they had as roots (thesis 2.6.1). Returns how many roots
-/// were deleted.
-std::uint32_t truncate_roots(Graph& g, double gap);
+/// were deleted. `elites` (a curriculum's per-task bests, tpg-semantics.md section 4) are never
+/// deleted: the next worse roots are, so the count stays the same.
+std::uint32_t truncate_roots(Graph& g, double gap, const std::vector<TeamId>& elites = {});
 
 /// Algorithm 9's GetFittest and the injection of tpg-semantics.md section 5: copies the n best
 /// evaluated roots of an SBBr phase's population `pop` (rank_roots order) into `g` as external teams,

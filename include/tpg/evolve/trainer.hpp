@@ -43,6 +43,10 @@ struct GenerationStats {
   std::uint32_t sbb_teams = 0;         ///< SBBr-origin teams in the TPG population (Figure 6.5)
   std::uint32_t sbb_learners = 0;      ///< SBBr-origin learners held by those or other TPG teams
   std::uint32_t external_teams = 0;    ///< SBBr champions currently offered as pointer targets
+  // Curriculum runs (thesis 4.3): fit_* are then eq. 4.3's fitness; the game scores are these.
+  std::uint32_t task = 0;    ///< index into the config's tasks
+  std::uint32_t window = 0;  ///< curriculum window (TPG generation / tau)
+  double task_best = 0, task_mean = 0;  ///< best and mean game score (mean over e episodes) this generation
 };
 
 class Trainer {
@@ -66,6 +70,11 @@ class Trainer {
   /// Best root by training fitness (ties: older first).
   TeamId champion() const;
   const EnvInfo& env() const { return env_; }
+  /// The environment the current TPG generation plays: the config's env, or in a curriculum the task
+  /// of the current window (tasks[current_task()]).
+  const EnvSpec& current_env() const;
+  /// The current window's task (0 without a curriculum).
+  std::uint32_t current_task() const;
   const VariationContext& variation() const { return variation_; }
 
   /// The SBBr phase state (phase count, the running phase's population and champion).
@@ -103,6 +112,9 @@ class Trainer {
   void refill(Graph& g, const VariationContext& v, Purpose purpose, PopulationMode mode,
               std::uint32_t population_generation, GenerationStats& st);
   void trace_champion(GenerationStats& st);
+  /// A curriculum generation after evaluation: records eq. 4.1's scores, sets eq. 4.3's fitness of
+  /// every root, fills the curriculum columns of `st` and returns the per-window elites.
+  void curriculum_step(const std::vector<TeamId>& evaluated, GenerationStats& st, std::vector<TeamId>& elites);
   void count_sbb_material(GenerationStats& st) const;
   GenerationStats run_tpg_generation();
   GenerationStats run_sbb_generation();
@@ -141,15 +153,15 @@ class Trainer {
   std::vector<AgentFile> top_;  ///< the last ranking's best roots (write_champion), config left empty
 };
 
-/// The log.csv header (schema kLogSchemaVersion).
-const char* log_header();
+/// The log.csv header (schema kLogSchemaVersion; with `curriculum`, kCurriculumLogSchemaVersion).
+std::string log_header(bool curriculum = false);
 /// The first two lines of a log.csv: the schema comment and the header.
-std::string log_preamble();
+std::string log_preamble(bool curriculum = false);
 /// The log at `path` cut before the row of `generation`: the preamble and the complete rows of
 /// generations 0..generation-1. A partial last line (an interrupted append) and later rows are dropped;
 /// a missing file gives the preamble alone; a row that is not a log row throws a FileError naming the
 /// file and line.
-std::string log_before(const std::filesystem::path& path, std::uint32_t generation);
+std::string log_before(const std::filesystem::path& path, std::uint32_t generation, bool curriculum = false);
 
 /// Mean and population SD of a team's episode returns.
 void return_stats(const Team& t, double& mean, double& sd);

@@ -40,6 +40,18 @@ struct EpisodeRecord {
   bool operator==(const EpisodeRecord&) const = default;
 };
 
+/// An agent's game score over one curriculum window (thesis 4.3): the sum and the count of its
+/// episode returns on the window's task, so f(i, S) of eq. 4.1 = sum / count. Only curriculum runs
+/// have them; a root keeps the last R windows' (tpg-semantics.md section 6).
+struct TaskScore {
+  std::uint32_t window = 0;  ///< curriculum window (TPG generation / tau)
+  std::uint32_t task = 0;    ///< index into the config's tasks
+  double sum = 0.0;
+  std::uint32_t count = 0;
+  double mean() const { return count ? sum / count : 0.0; }
+  bool operator==(const TaskScore&) const = default;
+};
+
 enum class ActionType : std::uint8_t {
   kAtomic,   ///< a discrete atomic action (TPGd)
   kProgram,  ///< an action program emitting a real vector (TPGr); atomic in the TPGr sense
@@ -65,6 +77,7 @@ struct Team {
   GenomeMeta meta;
   std::optional<double> fitness;  ///< mean return over `episodes`; empty = not evaluated
   std::vector<EpisodeRecord> episodes;
+  std::vector<TaskScore> task_scores;  ///< curriculum runs: the last R windows, oldest first
   bool external = false;      ///< an injected SBBr team: not a root, exempt from selection
   std::uint32_t in_refs = 0;  ///< derived: number of live learners pointing at this team
 };

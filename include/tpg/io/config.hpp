@@ -95,11 +95,29 @@ struct MemoryConfig {
   bool operator==(const MemoryConfig&) const = default;
 };
 
+/// How eq. 4.3 counts a window of the last R that an agent did not play (it was born later):
+/// kMean = as the mean of its F over the windows it played (the default; docs/semantics.md), kZero
+/// = as 0 (the literal sum, under which a child can hardly outrank an agent that played all R).
+enum class CurriculumMissing : std::uint8_t { kMean, kZero };
+
+/// The multi-task curriculum (thesis 4.3, eqs 4.1-4.3; tpg-semantics.md section 6). With tasks, a
+/// task is drawn every tau TPG generations without replacement (the pool refilled when empty), every
+/// root plays every generation, and fitness is eq. 4.3 over the last R windows.
+struct CurriculumConfig {
+  std::vector<EnvSpec> tasks;  ///< empty = a single-task run on RunConfig::env
+  std::uint32_t tau = 5;
+  std::uint32_t R = 3;
+  CurriculumMissing missing = CurriculumMissing::kMean;
+  bool on() const { return !tasks.empty(); }
+  bool operator==(const CurriculumConfig&) const = default;
+};
+
 /// Everything a run needs; `tpg train` writes it back resolved (every default filled in).
 struct RunConfig {
   Profile profile = Profile::kPytpg;
   Algorithm algorithm = Algorithm::kTpg;
   ActionKind action = ActionKind::kProgram;
+  /// The environment; in a curriculum run, the first task (all tasks share its spaces).
   EnvSpec env{"CartPole-v1", {}};
   std::uint32_t frames = 0;      ///< per-episode step cap; 0 = the environment's time limit
   std::vector<std::string> ops;  ///< resolved op names (a preset name in the file expands here)
@@ -108,6 +126,8 @@ struct RunConfig {
   std::uint32_t checkpoint_every = 10;  ///< generations between checkpoints; 0 = only at the end / on signal
   EvolutionParams evo{};
   MemoryConfig memory{};
+  CurriculumConfig curriculum{};
+  std::uint32_t top_k = 5;  ///< how many top agents RUN/top/ holds (thesis 6.4.2: 5; chapter 5: 20)
   bool operator==(const RunConfig&) const = default;
 };
 
@@ -136,6 +156,7 @@ const char* to_string(RegisterMode r);
 const char* to_string(MutationLoop m);
 const char* to_string(DistinctActions d);
 const char* to_string(Profile p);
+const char* to_string(CurriculumMissing m);
 
 /// Op-set presets of tpg-semantics.md section 1 ("pytpg", "thesis-text", "full", "memory").
 /// Throws ConfigError for an unknown preset name.

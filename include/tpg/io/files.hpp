@@ -24,6 +24,8 @@ class FileError : public std::runtime_error {
 inline constexpr int kChampionFormatVersion = 1;
 inline constexpr int kCheckpointFormatVersion = 2;
 inline constexpr int kLogSchemaVersion = 2;
+/// Curriculum runs' log.csv: schema 2's columns and task, window, task_best, task_mean (docs/files.md).
+inline constexpr int kCurriculumLogSchemaVersion = 3;
 
 /// One agent with everything needed to replay it: `tpg eval CHAMPION` needs nothing else.
 struct AgentFile {

@@ -26,6 +26,7 @@ enum class Purpose : std::uint32_t {
   kSbbMutation = 11,           ///< SBBr refill (generation = run generation, index = child)
   kMemoryWrite = 12,           ///< an episode's memory writes (seeded by the job's memory key)
   kMemoryKey = 13,             ///< memory keys of a batch's jobs (generation = run generation, index = job)
+  kCurriculum = 14,            ///< the curriculum's task order (generation = pool cycle, index 0)
 };
 
 using Rng = NumpyGenerator;
