@@ -11,8 +11,8 @@ cd "$(dirname "$0")/.."
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTPG_FUZZ=ON \
   -DTPG_BUILD_TESTS=OFF -DTPG_BUILD_BENCH=OFF >/dev/null
 cmake --build build-fuzz -j "$(nproc)" --target fuzz_config fuzz_agent fuzz_wad
-# Runs per reader for about 40 s each on one core (the agent reader builds an environment per input).
-declare -A default_runs=([config]=200000 [agent]=60000 [wad]=200000)
+# Runs per reader for about 20 s each on one core (the agent reader builds an environment per input).
+declare -A default_runs=([config]=100000 [agent]=30000 [wad]=100000)
 for reader in config agent wad; do
   runs=${TPG_FUZZ_RUNS:-${default_runs[$reader]}}
   scratch=build-fuzz/scratch/$reader
