@@ -143,6 +143,13 @@ void validate(const AnalysisOptions& o) {
 RunAnalysis analyze_run(const RunFolder& run, const std::string& name, const AnalysisOptions& o,
                         EvaluationBackend& backend) {
   validate(o);
+  // The chapter 6 protocol plays one environment; a curriculum run's agents are judged on every task
+  // (the chapter 5 protocol, thesis 5.5.2), which this analysis does not do: refuse rather than score
+  // them on the first task alone.
+  if (run.config.curriculum.on())
+    throw FileError(fmt::format("{}: a curriculum run ({} tasks); `tpg analyze` implements the single-task protocol of "
+                                "thesis 6.4.2; use `tpg eval CHAMPION` to score an agent on every task",
+                                run.dir.string(), run.config.curriculum.tasks.size()));
   RunAnalysis a;
   a.name = name;
   // Paths as given on the command line (normalised), so an output folder committed with its runs

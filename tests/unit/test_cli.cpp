@@ -158,6 +158,10 @@ TEST(Cli, CurriculumTrainsAndEvalReportsEveryTask) {
   EXPECT_EQ(o.status, 2);
   EXPECT_NE(o.text.find("was trained on the tasks Pendulum-v1, Pendulum-v1, not CartPole-v1"), std::string::npos)
       << o.text;
+  // The single-task analysis refuses a curriculum run instead of scoring it on its first task.
+  o = run("analyze " + (dir / "run").string() + " --out " + (dir / "analysis").string());
+  EXPECT_EQ(o.status, 2) << o.text;
+  EXPECT_NE(o.text.find("a curriculum run (2 tasks)"), std::string::npos) << o.text;
   fs::remove_all(dir);
 }
 
