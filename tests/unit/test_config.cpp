@@ -504,6 +504,62 @@ TEST(Config, StudyConfigsFollowTable61) {
     }
 }
 
+// The ViZDoom study's configs carry Table 5.1 (TPGd and TPGr columns), PyTPG's lrnr_mut / prog_mut
+// where the table prints "?", the five tasks with every environment choice written out, the shared
+// memory and top_k 20 (issue 15).
+TEST(Config, VizdoomStudyConfigsFollowTable51) {
+  const std::filesystem::path dir = std::filesystem::path(TPG_CONFIGS_DIR) / "vizdoom";
+  for (const char* kind : {"tpgd", "tpgr"}) {
+    const std::filesystem::path path = dir / (std::string(kind) + "_thesis.toml");
+    SCOPED_TRACE(path.string());
+    const RunConfig c = tpg::load_config(path);
+    const bool tpgr = std::string(kind) == "tpgr";
+    const tpg::EvolutionParams& p = c.evo;
+    EXPECT_EQ(c.action, tpgr ? tpg::ActionKind::kProgram : tpg::ActionKind::kDiscrete);
+    EXPECT_EQ(p.N, 120u);
+    EXPECT_EQ(p.G, 9000u);
+    EXPECT_EQ(p.gap, 0.5);
+    EXPECT_EQ(p.e, 5u);
+    EXPECT_EQ(p.rampancy, (tpg::Rampancy{1, 5, 5}));
+    EXPECT_EQ(p.team_min, 12u);
+    EXPECT_EQ(p.team_max, 12u);
+    EXPECT_EQ(p.team_maxInit, 12u);
+    EXPECT_EQ(p.lrnr_del, 0.7);
+    EXPECT_EQ(p.lrnr_add, 0.7);
+    EXPECT_EQ(p.lrnr_mut, 0.3);
+    EXPECT_EQ(p.prog_mut, 0.66);
+    EXPECT_EQ(p.act_mut, 0.2);
+    EXPECT_EQ(p.act_atom, 0.5);
+    EXPECT_EQ(p.prog_maxInit, 128u);
+    EXPECT_EQ(p.prog_regs, 8u);
+    if (tpgr) {
+      EXPECT_EQ(p.actProg_maxInit, 128u);
+      EXPECT_EQ(p.actProg_regs, 7u);
+    }
+    EXPECT_EQ(p.inst_del, 0.5);
+    EXPECT_EQ(p.inst_add, 0.5);
+    EXPECT_EQ(p.inst_swp, 1.0);
+    EXPECT_EQ(p.inst_mut, 1.0);
+    EXPECT_EQ(c.curriculum.tau, 5u);
+    EXPECT_EQ(c.curriculum.R, 3u);
+    EXPECT_EQ(c.top_k, 20u);
+    EXPECT_EQ(c.memory.scope, tpg::MemoryScope::kPopulation);
+    const std::vector<std::pair<std::string, double>> tasks{{"VizdoomBasic-v0", 300},
+                                                            {"VizdoomDefendCenter-v0", 2100},
+                                                            {"VizdoomDefendLine-v0", 2100},
+                                                            {"VizdoomHealthGathering-v0", 2100},
+                                                            {"VizdoomTakeCover-v0", 2100}};
+    ASSERT_EQ(c.curriculum.tasks.size(), tasks.size());
+    for (std::size_t i = 0; i < tasks.size(); ++i) {
+      const tpg::EnvSpec& t = c.curriculum.tasks[i];
+      EXPECT_EQ(t.id, tasks[i].first);
+      EXPECT_EQ(t.params.at("frame_skip"), 4.0);
+      EXPECT_EQ(t.params.at("width"), 160.0);
+      EXPECT_EQ(t.params.at("timeout"), tasks[i].second);
+    }
+  }
+}
+
 // BipedalWalker's `physics` takes a name: a user's config without it gets "2.3" (written out, so
 // champion files record it); a config recorded in a file written before the key existed gets
 // "2.4.1"; the value round-trips as a string.
