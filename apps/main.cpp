@@ -165,7 +165,6 @@ void play_episodes(const tpg::AgentFile& f, const tpg::EnvSpec& env, std::uint32
   }
 }
 
-
 int play_agent(const tpg::AgentFile& f, std::uint32_t episodes, std::uint64_t seed, bool json,
                const std::string& memory_file = "") {
   // A memory agent plays every episode from a cold memory (tpg::EvalMemory).

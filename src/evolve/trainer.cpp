@@ -40,6 +40,22 @@ void track_best(const GenerationStats& st, double& best, std::uint32_t& stall) {
   }
 }
 
+// fit_min / fit_mean / fit_max of the agents' fitness (all 0 when there are none).
+void fitness_stats(const Graph& g, const std::vector<TeamId>& agents, GenerationStats& st) {
+  st.fit_min = st.fit_max = st.fit_mean = 0;
+  if (agents.empty()) return;
+  double sum = 0;
+  st.fit_min = std::numeric_limits<double>::infinity();
+  st.fit_max = kNegInf;
+  for (TeamId t : agents) {
+    const double f = g.team(t).fitness.value();
+    sum += f;
+    st.fit_min = std::min(st.fit_min, f);
+    st.fit_max = std::max(st.fit_max, f);
+  }
+  st.fit_mean = sum / static_cast<double>(agents.size());
+}
+
 }  // namespace
 
 void return_stats(const Team& t, double& mean, double& sd) {
@@ -285,9 +301,6 @@ void Trainer::evaluate(Graph& g, const std::vector<TeamId>& agents, const std::v
   backend_->evaluate(policies, jobs, results, bank);
   st.eval_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   st.evaluated = static_cast<std::uint32_t>(agents.size());
-  double sum = 0;
-  st.fit_min = std::numeric_limits<double>::infinity();
-  st.fit_max = kNegInf;
   for (std::uint32_t a = 0; a < agents.size(); ++a) {
     Team& T = g.team(agents[a]);
     T.episodes.clear();
@@ -297,14 +310,9 @@ void Trainer::evaluate(Graph& g, const std::vector<TeamId>& agents, const std::v
       T.episodes.push_back(EpisodeRecord{jobs[a * e + k].task, jobs[a * e + k].seed, r.episode_return, r.length});
       f += r.episode_return;
     }
-    f /= e;
-    T.fitness = f;
-    sum += f;
-    st.fit_min = std::min(st.fit_min, f);
-    st.fit_max = std::max(st.fit_max, f);
+    T.fitness = f / e;
   }
-  if (agents.empty()) st.fit_min = st.fit_max = 0;
-  st.fit_mean = agents.empty() ? 0 : sum / static_cast<double>(agents.size());
+  fitness_stats(g, agents, st);
 }
 
 // Hitchhiker removal (tpg-semantics.md section 4). Each root is traced over the generation's first
@@ -317,13 +325,14 @@ std::uint32_t Trainer::remove_hitchhikers() {
   const std::vector<TeamId> roots = graph_.roots();
   std::set<std::pair<TeamId, LearnerId>> won;
   std::set<TeamId> visited;
-  auto runner = make_runner(current_env());
+  const EnvSpec& env = current_env();
+  auto runner = make_runner(env);
   for (std::size_t k = 0; k < roots.size(); ++k) {
     const TeamId r = roots[k];
     const Policy p = policy_for(r);
     RecordingTracer tr;
     EvalJob job;
-    job.env = current_env();
+    job.env = env;
     job.seed = training_episode_seed(config_.seed, generation_, 0);
     job.max_steps = config_.frames;
     // With the memory on, each trace starts from a copy of the memory (trace_memory), never a chain.
@@ -438,9 +447,10 @@ GenerationStats Trainer::run_generation() {
 // Eqs 4.1-4.3 after a curriculum generation's evaluation: `evaluate` left each agent's mean game score
 // of this generation as its fitness; it joins the agent's record of the window (eq. 4.1), and then
 // every root's fitness becomes eq. 4.3 over the last R windows. The per-window bests are the elites.
-void Trainer::curriculum_step(const std::vector<TeamId>& evaluated, GenerationStats& st, std::vector<TeamId>& elites) {
+void Trainer::curriculum_step(const std::vector<TeamId>& evaluated, std::uint32_t task, GenerationStats& st,
+                              std::vector<TeamId>& elites) {
   const CurriculumConfig& cur = config_.curriculum;
-  st.task = current_task();
+  st.task = task;
   st.window = tpg_generations_ / cur.tau;
   st.task_best = st.fit_max;
   st.task_mean = st.fit_mean;
@@ -451,17 +461,7 @@ void Trainer::curriculum_step(const std::vector<TeamId>& evaluated, GenerationSt
     add_task_score(T, st.window, st.task, sum, static_cast<std::uint32_t>(T.episodes.size()), cur.R);
   }
   curriculum_fitness(graph_, graph_.roots(), st.window, cur, &elites);
-  if (evaluated.empty()) return;
-  double total = 0;
-  st.fit_min = std::numeric_limits<double>::infinity();
-  st.fit_max = kNegInf;
-  for (TeamId t : evaluated) {
-    const double f = graph_.team(t).fitness.value();
-    total += f;
-    st.fit_min = std::min(st.fit_min, f);
-    st.fit_max = std::max(st.fit_max, f);
-  }
-  st.fit_mean = total / static_cast<double>(evaluated.size());
+  fitness_stats(graph_, evaluated, st);
 }
 
 // The training champion and its complexity over one traced episode (the first training seed).
@@ -492,17 +492,18 @@ GenerationStats Trainer::run_tpg_generation() {
   // task, or on fewer encounters of this one (tpg-semantics.md section 6).
   for (TeamId r : graph_.roots())
     if (cur.on() || config_.evo.reevaluate_survivors || !graph_.team(r).fitness) todo.push_back(r);
+  const std::uint32_t task = current_task();
   std::vector<EvalJob> slots(config_.evo.e);
   for (std::uint32_t k = 0; k < slots.size(); ++k) {
-    slots[k].env = current_env();
-    slots[k].task = current_task();
+    slots[k].env = cur.on() ? cur.tasks[task] : config_.env;
+    slots[k].task = task;
     // Common random numbers: every agent of a generation sees the same e seeds.
     slots[k].seed = training_episode_seed(config_.seed, generation_, k);
     slots[k].max_steps = config_.frames;
   }
   evaluate(graph_, todo, slots, st);
   std::vector<TeamId> elites;
-  if (cur.on()) curriculum_step(todo, st, elites);
+  if (cur.on()) curriculum_step(todo, task, st, elites);
   track_best(st, best_ever_, stall_);
   st.best_ever = best_ever_;
 

@@ -492,7 +492,9 @@ class Reader {
     if (n) {
       const auto* a = n->as_array();
       if (!a || a->empty()) wrong_type("tasks", *n, expect);
-      if (a->size() > 64) out_of_range("tasks", fmt::format("an array of {} tasks", a->size()), "at most 64 tasks");
+      if (a->size() > CurriculumConfig::kMaxTasks)
+        out_of_range("tasks", fmt::format("an array of {} tasks", a->size()),
+                     fmt::format("at most {} tasks", CurriculumConfig::kMaxTasks));
       if (find("env")) fail("keys 'env' and 'tasks' are both set; expected one of them (a curriculum names its environments in 'tasks')");
       if (find("env_params"))
         fail("keys 'env_params' and 'tasks' are both set; expected each task's parameters in its own env_params");
@@ -841,7 +843,7 @@ std::string to_toml(const RunConfig& c) {
     line("R", u(c.curriculum.R));
     line("curriculum_missing", s(to_string(c.curriculum.missing)));
   }
-  if (c.top_k != 5) line("top_k", u(c.top_k));
+  if (c.top_k != RunConfig::kDefaultTopK) line("top_k", u(c.top_k));
 
   auto params = [&](const EnvSpec& e) {
     for (const auto& [k, v] : e.params) line(toml_key(k), is_named_env_param(k) ? quote(env_param_text(k, v)) : d(v));

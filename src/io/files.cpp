@@ -272,7 +272,7 @@ void graph_from(const Field& doc, Graph& g, bool gp, bool sbb) {
       for (std::size_t i = 0; i < n_ts; ++i) {
         const Field e = ts[i];
         e.array("a task score [window, task, sum, count]", 4);
-        TaskScore s{e[0].u32(), e[1].u32(0, 63), e[2].number(), e[3].u32()};
+        TaskScore s{e[0].u32(), e[1].u32(0, CurriculumConfig::kMaxTasks - 1), e[2].number(), e[3].u32()};
         if (i > 0 && s.window <= T.task_scores.back().window)
           e.fail(fmt::format("has window {} after window {}; expected windows in increasing order", s.window,
                              T.task_scores.back().window));
@@ -569,6 +569,30 @@ json observation_wrappers_json(const EnvSpec& spec) {
                  {"values", kPeriodicInputCount}});
   return w;
 }
+
+// A curriculum's task ids in the config's order (the agent file's informative `tasks`).
+json task_ids_json(const RunConfig& c) {
+  json ids = json::array();
+  for (const EnvSpec& t : c.curriculum.tasks) ids.push_back(t.id);
+  return ids;
+}
+
+// Task ids in task scores and episode records index the config's tasks (a run without a curriculum
+// has task 0 only).
+void check_task_ids(const Graph& g, const RunConfig& config, const std::string& file) {
+  const std::size_t tasks = std::max<std::size_t>(1, config.curriculum.tasks.size());
+  for (TeamId t : g.team_ids()) {
+    const Team& T = g.team(t);
+    for (const TaskScore& s : T.task_scores)
+      if (s.task >= tasks)
+        throw FileError(fmt::format("{}: team {} has a task score of task {}, but the config has {} task(s)", file, t,
+                                    s.task, tasks));
+    for (const EpisodeRecord& e : T.episodes)
+      if (e.task >= tasks)
+        throw FileError(fmt::format("{}: team {} has an episode of task {}, but the config has {} task(s)", file, t,
+                                    e.task, tasks));
+  }
+}
 }  // namespace
 
 std::string agent_file_json(const AgentFile& f, const EnvInfo& env) {
@@ -589,11 +613,7 @@ std::string agent_file_json(const AgentFile& f, const EnvInfo& env) {
                 {"frames", f.config.frames}};
   // A curriculum agent (thesis 4.3): the tasks it was trained on, in the config's order (informative:
   // config_toml is what a reader builds them from, and they are checked against it).
-  if (f.config.curriculum.on()) {
-    json tasks = json::array();
-    for (const EnvSpec& t : f.config.curriculum.tasks) tasks.push_back(t.id);
-    doc["tasks"] = tasks;
-  }
+  if (f.config.curriculum.on()) doc["tasks"] = task_ids_json(f.config);
   doc["algorithm"] = to_string(f.config.algorithm);
   doc["action"] = to_string(f.config.action);
   doc["ops"] = f.config.ops;
@@ -652,12 +672,12 @@ AgentFile parse_agent_file(const std::string& text, const std::string& file) {
     wrappers.fail(fmt::format("= {} disagrees with config_toml (periodic_inputs = \"{}\")", wrappers.shown(),
                               to_string(f.config.env.periodic_inputs)));
   if (f.config.curriculum.on() || d.has("tasks")) {
-    json ids = json::array();
-    for (const EnvSpec& t : f.config.curriculum.tasks) ids.push_back(t.id);
+    const json ids = task_ids_json(f.config);
     const Field tasks = d.at("tasks");
     if (tasks.v != ids) tasks.fail(fmt::format("= {} disagrees with config_toml (tasks {})", tasks.shown(), ids.dump()));
   }
   graph_from(d, f.graph, f.config.algorithm == Algorithm::kGp, false);
+  check_task_ids(f.graph, f.config, file);
   if (!f.graph.is_root(f.root)) root.fail(fmt::format("= {} is not a root team of the file", f.root));
   const EnvInfo env = env_info(f.config.env);
   const Field dim = env_field.at("observation_dim");
@@ -795,19 +815,7 @@ CheckpointData parse_checkpoint(const std::string& text, const std::string& file
   if (c.config.memory.scope == MemoryScope::kPopulation)
     c.memory_chains = chains_from(d.at("memory_chains"), c.config.memory.chains, c.config.memory.columns,
                                   c.config.evo.prog_regs);
-  // Task ids index the config's tasks (a run without a curriculum has task 0 only).
-  const std::size_t tasks = std::max<std::size_t>(1, c.config.curriculum.tasks.size());
-  for (TeamId t : c.graph.team_ids()) {
-    const Team& T = c.graph.team(t);
-    for (const TaskScore& s : T.task_scores)
-      if (s.task >= tasks)
-        throw FileError(fmt::format("{}: team {} has a task score of task {}, but the config has {} task(s)", file, t,
-                                    s.task, tasks));
-    for (const EpisodeRecord& e : T.episodes)
-      if (e.task >= tasks)
-        throw FileError(fmt::format("{}: team {} has an episode of task {}, but the config has {} task(s)", file, t,
-                                    e.task, tasks));
-  }
+  check_task_ids(c.graph, c.config, file);
   const EnvInfo env = env_info(c.config.env);
   check_actions(c.graph, c.config, env, file);
   compile_all(c.graph, c.config, env);

@@ -28,18 +28,9 @@ using namespace tpg;
 
 namespace {
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::read_text;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("tpg_test_memory_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  return d;
-}
+fs::path fresh_dir(const std::string& name) { return test::fresh_dir("memory", name); }
 
 // Chi-square statistic of per-unit write counts against n trials of probability p[k] each.
 double chi_square(const std::vector<double>& counts, const std::vector<double>& p, double n) {

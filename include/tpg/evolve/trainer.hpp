@@ -114,7 +114,8 @@ class Trainer {
   void trace_champion(GenerationStats& st);
   /// A curriculum generation after evaluation: records eq. 4.1's scores, sets eq. 4.3's fitness of
   /// every root, fills the curriculum columns of `st` and returns the per-window elites.
-  void curriculum_step(const std::vector<TeamId>& evaluated, GenerationStats& st, std::vector<TeamId>& elites);
+  void curriculum_step(const std::vector<TeamId>& evaluated, std::uint32_t task, GenerationStats& st,
+                       std::vector<TeamId>& elites);
   void count_sbb_material(GenerationStats& st) const;
   GenerationStats run_tpg_generation();
   GenerationStats run_sbb_generation();

@@ -104,6 +104,7 @@ enum class CurriculumMissing : std::uint8_t { kMean, kZero };
 /// task is drawn every tau TPG generations without replacement (the pool refilled when empty), every
 /// root plays every generation, and fitness is eq. 4.3 over the last R windows.
 struct CurriculumConfig {
+  static constexpr std::uint32_t kMaxTasks = 64;  ///< docs/files.md, limits
   std::vector<EnvSpec> tasks;  ///< empty = a single-task run on RunConfig::env
   std::uint32_t tau = 5;
   std::uint32_t R = 3;
@@ -127,7 +128,8 @@ struct RunConfig {
   EvolutionParams evo{};
   MemoryConfig memory{};
   CurriculumConfig curriculum{};
-  std::uint32_t top_k = 5;  ///< how many top agents RUN/top/ holds (thesis 6.4.2: 5; chapter 5: 20)
+  static constexpr std::uint32_t kDefaultTopK = 5;
+  std::uint32_t top_k = kDefaultTopK;  ///< how many top agents RUN/top/ holds (thesis 6.4.2: 5; chapter 5: 20)
   bool operator==(const RunConfig&) const = default;
 };
 
