@@ -58,7 +58,7 @@ target_link_libraries(tpg_lib PUBLIC TBB::tbb fmt::fmt PRIVATE nlohmann_json::nl
   PkgConfig::CAIRO PkgConfig::GIFLIB)
 set_target_properties(tpg_lib PROPERTIES OUTPUT_NAME tpg)
 
-add_executable(tpg apps/main.cpp apps/analyze.cpp apps/bipedal_fidelity.cpp)
+add_executable(tpg apps/main.cpp apps/analyze.cpp apps/generalize.cpp apps/bipedal_fidelity.cpp)
 target_link_libraries(tpg PRIVATE tpg_lib CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 if(TPG_FUZZ)

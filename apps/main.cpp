@@ -1,4 +1,4 @@
-// The `tpg` command: train, eval, play, inspect, analyze (apps/analyze.cpp).
+// The `tpg` command: train, eval, play, inspect, analyze (apps/analyze.cpp), generalize (apps/generalize.cpp).
 #include <fmt/format.h>
 #include <unistd.h>
 #include <CLI/CLI.hpp>
@@ -26,6 +26,7 @@
 #include "tpg/version.hpp"
 
 #include "analyze.hpp"
+#include "generalize.hpp"
 #include "bipedal_fidelity.hpp"
 
 namespace {
@@ -410,13 +411,14 @@ class VizdoomFrames {
 // A ViZDoom scenario with a built-in policy: idle (no button), random (each of the task's buttons
 // pressed with probability 1/2 per step, from the stream (seed, kEnvAction)), scripted
 // (tpg/envs/vizdoom/scripted_policies.hpp). The summary adds the kill count and the final health.
-int play_vizdoom(const std::string& env_id, const std::string& policy, std::uint32_t episodes, std::uint64_t seed,
+int play_vizdoom(const tpg::EnvSpec& spec, const std::string& policy, std::uint32_t episodes, std::uint64_t seed,
                  bool json, const std::string& dir) {
+  const std::string& env_id = spec.id;
   if (policy != "idle" && policy != "random" && policy != "scripted")
     throw std::invalid_argument("--policy for " + env_id + " is idle, random, scripted or a CHAMPION file, not '" +
                                 policy + "'");
-  tpg::VizdoomEnv env(vizdoom_scenario(env_id), {});
-  const tpg::vizdoom::ScriptedPolicy scripted(env.scenario());
+  tpg::VizdoomEnv env(vizdoom_scenario(env_id), spec.params);
+  const tpg::vizdoom::ScriptedPolicy scripted(env.scenario(), env.frame_skip());
   std::vector<double> obs(env.info().observation.dim);
   std::vector<double> returns;
   std::vector<std::uint32_t> lengths;
@@ -631,6 +633,8 @@ int main(int argc, char** argv) {
 
   tpg_app::AnalyzeArgs analyze_args;
   auto* analyze = tpg_app::add_analyze_subcommand(app, analyze_args);
+  tpg_app::GeneralizeArgs generalize_args;
+  auto* generalize = tpg_app::add_generalize_subcommand(app, generalize_args);
   tpg_app::BipedalFidelityArgs fidelity_args;
   const auto [bipedal_replay, bipedal_champions] = tpg_app::add_bipedal_fidelity_subcommands(app, fidelity_args);
 
@@ -655,10 +659,12 @@ int main(int argc, char** argv) {
       const bool render = !render_dir.empty();
       if (!tpg::is_env_id(env_id)) tpg::make_env(tpg::EnvSpec{env_id, {}});  // throws: known ids, did-you-mean
       tpg::EnvSpec builtin_spec{env_id, {}};
-      if (policy == "random" || policy == "heuristic") apply_env_params(builtin_spec, env_params, env_id);
+      const bool vizdoom_builtin = is_vizdoom(env_id) && (policy == "idle" || policy == "scripted");
+      if (policy == "random" || policy == "heuristic" || vizdoom_builtin)
+        apply_env_params(builtin_spec, env_params, env_id);
       if (is_vizdoom(env_id)) {
         if (policy == "idle" || policy == "random" || policy == "scripted")
-          return play_vizdoom(env_id, policy, play_episodes, play_seed, play_json, render_dir);
+          return play_vizdoom(builtin_spec, policy, play_episodes, play_seed, play_json, render_dir);
         if (!std::filesystem::exists(policy))
           throw std::invalid_argument("--policy for " + env_id +
                                       " is idle, random, scripted or a CHAMPION file; there is no file '" + policy +
@@ -698,6 +704,7 @@ int main(int argc, char** argv) {
     }
     if (*inspect) return cmd_inspect(inspect_path, dot, inspect_seed);
     if (*analyze) return tpg_app::cmd_analyze(analyze_args);
+    if (*generalize) return tpg_app::cmd_generalize(generalize_args);
     if (*bipedal_replay) return tpg_app::cmd_bipedal_replay(fidelity_args);
     if (*bipedal_champions) return tpg_app::cmd_bipedal_champions(fidelity_args);
   } catch (const std::filesystem::filesystem_error& e) {

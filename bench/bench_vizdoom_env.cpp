@@ -25,7 +25,7 @@ void BM_VizdoomFrame(benchmark::State& state) {
   const bool scripted = state.range(1) != 0;
   const double width = static_cast<double>(state.range(2));
   tpg::VizdoomEnv env(scenario, {{"frame_skip", 1}, {"width", width}});
-  const tpg::vizdoom::ScriptedPolicy policy(scenario);
+  const tpg::vizdoom::ScriptedPolicy policy(scenario, env.frame_skip());
   std::vector<double> obs(env.info().observation.dim);
   std::uint64_t seed = 0, x = 88172645463325252ull;
   env.reset(seed, obs);

@@ -26,3 +26,10 @@ if(TPG_REPORT_PYTHON EQUAL 0)
   add_test(NAME study_report COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_study_report.py)
   set_tests_properties(study_report PROPERTIES LABELS unit)
 endif()
+# scripts/vizdoom_report.py (chapter 5) also needs scipy (its Wilcoxon test).
+execute_process(COMMAND /usr/bin/python3 -c "import numpy, matplotlib, scipy.stats" RESULT_VARIABLE TPG_VIZDOOM_REPORT_PYTHON
+  OUTPUT_QUIET ERROR_QUIET)
+if(TPG_VIZDOOM_REPORT_PYTHON EQUAL 0)
+  add_test(NAME vizdoom_report COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_vizdoom_report.py)
+  set_tests_properties(vizdoom_report PROPERTIES LABELS unit)
+endif()

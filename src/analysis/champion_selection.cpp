@@ -30,7 +30,8 @@ std::size_t select_best(std::span<const CandidateScore> candidates) {
   return best;
 }
 
-std::vector<double> evaluate_returns(const AgentFile& agent, SeedRange seeds, EvaluationBackend& backend) {
+std::vector<double> evaluate_returns(const AgentFile& agent, SeedRange seeds, EvaluationBackend& backend,
+                                     std::vector<std::uint32_t>* lengths) {
   const Policy policy = agent_policy(agent.graph, agent.root, agent.config);
   std::vector<EvalJob> jobs;
   for (std::uint32_t k = 0; k < seeds.count; ++k) {
@@ -44,6 +45,10 @@ std::vector<double> evaluate_returns(const AgentFile& agent, SeedRange seeds, Ev
   backend.evaluate(std::span<const Policy>(&policy, 1), jobs, out, MemoryBank{memory.layout(), nullptr});
   std::vector<double> returns;
   for (const EvalResult& r : out) returns.push_back(r.episode_return);
+  if (lengths) {
+    lengths->clear();
+    for (const EvalResult& r : out) lengths->push_back(r.length);
+  }
   return returns;
 }
 

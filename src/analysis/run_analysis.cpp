@@ -148,7 +148,7 @@ RunAnalysis analyze_run(const RunFolder& run, const std::string& name, const Ana
   // them on the first task alone.
   if (run.config.curriculum.on())
     throw FileError(fmt::format("{}: a curriculum run ({} tasks); `tpg analyze` implements the single-task protocol of "
-                                "thesis 6.4.2; use `tpg eval CHAMPION` to score an agent on every task",
+                                "thesis 6.4.2; use `tpg generalize` (thesis 5.5.2) or `tpg eval CHAMPION` for every task",
                                 run.dir.string(), run.config.curriculum.tasks.size()));
   RunAnalysis a;
   a.name = name;

@@ -1,10 +1,12 @@
 // The `tpg` command as a user runs it: errors on bad input, output formats, SIGINT checkpointing.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -13,6 +15,8 @@
 #include <random>
 #include <sstream>
 #include <thread>
+
+#include "test_util.hpp"
 
 namespace fs = std::filesystem;
 
@@ -162,6 +166,31 @@ TEST(Cli, CurriculumTrainsAndEvalReportsEveryTask) {
   o = run("analyze " + (dir / "run").string() + " --out " + (dir / "analysis").string());
   EXPECT_EQ(o.status, 2) << o.text;
   EXPECT_NE(o.text.find("a curriculum run (2 tasks)"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("use `tpg generalize`"), std::string::npos) << o.text;
+  // The multi-task protocol (thesis 5.5.2): every top agent on every task on the same seeds. Rank 1 is
+  // the champion, so its rows are eval's numbers; the run alone is its own TPGr group.
+  o = run("generalize " + (dir / "run").string() + " --out " + (dir / "gen").string() +
+          " --episodes 3 --seed 1 --top 2 --threads 2");
+  ASSERT_EQ(o.status, 0) << o.text;
+  const std::string scores = tpg::test::read_text(dir / "gen" / "scores.csv");
+  EXPECT_EQ(scores.rfind("run,type,seed,rank,training_fitness,task,env,episodes,mean,sd,median,min,max\n", 0), 0u);
+  EXPECT_EQ(std::count(scores.begin(), scores.end(), '\n'), 1 + 2 * 2) << scores;  // 2 agents x 2 tasks
+  for (int t = 0; t < 2; ++t)
+    EXPECT_NE(scores.find(fmt::format(",{},Pendulum-v1,3,{},", t, j["tasks"][t]["mean"].get<double>())), std::string::npos)
+        << scores;
+  const std::string returns = tpg::test::read_text(dir / "gen" / "returns.csv");
+  EXPECT_EQ(std::count(returns.begin(), returns.end(), '\n'), 1 + 2 * 2 * 3);
+  // Two tasks have no combination of 3: the table is its header alone.
+  EXPECT_EQ(tpg::test::read_text(dir / "gen" / "table.csv"), "group,tasks,type,agents,mean,best\n");
+  const auto g = nlohmann::json::parse(tpg::test::read_text(dir / "gen" / "generalization.json"));
+  EXPECT_EQ(g["format"], "tpg-generalization");
+  EXPECT_EQ(g["runs"][0]["type"], "tpgr");
+  EXPECT_EQ(g["runs"][0]["agents"].size(), 2u);
+  // The same numbers with one thread.
+  o = run("generalize " + (dir / "run").string() + " --out " + (dir / "gen1").string() +
+          " --episodes 3 --seed 1 --top 2 --threads 1");
+  ASSERT_EQ(o.status, 0) << o.text;
+  EXPECT_EQ(tpg::test::read_text(dir / "gen1" / "scores.csv"), scores);
   fs::remove_all(dir);
 }
 
@@ -213,6 +242,10 @@ TEST(Cli, PlayVizdoomScenarios) {
   auto j = nlohmann::json::parse(o.text);
   EXPECT_EQ(j["returns"], nlohmann::json::array({-300.0, -300.0, -300.0}));
   EXPECT_EQ(j["lengths"], nlohmann::json::array({75, 75, 75}));
+  // --env-param reaches the built-in policies' environment: frame skip 1 is 300 decisions.
+  o = run("play VizdoomBasic-v0 --policy idle --episodes 1 --seed 0 --json --env-param frame_skip=1");
+  ASSERT_EQ(o.status, 0) << o.text;
+  EXPECT_NE(o.text.find("\"lengths\":[300]"), std::string::npos) << o.text;
   o = run("play VizdoomBasic-v0 --policy scripted --episodes 2 --seed 0 --render " + dir.string());
   ASSERT_EQ(o.status, 0) << o.text;
   for (const char* ep : {"episode_0", "episode_1"})

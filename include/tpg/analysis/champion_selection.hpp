@@ -36,8 +36,10 @@ struct CandidateScore {
 /// 6.4.2: "the agent with the highest mean score ... was selected"). Throws on an empty span.
 std::size_t select_best(std::span<const CandidateScore> candidates);
 
-/// Returns of `agent` on every seed of `seeds` (frame cap from its config), through `backend`.
-std::vector<double> evaluate_returns(const AgentFile& agent, SeedRange seeds, EvaluationBackend& backend);
+/// Returns of `agent` on every seed of `seeds` (frame cap from its config), through `backend`; the
+/// episode lengths too when `lengths` is given.
+std::vector<double> evaluate_returns(const AgentFile& agent, SeedRange seeds, EvaluationBackend& backend,
+                                     std::vector<std::uint32_t>* lengths = nullptr);
 
 /// Traced episodes of one agent: per-episode results and which learners bid / won / ran an action
 /// program in at least one of them.

@@ -3,6 +3,7 @@
 
 #include "tpg/envs/vizdoom/scripted_policies.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -43,15 +44,32 @@ std::uint32_t basic(const DoomGame& g) {
   return 0;
 }
 
+/// The view angle turned by holding one turn key for `tics` tics after `held` tics of holding one
+/// (G_BuildTiccmd's two-stage turning: 320 BAM units a tic while the hold is shorter than
+/// SLOWTURNTICS = 6, then 640), in radians.
+double turned(int held, std::uint32_t tics) {
+  double a = 0;
+  for (std::uint32_t i = 0; i < tics; ++i) a += (++held < 6 ? 320.0 : 640.0) * (2 * kPi / 65536.0);
+  return a;
+}
+
 /// Turn toward a target and fire when the ray would cross its box (Defend the Center / Line).
-std::uint32_t aim_and_fire(const DoomGame& g, bool demons_first) {
+/// A decision holds its buttons for `frame_skip` tics, so one step turns by 7 degrees or more at
+/// frame skip 4, more than an imp's box subtends across the room: the turn is planned four steps
+/// ahead over {left, right, none} with the two-stage turning rule, so that a hold that continues
+/// the previous one (faster) and one that restarts it (slower) reach finer headings between them.
+/// Defend the Line (`imps_first`): the imps' fireballs are what kills the player, and an imp shoots
+/// from afar, so the nearest imp is the target while one is alive; the demons must walk the whole
+/// room to bite and are shot when no imp is up. (Demons first, turning one step at a time, scored
+/// 10.5 at frame skip 4.)
+std::uint32_t aim_and_fire(const DoomGame& g, bool imps_first, std::uint32_t frame_skip) {
   const Player& p = g.player();
   const Mobj* best = nullptr;
   double best_cost = std::numeric_limits<double>::infinity();
   for (const Mobj& m : g.mobjs()) {
     if (!m.active || !is_monster(m.kind) || m.health <= 0) continue;
     double cost = std::hypot(m.x - p.x, m.y - p.y);
-    if (demons_first && m.kind != MobjKind::kDemon) cost += 10000.0;
+    if (imps_first && m.kind != MobjKind::kImp) cost += 10000.0;
     if (cost < best_cost) {
       best_cost = cost;
       best = &m;
@@ -61,9 +79,43 @@ std::uint32_t aim_and_fire(const DoomGame& g, bool demons_first) {
   const double dx = best->x - p.x, dy = best->y - p.y;
   const double dist = std::hypot(dx, dy);
   const double err = wrap(std::atan2(dy, dx) - p.angle);
-  const double tol = std::atan2(best->radius * 0.6, dist);
+  // Defend the Center has 26 bullets: fire only well inside the box. Defend the Line's ammo is
+  // unlimited (+1 a tic): fire at the box's edge too.
+  const double tol = std::atan2(best->radius * (imps_first ? 0.8 : 0.6), dist);
   if (std::abs(err) < tol) return g.ammo() > 0 ? button_bit(kAttack) : 0;
-  return err > 0 ? button_bit(kTurnLeft) : button_bit(kTurnRight);
+  // Up to four steps of {none, left, right}: the first step of the shortest plan that ends in the
+  // box, else of the plan that ends closest to it.
+  const std::uint32_t k = std::max<std::uint32_t>(frame_skip, 1);
+  constexpr int kDepth = 4;
+  double best_e = std::numeric_limits<double>::infinity();
+  int best_len = kDepth + 1, first = 0;
+  for (int code = 0; code < 81; ++code) {  // 3^kDepth plans, digit i = step i (0 none, 1 left, 2 right)
+    int held = p.turnheld, c = code, len = 0;
+    double e = err;
+    int a0 = 0;
+    for (int i = 0; i < kDepth; ++i, c /= 3) {
+      const int d = c % 3 == 0 ? 0 : (c % 3 == 1 ? 1 : -1);
+      if (i == 0) a0 = d;
+      if (d == 0) {
+        held = 0;
+      } else {
+        e -= d * turned(held, k);
+        held += static_cast<int>(k);
+        len = i + 1;
+      }
+    }
+    const bool in = std::abs(e) < tol;
+    const bool better = in ? (best_e >= tol || len < best_len) : (best_e >= tol && std::abs(e) < best_e - 1e-12);
+    if (better) {
+      best_e = std::abs(e);
+      best_len = in ? len : kDepth + 1;
+      first = a0;
+    }
+  }
+  // No plan turns closer: with unlimited ammo shoot anyway (the spread may reach the box); in Defend
+  // the Center wait for the monster to walk into line.
+  if (first == 0) return imps_first && g.ammo() > 0 ? button_bit(kAttack) : 0;
+  return first > 0 ? button_bit(kTurnLeft) : button_bit(kTurnRight);
 }
 
 std::uint32_t health_gathering(const DoomGame& g) {
@@ -115,9 +167,9 @@ std::uint32_t ScriptedPolicy::operator()(const DoomGame& game) const {
     case Scenario::kBasic:
       return basic(game);
     case Scenario::kDefendCenter:
-      return aim_and_fire(game, false);
+      return aim_and_fire(game, false, frame_skip_);
     case Scenario::kDefendLine:
-      return aim_and_fire(game, true);
+      return aim_and_fire(game, true, frame_skip_);
     case Scenario::kHealthGathering:
       return health_gathering(game);
     case Scenario::kTakeCover:

@@ -13,17 +13,19 @@ namespace tpg::vizdoom {
 class DoomGame;
 
 /// Basic: strafe until the Cacodemon is in line (allowing for the coasting distance), then fire.
-/// Defend the Center / Defend the Line: turn toward the nearest monster (Defend the Line: walking
-/// demons first), fire when the shot would hit it. Health Gathering: walk forward, turning toward
+/// Defend the Center / Defend the Line: turn toward the nearest monster (Defend the Line: imps
+/// first, whose fireballs are what kills), fire when the shot would hit it. Health Gathering: walk forward, turning toward
 /// the nearest medikit. Take Cover: strafe away from the fireball that will pass closest.
 class ScriptedPolicy {
  public:
-  explicit ScriptedPolicy(Scenario s) : scenario_(s) {}
+  /// `frame_skip`: the tics each decision is held (VizdoomEnv::frame_skip()); the aim plans with it.
+  explicit ScriptedPolicy(Scenario s, std::uint32_t frame_skip = 4) : scenario_(s), frame_skip_(frame_skip) {}
   /// Buttons (bits of Button) for the next step of `game`.
   std::uint32_t operator()(const DoomGame& game) const;
 
  private:
   Scenario scenario_;
+  std::uint32_t frame_skip_;
 };
 
 }  // namespace tpg::vizdoom

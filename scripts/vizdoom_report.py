@@ -1,0 +1,338 @@
+#!/usr/bin/python3
+"""Tables and figures of the chapter 5 study (thesis 5.5) from `tpg generalize` output.
+
+    /usr/bin/python3 scripts/vizdoom_report.py GEN_DIR [--out DIR]
+
+Reads GEN_DIR/generalization.json, scores.csv and table.csv (written by `tpg generalize RUN_DIR...
+--out GEN_DIR`) and each run's log.csv (its `dir`), and writes into DIR (default GEN_DIR):
+- table_5_2_<group>.md/.csv: Table 5.2 for each group (`pooled`: every run's agents normalised
+  together; `seed<S>`: the TPGd / TPGr pair of seed S), the mean and the best over a type's agents of
+  eq. 5.3's sum for each of the 16 task combinations, TPGr - TPGd, the signed rank of the difference;
+- wilcoxon.md/.csv: the Wilcoxon signed-rank test of TPGr against TPGd over the 16 combinations, per
+  group, on the means and on the bests (scipy.stats.wilcoxon; two-sided, and one-sided each way);
+- task_scores.md/.csv: raw per-task scores s_i(g) (mean over the top agents, and the best agent),
+  per run;
+- fig_5_1 ... fig_5_5: per-task fitness curves (population mean, champion mean and spread, TPGd green,
+  TPGr blue, as the thesis), fig_5_6: champion complexity over generations.
+Uses numpy, scipy and matplotlib (Debian's python3-numpy, python3-scipy, python3-matplotlib).
+"""
+
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+
+import warnings
+
+import numpy as np
+
+# Before a task's first window its curves are NaN at every run: a mean of NaNs is NaN, not a warning.
+warnings.filterwarnings("ignore", message="Mean of empty slice")
+
+# Thesis task names and order (Table 5.2: b, hg, dtl, dtc, tc).
+SHORT = {"VizdoomBasic-v0": "b", "VizdoomHealthGathering-v0": "hg", "VizdoomDefendLine-v0": "dtl",
+         "VizdoomDefendCenter-v0": "dtc", "VizdoomTakeCover-v0": "tc"}
+THESIS_ORDER = ["b", "hg", "dtl", "dtc", "tc"]
+TITLE = {"b": "Basic", "hg": "Health Gathering", "dtl": "Defend the Line", "dtc": "Defend the Center",
+         "tc": "Take Cover"}
+FIGURE = {"b": "5_1", "dtc": "5_2", "dtl": "5_3", "hg": "5_4", "tc": "5_5"}
+LABEL = {"tpgd": "TPGd", "tpgr": "TPGr"}
+COLOR = {"tpgd": "tab:green", "tpgr": "tab:blue"}
+# Thesis Table 5.2 (quoted, never computed): TPGr, TPGd per combination, in its order. Its seventh row
+# is printed "b-dtl-dtc" a second time; by the lexicographic order of the others it is hg-dtl-dtc.
+THESIS_5_2 = [(152.3, 104.3), (179.6, 75.4), (176.3, 92.6), (166.9, 122.7), (163.6, 139.9), (190.9, 111.0),
+              (131.8, 80.3), (128.6, 97.6), (155.8, 68.6), (143.1, 115.9), (210.2, 127.6), (206.9, 144.8),
+              (234.2, 115.9), (221.5, 163.2), (186.4, 120.8), (264.8, 168.1)]
+
+
+def note(msg):
+    print("vizdoom_report: " + msg, file=sys.stderr)
+
+
+def read_csv(path):
+    if not os.path.exists(path):
+        raise SystemExit(f"{path}: not found (run `tpg generalize RUN_DIR... --out {os.path.dirname(path)}` first)")
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def read_log(path):
+    """log.csv as {column: numpy array}; text columns stay lists of strings."""
+    with open(path, newline="") as f:
+        first = f.readline()
+        if not first.startswith("# tpg log.csv schema "):
+            raise SystemExit(f"{path}: line 1: expected '# tpg log.csv schema N', got {first.strip()!r}")
+        rows = list(csv.reader(f))
+    header, body = rows[0], [r for r in rows[1:] if r]
+    cols = {}
+    for i, name in enumerate(header):
+        cells = [r[i] for r in body]
+        try:
+            cols[name] = np.array([float(c) for c in cells], dtype=float)
+        except ValueError:
+            cols[name] = cells
+    return cols
+
+
+def load(gen_dir):
+    path = os.path.join(gen_dir, "generalization.json")
+    if not os.path.exists(path):
+        raise SystemExit(f"{path}: not found (run `tpg generalize RUN_DIR... --out {gen_dir}` first)")
+    with open(path) as f:
+        doc = json.load(f)
+    if doc.get("format") != "tpg-generalization":
+        raise SystemExit(f"{path}: format is {doc.get('format')!r}, expected 'tpg-generalization'")
+    runs = doc["runs"]
+    if not runs:
+        raise SystemExit(f"{path}: no runs")
+    tasks = [t["id"] for t in runs[0]["tasks"]]
+    unknown = [t for t in tasks if t not in SHORT]
+    short = [SHORT.get(t, f"t{i}") for i, t in enumerate(tasks)]
+    if unknown:
+        note(f"tasks {unknown} are not ViZDoom's five: named t<id>, and thesis figures and order are skipped")
+    for r in runs:
+        log = os.path.join(r["dir"], "log.csv")
+        r["log"] = read_log(log) if os.path.exists(log) else None
+        if r["log"] is None:
+            note(f"{log} not found: run {r['name']} is left out of the figures")
+    return doc, tasks, short
+
+
+def combination_key(ids, short):
+    """Label (thesis names in thesis order) and sort key (Table 5.2's order) of a combination of task ids."""
+    names = sorted((short[int(i)] for i in ids), key=lambda s: THESIS_ORDER.index(s) if s in THESIS_ORDER else 99)
+    order = tuple(THESIS_ORDER.index(s) if s in THESIS_ORDER else 99 for s in names)
+    return "-".join(names), (len(names), order)
+
+
+def signed_ranks(d):
+    """Ranks of |d| (average ranks for ties, zeros excluded as scipy's default 'wilcox'), signed by d."""
+    from scipy.stats import rankdata
+    d = np.asarray(d, dtype=float)
+    nz = d != 0
+    r = np.zeros_like(d)
+    r[nz] = rankdata(np.abs(d[nz]))
+    return np.sign(d) * r
+
+
+def wilcoxon(a, b):
+    """W+, W-, n (non-zero differences), p two-sided, p (a > b), p (a < b)."""
+    from scipy.stats import wilcoxon as w
+    d = np.asarray(a, dtype=float) - np.asarray(b, dtype=float)
+    sr = signed_ranks(d)
+    wp, wm, n = float(sr[sr > 0].sum()), float(-sr[sr < 0].sum()) + 0.0, int((d != 0).sum())
+    if n == 0:
+        return wp, wm, n, math.nan, math.nan, math.nan
+    return (wp, wm, n, float(w(a, b).pvalue), float(w(a, b, alternative="greater").pvalue),
+            float(w(a, b, alternative="less").pvalue))
+
+
+def fmt(v, digits=1):
+    if isinstance(v, str):
+        return v
+    if isinstance(v, (int, np.integer)):
+        return str(v)
+    if v is None or math.isnan(v):
+        return "-"
+    if digits == 3:
+        return f"{v:.3g}" if v < 0.001 else f"{v:.3f}"
+    s = f"{v:.{digits}f}"
+    return "0.0" if float(s) == 0 else s
+
+
+def write_table(out, stem, header, rows, title, notes=(), digits=None):
+    digits = digits or {}
+    with open(os.path.join(out, stem + ".csv"), "w", newline="") as f:
+        wr = csv.writer(f)
+        wr.writerow(header)
+        for r in rows:
+            wr.writerow([repr(float(v)) if isinstance(v, float) else v for v in r])
+    lines = [f"# {title}", "", "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    for r in rows:
+        lines.append("| " + " | ".join(fmt(v, digits.get(i, 1)) for i, v in enumerate(r)) + " |")
+    lines += [""] + list(notes)
+    with open(os.path.join(out, stem + ".md"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+def table_5_2(table_rows, short, out):
+    """Per group: Table 5.2 and the Wilcoxon tests. Returns the Wilcoxon rows."""
+    groups = []
+    for r in table_rows:
+        if r["group"] not in groups:
+            groups.append(r["group"])
+    wil = []
+    for g in groups:
+        rows = [r for r in table_rows if r["group"] == g]
+        types = sorted({r["type"] for r in rows})
+        if not {"tpgd", "tpgr"} <= set(types):
+            note(f"group {g}: types {types}; Table 5.2 needs both tpgd and tpgr, skipped")
+            continue
+        combos = {}
+        for r in rows:
+            combos.setdefault(r["tasks"], {})[r["type"]] = r
+        keyed = sorted(combos.items(), key=lambda kv: combination_key(kv[0].split("-"), short)[1])
+        labels = [combination_key(k.split("-"), short)[0] for k, _ in keyed]
+        res = {}
+        for stat in ("mean", "best"):
+            res[stat] = (np.array([float(v["tpgr"][stat]) for _, v in keyed]),
+                         np.array([float(v["tpgd"][stat]) for _, v in keyed]))
+        ranks = {s: signed_ranks(res[s][0] - res[s][1]) for s in res}
+        agents = (int(keyed[0][1]["tpgr"]["agents"]), int(keyed[0][1]["tpgd"]["agents"]))
+        body = []
+        for i, lab in enumerate(labels):
+            r_m, d_m = res["mean"][0][i], res["mean"][1][i]
+            r_b, d_b = res["best"][0][i], res["best"][1][i]
+            body.append([lab if len(lab.split("-")) < len(short) else f"all {len(short)} tasks", r_m, d_m, r_m - d_m,
+                         float(ranks["mean"][i]), r_b, d_b, r_b - d_b, float(ranks["best"][i])])
+        notes = [f"Agents normalised together (eq. 5.2): {agents[0]} TPGr and {agents[1]} TPGd "
+                 f"({'every run' if g == 'pooled' else 'the runs of ' + g}). Each cell is eq. 5.3's sum of "
+                 "normalised scores (0..100 per task) over the combination: the mean over a type's agents, "
+                 "and its best agent. Rank: the signed rank of |TPGr - TPGd| among the 16 (Wilcoxon's).",
+                 "Thesis Table 5.2's TPGr column, for comparison, reads 128.6..264.8, its TPGd column 68.6..168.1."]
+        write_table(out, f"table_5_2_{g}",
+                    ["tasks", "TPGr mean", "TPGd mean", "TPGr - TPGd", "rank", "TPGr best", "TPGd best",
+                     "best diff", "best rank"], body, f"Table 5.2 ({g}): generalization over combinations of tasks",
+                    notes)
+        for s in ("mean", "best"):
+            wp, wm, n, p2, pg, pl = wilcoxon(res[s][0], res[s][1])
+            wins = int((res[s][0] > res[s][1]).sum())
+            wil.append([g, s, agents[0], agents[1], wins, len(labels) - wins, wp, wm, n, p2, pg, pl])
+    write_table(out, "wilcoxon",
+                ["group", "statistic", "TPGr agents", "TPGd agents", "TPGr wins", "TPGd wins", "W+", "W-", "n",
+                 "p two-sided", "p (TPGr > TPGd)", "p (TPGr < TPGd)"], wil,
+                "Wilcoxon signed-rank tests of TPGr against TPGd over the task combinations (Table 5.2)",
+                ["scipy.stats.wilcoxon (exact distribution for n <= 50 without ties), on the 16 paired "
+                 "combination scores of each group; W+ sums the ranks where TPGr is higher. The thesis "
+                 "reports TPGr higher on all 16 (W- = 0, significant at 0.05)."],
+                digits={9: 3, 10: 3, 11: 3})
+    return wil
+
+
+def task_scores(scores, doc, short, out):
+    body = []
+    order = sorted(range(len(short)), key=lambda i: THESIS_ORDER.index(short[i]) if short[i] in THESIS_ORDER else 99)
+    per_type = {}
+    for r in doc["runs"]:
+        rows = [s for s in scores if s["run"] == r["name"]]
+        cells = [r["name"], LABEL.get(r["type"], r["type"]), int(r["seed"])]
+        for g in order:
+            m = np.array([float(s["mean"]) for s in rows if int(s["task"]) == g])
+            cells += [float(m.mean()), float(m.max())]
+            per_type.setdefault(r["type"], {}).setdefault(g, []).append(m)
+        body.append(cells)
+    for t, per in per_type.items():
+        cells = [f"all {LABEL.get(t, t)}", LABEL.get(t, t), "-"]
+        for g in order:
+            m = np.concatenate(per[g])
+            cells += [float(m.mean()), float(m.max())]
+        body.append(cells)
+    header = ["run", "type", "seed"]
+    for g in order:
+        header += [f"{short[g]} mean", f"{short[g]} best"]
+    write_table(out, "task_scores", header, body,
+                "Raw task scores s_i(g) of the top agents (mean return over the held-out initialisations)",
+                ["'mean': over a run's top agents; 'best': its best agent on that task alone (a different agent "
+                 "per task, as the normalisation of eq. 5.2 sees them)."])
+
+
+def held(log, task_id, col):
+    """The column at the generations that played `task_id`, carried forward until the task's next window
+    (the thesis plots the population's previously recorded performance); NaN before its first window."""
+    y = np.full(len(log["generation"]), np.nan)
+    last = np.nan
+    for k in range(len(y)):
+        if int(log["task"][k]) == task_id:
+            last = log[col][k]
+        y[k] = last
+    return y
+
+
+def task_figures(doc, short, out, plt):
+    for g, s in enumerate(short):
+        if s not in FIGURE:
+            continue
+        fig, ax = plt.subplots(figsize=(7, 4))
+        drawn = 0
+        for t in ("tpgd", "tpgr"):
+            rs = [r for r in doc["runs"] if r["type"] == t and r["log"] is not None]
+            if not rs:
+                continue
+            n = min(len(r["log"]["generation"]) for r in rs)
+            pop = np.nanmean([held(r["log"], g, "task_mean")[:n] for r in rs], axis=0)
+            cm = np.array([held(r["log"], g, "champ_mean")[:n] for r in rs])
+            csd = np.array([held(r["log"], g, "champ_sd")[:n] for r in rs])
+            x = np.arange(n)
+            ax.plot(x, pop, color=COLOR[t], label=f"{LABEL[t]} population mean ({len(rs)} runs)")
+            ax.plot(x, np.nanmean(cm, axis=0), color=COLOR[t], ls="--", label=f"{LABEL[t]} champion mean")
+            ax.fill_between(x, np.nanmean(cm - csd, axis=0), np.nanmean(cm + csd, axis=0), color=COLOR[t],
+                            alpha=0.2)
+            drawn += 1
+        if not drawn:
+            plt.close(fig)
+            note(f"Figure {FIGURE[s]} skipped: no log.csv")
+            continue
+        ax.set_xlabel("generation")
+        ax.set_ylabel("task score (return)")
+        ax.set_title(f"Figure {FIGURE[s].replace('_', '.')}: {TITLE[s]}\n(mean over runs of the last recorded "
+                     "window; band: champion mean +- SD)", fontsize=10)
+        ax.legend(fontsize=7)
+        ax.grid(alpha=0.3)
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, f"fig_{FIGURE[s]}_{s}.png"), dpi=120)
+        plt.close(fig)
+
+
+def complexity_figure(doc, out, plt):
+    panels = [("instructions per learner", "champ_inst_reach_all", "champ_learners"),
+              ("instructions per team", "champ_inst_reach_all", "champ_teams"),
+              ("learners per team", "champ_learners", "champ_teams")]
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
+    for ax, (title, num, den) in zip(axes, panels):
+        for t in ("tpgd", "tpgr"):
+            rs = [r for r in doc["runs"] if r["type"] == t and r["log"] is not None]
+            if not rs:
+                continue
+            n = min(len(r["log"]["generation"]) for r in rs)
+            ys = np.array([r["log"][num][:n] / np.maximum(r["log"][den][:n], 1) for r in rs])
+            x = np.arange(n)
+            ax.plot(x, ys.mean(axis=0), color=COLOR[t], label=f"{LABEL[t]} ({len(rs)} runs)")
+            ax.fill_between(x, ys.min(axis=0), ys.max(axis=0), color=COLOR[t], alpha=0.15)
+        ax.set_title(title)
+        ax.set_xlabel("generation")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle("Figure 5.6: complexity of the champion (reachable graph) over generations; band: min-max over runs",
+                 fontsize=10)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "fig_5_6_complexity.png"), dpi=120)
+    plt.close(fig)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("gen_dir", help="output folder of `tpg generalize`")
+    ap.add_argument("--out", help="where tables and figures go (default: gen_dir)")
+    args = ap.parse_args(argv)
+    out = args.out or args.gen_dir
+    os.makedirs(out, exist_ok=True)
+    doc, tasks, short = load(args.gen_dir)
+    scores = read_csv(os.path.join(args.gen_dir, "scores.csv"))
+    table = read_csv(os.path.join(args.gen_dir, "table.csv"))
+    wil = table_5_2(table, short, out)
+    task_scores(scores, doc, short, out)
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    task_figures(doc, short, out, plt)
+    complexity_figure(doc, out, plt)
+    for w in wil:
+        print(f"{w[0]:>8} {w[1]}: TPGr wins {w[4]} of {w[4] + w[5]}, W+ {w[6]:.1f} W- {w[7]:.1f}, "
+              f"p two-sided {w[9]:.4g}")
+    print(f"vizdoom_report: wrote tables and figures into {out}")
+
+
+if __name__ == "__main__":
+    main()

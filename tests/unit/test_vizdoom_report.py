@@ -1,0 +1,114 @@
+#!/usr/bin/python3
+"""scripts/vizdoom_report.py on a synthetic `tpg generalize` folder: Table 5.2 in the thesis's order,
+signed ranks and Wilcoxon p-values recomputed here, per-task raw scores, figures written."""
+
+import csv
+import importlib.util
+import io
+import json
+import contextlib
+import os
+import sys
+import tempfile
+import unittest
+
+import numpy as np
+from scipy.stats import wilcoxon
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SCRIPT = os.path.join(HERE, "..", "..", "scripts", "vizdoom_report.py")
+spec = importlib.util.spec_from_file_location("vizdoom_report", SCRIPT)
+report = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(report)
+
+TASKS = ["VizdoomBasic-v0", "VizdoomDefendCenter-v0", "VizdoomDefendLine-v0", "VizdoomHealthGathering-v0",
+         "VizdoomTakeCover-v0"]
+COMBOS = [c for k in (3, 4, 5) for c in __import__("itertools").combinations(range(5), k)]
+
+
+def write_log(path, gens):
+    with open(path, "w") as f:
+        f.write("# tpg log.csv schema 3\n")
+        f.write("generation,task,task_mean,champ_mean,champ_sd,champ_inst_reach_all,champ_learners,champ_teams\n")
+        for g in range(gens):
+            f.write(f"{g},{(g // 2) % 5},{g},{2 * g},1,{100 + g},{10},{2}\n")
+
+
+class Report(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        root = self.tmp.name
+        runs = []
+        table = ["group,tasks,type,agents,mean,best"]
+        self.mean = {}
+        rng = np.random.default_rng(3)
+        for t in ("tpgd", "tpgr"):
+            d = os.path.join(root, f"{t}_seed1")
+            os.makedirs(d)
+            write_log(os.path.join(d, "log.csv"), 20)
+            runs.append({"name": f"{t}_seed1", "dir": d, "type": t, "seed": 1, "generations": 20,
+                         "tasks": [{"id": x, "env_params": {}} for x in TASKS], "agents": []})
+            vals = rng.uniform(0, 300, size=len(COMBOS))
+            self.mean[t] = vals
+            for group in ("pooled", "seed1"):
+                for c, v in zip(COMBOS, vals):
+                    table.append(f"{group},{'-'.join(map(str, c))},{t},20,{v},{v + 10}")
+        with open(os.path.join(root, "generalization.json"), "w") as f:
+            json.dump({"format": "tpg-generalization", "version": 1, "options": {}, "runs": runs}, f)
+        with open(os.path.join(root, "table.csv"), "w") as f:
+            f.write("\n".join(table) + "\n")
+        with open(os.path.join(root, "scores.csv"), "w") as f:
+            f.write("run,type,seed,rank,training_fitness,task,env,episodes,mean,sd,median,min,max\n")
+            for t, base in (("tpgd", 1.0), ("tpgr", 2.0)):
+                for rank in (1, 2):
+                    for g, env in enumerate(TASKS):
+                        m = base * (g + 1) * rank
+                        f.write(f"{t}_seed1,{t},1,{rank},1,{g},{env},50,{m},0,{m},{m},{m}\n")
+        self.root = root
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def test_tables_and_figures(self):
+        with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+            report.main([self.root])
+        with open(os.path.join(self.root, "table_5_2_pooled.csv"), newline="") as f:
+            rows = list(csv.DictReader(f))
+        self.assertEqual(len(rows), 16)
+        # The thesis's order and names: b, hg, dtl, dtc, tc.
+        self.assertEqual([r["tasks"] for r in rows[:7]],
+                         ["b-hg-dtl", "b-hg-dtc", "b-hg-tc", "b-dtl-dtc", "b-dtl-tc", "b-dtc-tc", "hg-dtl-dtc"])
+        self.assertEqual(rows[10]["tasks"], "b-hg-dtl-dtc")
+        self.assertEqual(rows[15]["tasks"], "all 5 tasks")
+        # b-hg-dtl is our ids {0, 3, 2}: combination (0, 2, 3).
+        k = COMBOS.index((0, 2, 3))
+        self.assertAlmostEqual(float(rows[0]["TPGr mean"]), self.mean["tpgr"][k])
+        self.assertAlmostEqual(float(rows[0]["TPGd best"]), self.mean["tpgd"][k] + 10)
+        d = self.mean["tpgr"] - self.mean["tpgd"]
+        ranks = np.argsort(np.argsort(np.abs(d))) + 1
+        self.assertAlmostEqual(float(rows[0]["rank"]), np.sign(d[k]) * ranks[k])
+        with open(os.path.join(self.root, "wilcoxon.csv"), newline="") as f:
+            w = list(csv.DictReader(f))
+        self.assertEqual([(r["group"], r["statistic"]) for r in w],
+                         [("pooled", "mean"), ("pooled", "best"), ("seed1", "mean"), ("seed1", "best")])
+        self.assertAlmostEqual(float(w[0]["p two-sided"]), wilcoxon(self.mean["tpgr"], self.mean["tpgd"]).pvalue)
+        self.assertAlmostEqual(float(w[0]["W+"]) + float(w[0]["W-"]), 16 * 17 / 2)
+        self.assertEqual(int(w[0]["TPGr wins"]), int((d > 0).sum()))
+        with open(os.path.join(self.root, "task_scores.csv"), newline="") as f:
+            ts = list(csv.DictReader(f))
+        # TPGr's hg (task id 3): agents score 2*4*1 and 2*4*2.
+        self.assertAlmostEqual(float(ts[1]["hg mean"]), 12.0)
+        self.assertAlmostEqual(float(ts[1]["hg best"]), 16.0)
+        for name in ("fig_5_1_b", "fig_5_2_dtc", "fig_5_3_dtl", "fig_5_4_hg", "fig_5_5_tc", "fig_5_6_complexity"):
+            self.assertGreater(os.path.getsize(os.path.join(self.root, name + ".png")), 1000, name)
+
+    def test_held_curve_carries_the_last_window_forward(self):
+        log = {"generation": np.arange(6), "task": np.array([1, 1, 0, 0, 1, 1]),
+               "x": np.array([1.0, 2.0, 3.0, 4.0, 5.0, 6.0])}
+        y = report.held(log, 0, "x")
+        self.assertTrue(np.isnan(y[:2]).all())
+        self.assertEqual(list(y[2:]), [3.0, 4.0, 4.0, 4.0])
+
+
+if __name__ == "__main__":
+    unittest.main()
