@@ -560,6 +560,40 @@ TEST(Config, VizdoomStudyConfigsFollowTable51) {
   }
 }
 
+// The quick protocol (issue 15): the thesis configs with N 40, G 100, e 3 and nothing else changed;
+// every task drawn at least 4 times (G / tau windows, T per cycle). The memory ablation's arms are the
+// quick TPGr config with only the memory changed.
+TEST(Config, VizdoomQuickConfigsDifferFromTable51OnlyInScale) {
+  const std::filesystem::path dir = std::filesystem::path(TPG_CONFIGS_DIR) / "vizdoom";
+  for (const char* kind : {"tpgd", "tpgr"}) {
+    SCOPED_TRACE(kind);
+    RunConfig thesis = tpg::load_config(dir / (std::string(kind) + "_thesis.toml"));
+    const RunConfig quick = tpg::load_config(dir / (std::string(kind) + "_quick.toml"));
+    EXPECT_EQ(quick.evo.N, 40u);
+    EXPECT_EQ(quick.evo.G, 100u);
+    EXPECT_EQ(quick.evo.e, 3u);
+    const std::size_t windows = quick.evo.G / quick.curriculum.tau;
+    EXPECT_GE(windows / quick.curriculum.tasks.size(), 4u);
+    EXPECT_EQ(windows % quick.curriculum.tasks.size(), 0u);  // whole cycles: every task equally often
+    thesis.evo.N = quick.evo.N;
+    thesis.evo.G = quick.evo.G;
+    thesis.evo.e = quick.evo.e;
+    EXPECT_EQ(tpg::to_toml(thesis), tpg::to_toml(quick));
+  }
+  const RunConfig quick = tpg::load_config(dir / "tpgr_quick.toml");
+  RunConfig off = tpg::load_config(dir / "tpgr_quick_memory_off.toml");
+  RunConfig episode = tpg::load_config(dir / "tpgr_quick_memory_episode.toml");
+  EXPECT_EQ(off.memory.scope, tpg::MemoryScope::kOff);
+  EXPECT_EQ(std::count(off.ops.begin(), off.ops.end(), "read"), 0);
+  EXPECT_EQ(std::count(off.ops.begin(), off.ops.end(), "write"), 0);
+  EXPECT_EQ(episode.memory.scope, tpg::MemoryScope::kEpisode);
+  episode.memory.scope = quick.memory.scope;
+  EXPECT_EQ(tpg::to_toml(episode), tpg::to_toml(quick));
+  off.memory = quick.memory;
+  off.ops = quick.ops;
+  EXPECT_EQ(tpg::to_toml(off), tpg::to_toml(quick));
+}
+
 // BipedalWalker's `physics` takes a name: a user's config without it gets "2.3" (written out, so
 // champion files record it); a config recorded in a file written before the key existed gets
 // "2.4.1"; the value round-trips as a string.

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# The chapter 5 study's quick protocol (docs/results.md, chapter 5): configs/vizdoom/<kind>_quick.toml
+# for each kind and seed, one run after the other. Runs land in results/vizdoom/runs/<kind>_seed<S>/
+# (log.csv, config.toml, champion.json, top/, memory.json, and agents.tar.xz: champion.json and top/
+# packed, the form committed; scripts/vizdoom_agents.sh); an interrupted run is resumed from its
+# checkpoint, a finished one is skipped. Results do not depend on THREADS.
+#   scripts/run_vizdoom_study.sh TPG_BINARY THREADS "KINDS" SEEDS...
+#   scripts/run_vizdoom_study.sh build/tpg 2 "tpgd tpgr" 1 2 3 4 5                       # the study
+#   scripts/run_vizdoom_study.sh build/tpg 2 "tpgr_quick_memory_off tpgr_quick_memory_episode" 1 2 3  # ablation
+# A kind is a config name under configs/vizdoom/ without .toml; "_quick" is appended when missing.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+tpg=${1:-build/tpg}
+threads=${2:-$(nproc)}
+kinds=(${3:-tpgd tpgr})
+shift 3 || true
+seeds=("$@")
+[ ${#seeds[@]} -gt 0 ] || seeds=(1 2 3 4 5)
+for seed in "${seeds[@]}"; do
+  for kind in "${kinds[@]}"; do
+    cfg=$kind; [[ $cfg == *_quick* ]] || cfg=${kind}_quick
+    name=${kind%_quick}; name=${name/_quick_/_}
+    out=results/vizdoom/runs/${name}_seed${seed}
+    if [ -f "$out/done" ]; then echo "done: $out"; continue; fi
+    start=$(date +%s)
+    if [ -f "$out/checkpoint.json" ]; then
+      "$tpg" train --resume "$out" --threads "$threads"
+    else
+      rm -rf "$out"
+      "$tpg" train "configs/vizdoom/${cfg}.toml" --out "$out" --seed "$seed" --threads "$threads"
+    fi
+    echo "$(( $(date +%s) - start )) s wall on $threads threads ($(uname -n))" > "$out/done"
+    scripts/vizdoom_agents.sh pack "$out"
+    echo "finished $out in $(cat "$out/done")"
+  done
+done
