@@ -1,10 +1,16 @@
-// Speed at the thesis's scale (issue 4 item 5): real generations of a BipedalWalker study config
-// (N = 360, e = 5, 1600 frames) through the Trainer, with the time split into Box2D's own
-// b2World::Step, the rest of the environment (step bookkeeping, lidar, reward, reset with its fresh
-// world), the agent (decisions), the rest of the evaluation (episode loop, backend, job set-up) and
-// evolution (selection, mutation, files, the champion's traced episode).
+// Speed at the thesis's scale (issue 4 item 5, issue 15 item 3): real generations of a study config
+// (BipedalWalker: N = 360, e = 5, 1600 frames; ViZDoom: Table 5.1's N = 120, e = 5 over the five
+// tasks) through the Trainer, with the time split into Box2D's own b2World::Step (BipedalWalker) or
+// the renderer with the packed observation (ViZDoom), the rest of the environment (step bookkeeping,
+// lidar, reward, reset; ViZDoom's game tics), the agent (decisions; its indexed-memory writes shown
+// apart), the rest of the evaluation (episode loop, backend, job set-up) and evolution (selection,
+// mutation, files, the champion's traced episode).
+//
+// --resume DIR starts from a run folder's checkpoint (an evolved population) instead of a fresh one;
+// the run folder is copied first, so it is left as it was.
 //
 //   bench_thesis_scale CONFIG [--generations 8] [--threads 1] [--sbb-mix] [--json FILE]
+//   bench_thesis_scale - --resume RUN_DIR [--generations 25] [--threads 2] [--json FILE]
 //
 // --sbb-mix runs a TPGr+SBBr config with G_sbb = 2 and g_fail = 0, so SBBr generations whose agents
 // start mid-episode (and pay for the champion's replays and their prefixes) alternate with TPGr ones.
@@ -18,6 +24,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -30,7 +37,8 @@ namespace {
 [[noreturn]] void usage(const std::string& why) {
   fmt::print(stderr,
              "bench_thesis_scale: {}\nusage: bench_thesis_scale CONFIG [--generations N] [--threads T] [--sbb-mix] "
-             "[--json FILE]\n",
+             "[--json FILE] [--resume RUN_DIR]\n"
+             "  (with --resume, CONFIG is '-': the run's own config)\n",
              why);
   std::exit(2);
 }
@@ -49,6 +57,7 @@ int main(int argc, char** argv) {
   std::string config_path = argv[1], json_path;
   std::uint32_t generations = 8, threads = 1;
   bool sbb_mix = false;
+  std::string resume;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> const char* {
@@ -63,10 +72,16 @@ int main(int argc, char** argv) {
       sbb_mix = true;
     else if (a == "--json")
       json_path = next();
+    else if (a == "--resume")
+      resume = next();
     else
       usage("unknown option " + a);
   }
-  tpg::RunConfig cfg = tpg::load_config(config_path);
+  if (!resume.empty() && config_path != "-") usage("with --resume RUN_DIR, CONFIG must be '-' (the run's own config is used)");
+  if (!resume.empty() && sbb_mix) usage("--sbb-mix does not apply to --resume");
+  tpg::RunConfig cfg = !resume.empty()
+                           ? tpg::load_config(std::filesystem::path(resume) / "config.toml")
+                           : tpg::load_config(config_path);
   if (sbb_mix) {
     if (cfg.evo.G_sbb == 0) usage("--sbb-mix needs a TPGr+SBBr config (G_sbb > 0)");
     cfg.evo.G_sbb = 2;
@@ -76,23 +91,28 @@ int main(int argc, char** argv) {
   const std::filesystem::path out =
       std::filesystem::temp_directory_path() / fmt::format("tpg_bench_thesis_scale_{}", ::getpid());
   std::filesystem::remove_all(out);
+  if (!resume.empty()) std::filesystem::copy(resume, out, std::filesystem::copy_options::recursive);
 
   tpg::step_profile::enabled = true;
   nlohmann::json rows = nlohmann::json::array();
   fmt::print("# {} N={} e={} frames={} threads={}{}\n", config_path, cfg.evo.N, cfg.evo.e, cfg.frames, threads,
              sbb_mix ? " (sbb-mix: G_sbb=2, g_fail=0)" : "");
   fmt::print(
-      "gen  pop    phase  wall_s   cpu_s   eval_s  steps     cpu_us/step physics%  env_rest%  agent%  loop%  "
-      "evolution%  decisions\n");
+      "gen  pop    phase  wall_s   cpu_s   eval_s  steps     cpu_us/step physics%  render%  env_rest%  agent%  "
+      "memory%  loop%  evolution%  decisions  task\n");
   double sum_wall = 0, sum_cpu = 0;
   std::uint64_t sum_steps = 0;
   {
-    tpg::Trainer t(cfg, out, static_cast<int>(threads));
+    std::unique_ptr<tpg::Trainer> tp = resume.empty() ? std::make_unique<tpg::Trainer>(cfg, out, static_cast<int>(threads))
+                                                      : tpg::Trainer::resume(out, static_cast<int>(threads));
+    tpg::Trainer& t = *tp;
     for (std::uint32_t g = 0; g < generations; ++g) {
       tpg::step_profile::reset();
       const tpg::GenerationStats st = t.run_generation();
       const tpg::step_profile::Totals& p = tpg::step_profile::totals();
-      const double physics = p.physics_ns * 1e-9, env = p.env_ns * 1e-9, agent = p.agent_ns * 1e-9;
+      const double physics = p.physics_ns * 1e-9, render = p.render_ns * 1e-9, env = p.env_ns * 1e-9,
+                   agent = p.agent_ns * 1e-9, memory = p.memory_ns * 1e-9;
+      const std::uint32_t task = t.current_task();
       // Shares of the generation's CPU time (all threads). Evolution is the single-threaded rest of the
       // generation outside the backend and the traced episodes; what physics, env, agent and evolution
       // do not cover is the episode loop, the backend and the threads' scheduling ("loop").
@@ -101,11 +121,12 @@ int main(int argc, char** argv) {
       const double loop = total - env - agent - evolution;
       const std::uint64_t steps = p.steps;
       fmt::print(
-          "{:<4} {:<6} {:<6} {:<8.2f} {:<7.2f} {:<7.2f} {:<9} {:<8.2f} {:<9.1f} {:<10.1f} {:<7.1f} {:<6.1f} "
-          "{:<11.1f} {}\n",
+          "{:<4} {:<6} {:<6} {:<8.2f} {:<7.2f} {:<7.2f} {:<9} {:<11.2f} {:<9.1f} {:<8.1f} {:<10.1f} {:<7.1f} "
+          "{:<8.1f} {:<6.1f} {:<11.1f} {:<10} {}\n",
           st.generation, st.sbb_row ? "sbbr" : "tpg", st.phase, st.wall_s, st.cpu_s, st.eval_wall_s, steps,
-          steps ? total / steps * 1e6 : 0.0, 100 * physics / total, 100 * (env - physics) / total, 100 * agent / total,
-          100 * loop / total, 100 * evolution / total, p.decisions.load());
+          steps ? total / steps * 1e6 : 0.0, 100 * physics / total, 100 * render / total,
+          100 * (env - physics - render) / total, 100 * (agent - memory) / total, 100 * memory / total,
+          100 * loop / total, 100 * evolution / total, p.decisions.load(), task);
       rows.push_back({{"generation", st.generation},
                       {"population", st.sbb_row ? "sbbr" : "tpg"},
                       {"phase", st.phase},
@@ -118,6 +139,9 @@ int main(int argc, char** argv) {
                       {"decisions", p.decisions.load()},
                       {"episodes", p.episodes.load()},
                       {"physics_s", physics},
+                      {"render_s", render},
+                      {"memory_s", memory},
+                      {"task", task},
                       {"env_s", env},
                       {"agent_s", agent},
                       {"loop_s", loop},

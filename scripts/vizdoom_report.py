@@ -238,6 +238,38 @@ def task_scores(scores, doc, short, out):
                  "per task, as the normalisation of eq. 5.2 sees them)."])
 
 
+def selected_agents(scores, doc, short, out, tpg="build/tpg", render_dir="renders", seed=0):
+    """Per run, the agent with the best sum of pooled normalised scores over every task (eq. 5.2 over
+    all agents in scores.csv, eq. 5.3 over all tasks): the run's generalist, whose renders show it on
+    each task. Writes selected.md/.csv; returns the render commands."""
+    tasks = len(short)
+    agents = {}
+    for s in scores:
+        agents.setdefault((s["run"], int(s["rank"])), [math.nan] * tasks)[int(s["task"])] = float(s["mean"])
+    keys = list(agents)
+    m = np.array([agents[k] for k in keys])
+    lo, hi = m.min(axis=0), m.max(axis=0)
+    norm = np.where(hi > lo, 100 * (m - lo) / np.where(hi > lo, hi - lo, 1), 0.0)
+    total = norm.sum(axis=1)
+    body, cmds = [], []
+    runs = {r["name"]: r for r in doc["runs"]}
+    for name in runs:
+        idx = [i for i, k in enumerate(keys) if k[0] == name]
+        if not idx:
+            continue
+        i = max(idx, key=lambda j: (total[j], -keys[j][1]))
+        r = runs[name]
+        body.append([name, LABEL.get(r["type"], r["type"]), keys[i][1], float(total[i])] + [float(x) for x in m[i]])
+        agent = os.path.join(r["dir"], "top", f"agent_{keys[i][1]}.json")
+        for g, t in enumerate(r["tasks"]):
+            cmds.append(f"{tpg} play {t['id']} --policy {agent} --episodes 1 --seed {seed} "
+                        f"--render {render_dir}/{name}/{short[g]}")
+    write_table(out, "selected", ["run", "type", "rank", "all-task sum (pooled)"] + [f"{x} mean" for x in short], body,
+                "Each run's generalist: the top agent with the best pooled normalised sum over every task",
+                ["Its renders (Freedoom art, not committed: docs/vizdoom.md): scripts/vizdoom_study_renders.sh."])
+    return cmds
+
+
 def held(log, task_id, col):
     """The column at the generations that played `task_id`, carried forward until the task's next window
     (the thesis plots the population's previously recorded performance); NaN before its first window."""
@@ -323,6 +355,10 @@ def main(argv=None):
     table = read_csv(os.path.join(args.gen_dir, "table.csv"))
     wil = table_5_2(table, short, out)
     task_scores(scores, doc, short, out)
+    cmds = selected_agents(scores, doc, short, out, render_dir=os.path.join(out, "renders"))
+    with open(os.path.join(out, "render_commands.sh"), "w") as f:
+        f.write("#!/bin/sh\n# Written by scripts/vizdoom_report.py: each run's generalist (selected.md) on each task.\n")
+        f.write("set -e\n" + "\n".join(cmds) + "\n")
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

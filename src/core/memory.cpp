@@ -1,10 +1,15 @@
 #include "tpg/core/memory.hpp"
 
+#include "tpg/util/step_profile.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
 namespace tpg {
+
+// The write itself; memory_write adds the benchmarks' optional timing around it.
+static void write_cells(MemoryView& m, const double* registers, std::uint32_t n);
 
 const char* to_string(MemoryWrite w) { return w == MemoryWrite::kColumn ? "column" : "cell"; }
 
@@ -68,7 +73,57 @@ MemoryLayout make_memory_layout(std::uint32_t columns, std::uint32_t rows, Memor
   return m;
 }
 
+namespace {
+
+// A deferred write is resolved for one cell at a time; past this many the record is flushed, so a
+// read never looks back further (a flush costs about one look-back per cell and write reached).
+constexpr std::size_t kMaxPending = 4096;
+
+// Whether deferred write `e` reached cell (column, row): the one draw that decides it.
+bool reached(const MemoryView& m, const PendingWrites::Entry& e, std::uint32_t column, std::uint32_t row) {
+  const MemoryLayout& L = *m.layout;
+  if (row >= e.n) return false;
+  const std::uint64_t draw = L.write == MemoryWrite::kColumn ? column : std::uint64_t{column} * e.n + row;
+  return m.rng.peek_uint32(e.start, draw) < L.threshold[column];
+}
+
+}  // namespace
+
 void memory_write(MemoryView& m, const double* registers, std::uint32_t n) {
+  // Timed only when a benchmark switches step_profile on (one predictable branch otherwise).
+  const bool prof = step_profile::on();
+  const std::uint64_t t0 = prof ? step_profile::now_ns() : 0;
+  if (m.pending != nullptr) {
+    const MemoryLayout& L = *m.layout;
+    n = std::min(n, L.rows);
+    PendingWrites& p = *m.pending;
+    if (p.entries.size() >= kMaxPending) memory_flush(m);
+    p.entries.push_back({m.rng.position(), n});
+    p.registers.insert(p.registers.end(), registers, registers + n);
+    p.registers.resize(p.entries.size() * L.rows, 0.0);
+    m.rng.skip_uint32(L.write == MemoryWrite::kColumn ? L.columns : std::uint64_t{L.columns} * n);
+  } else {
+    write_cells(m, registers, n);
+  }
+  if (prof) step_profile::pending_memory_ns += step_profile::now_ns() - t0;
+}
+
+double memory_resolve(const MemoryView& m, std::uint32_t cell) {
+  const std::uint32_t rows = m.layout->rows, column = cell / rows, row = cell % rows;
+  const PendingWrites& p = *m.pending;
+  for (std::size_t k = p.entries.size(); k-- > 0;)
+    if (reached(m, p.entries[k], column, row)) return p.registers[k * rows + row];
+  return m.cells[cell];
+}
+
+void memory_flush(MemoryView& m) {
+  if (m.pending == nullptr || m.pending->entries.empty()) return;
+  const std::uint32_t cells = m.layout->cells();
+  for (std::uint32_t c = 0; c < cells; ++c) m.cells[c] = memory_resolve(m, c);
+  m.pending->clear();
+}
+
+static void write_cells(MemoryView& m, const double* registers, std::uint32_t n) {
   const MemoryLayout& L = *m.layout;
   n = std::min(n, L.rows);
   double* col = m.cells;

@@ -17,20 +17,38 @@ class RunnerImpl final : public EpisodeRunner {
   const EnvSpec& spec() const override { return spec_; }
   EvalResult run(const Policy& policy, const EvalJob& job, MemoryView* memory) override {
     NullTracer t;
-    ctx_.set_memory(memory);
-    return run_episode(env_, policy, ctx_, obs_, job, t);
+    return with_memory(memory, [&] { return run_episode(env_, policy, ctx_, obs_, job, t); });
   }
   EvalResult run_traced(const Policy& policy, const EvalJob& job, RecordingTracer& tracer,
                         MemoryView* memory) override {
-    ctx_.set_memory(memory);
-    return run_episode(env_, policy, ctx_, obs_, job, tracer);
+    return with_memory(memory, [&] { return run_episode(env_, policy, ctx_, obs_, job, tracer); });
   }
 
+  ~RunnerImpl() override = default;
+
  private:
+  // The episode's memory writes are deferred into the runner's record (tpg/core/memory.hpp) and
+  // applied when it ends, so the caller's cells are exactly what writes done at once would leave.
+  template <class F>
+  EvalResult with_memory(MemoryView* memory, F&& play) {
+    ctx_.set_memory(memory);
+    if (memory == nullptr) return play();
+    pending_.clear();
+    memory->pending = &pending_;
+    struct Detach {
+      MemoryView* m;
+      ~Detach() { m->pending = nullptr; }
+    } detach{memory};
+    EvalResult r = play();
+    memory_flush(*memory);
+    return r;
+  }
+
   EnvSpec spec_;
   E env_;
   std::vector<double> obs_;
   ExecutionContext ctx_;
+  PendingWrites pending_;
 };
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "tpg/rng/numpy_random.hpp"
 
+#include <array>
+
 #include <cstdio>
 #include <stdexcept>
 #include <vector>
@@ -133,6 +135,47 @@ void NumpyGenerator::set_state_hex(const std::string& hex) {
   inc_ = (static_cast<uint128_t>(i_hi) << 64) | i_lo;
   has_uint32_ = has == 1;
   uinteger_ = u;
+}
+
+namespace {
+
+// A_k = M^k and G_k = M^0 + ... + M^(k-1) for k < kJumps: k LCG steps take s to A_k s + inc G_k.
+constexpr std::size_t kJumps = 1024;
+struct JumpTable {
+  std::array<uint128_t, kJumps> a{}, g{};
+  explicit JumpTable(uint128_t m) {
+    a[0] = 1;
+    g[0] = 0;
+    for (std::size_t k = 1; k < kJumps; ++k) {
+      a[k] = a[k - 1] * m;
+      g[k] = g[k - 1] + a[k - 1];
+    }
+  }
+};
+
+}  // namespace
+
+uint128_t NumpyGenerator::jump(uint128_t s, std::uint64_t steps) const {
+  static const JumpTable table(multiplier());
+  while (steps >= kJumps) {
+    s = table.a[kJumps - 1] * s + inc_ * table.g[kJumps - 1];
+    steps -= kJumps - 1;
+  }
+  return table.a[steps] * s + inc_ * table.g[steps];
+}
+
+void NumpyGenerator::skip_uint32(std::uint64_t n) {
+  if (n == 0) return;
+  if (has_uint32_) {
+    has_uint32_ = false;
+    --n;
+  }
+  if (n >= 2) {
+    state_ = jump(state_, n / 2);
+    // As drawing would leave it: the consumed high half of the last 64-bit output stays in the buffer.
+    uinteger_ = static_cast<std::uint32_t>(output(state_) >> 32);
+  }
+  if (n % 2 == 1) next_uint32();
 }
 
 }  // namespace tpg

@@ -111,6 +111,66 @@ TEST(IndexedMemory, ShortRegisterFilesFillTheFirstCells) {
   }
 }
 
+// Deferred writes (PendingWrites, issue 15 item 3): a random mix of writes of 7 and 8 registers and
+// reads, with the stream sometimes holding a buffered half draw, gives bit for bit the reads, the
+// cells and the stream state of writes done at once, in both rules and both shapes, across the
+// record's own flushes (more than 4096 writes) and an explicit flush mid-way.
+TEST(IndexedMemory, DeferredWritesEqualImmediateWritesBitForBit) {
+  for (const MemoryWrite rule : {MemoryWrite::kColumn, MemoryWrite::kCell})
+    for (const MemoryProfile shape : {MemoryProfile::kQuadratic, MemoryProfile::kCauchy}) {
+      SCOPED_TRACE(std::string(to_string(rule)) + " " + to_string(shape));
+      const MemoryLayout L = make_memory_layout(100, 8, rule, shape, 0.25, 0.01);
+      std::vector<double> eager(L.cells(), 0.0), lazy(L.cells(), 0.0);
+      MemoryView a{&L, eager.data(), memory_stream(42)};
+      MemoryView b{&L, lazy.data(), memory_stream(42)};
+      PendingWrites pending;
+      b.pending = &pending;
+      Rng script(7);
+      double reg[8];
+      std::size_t reads = 0, differing = 0;
+      for (int op = 0; op < 12000; ++op) {
+        const std::uint64_t kind = script.next_uint64() % 10;
+        if (kind < 5) {
+          for (double& r : reg) r = script.uniform(-1, 1);
+          const std::uint32_t n = script.next_uint64() % 2 ? 8 : 7;
+          memory_write(a, reg, n);
+          memory_write(b, reg, n);
+        } else if (kind < 9) {
+          const auto cell = static_cast<std::uint32_t>(script.next_uint64() % L.cells());
+          const double x = memory_read(a, cell), y = memory_read(b, cell);
+          ++reads;
+          if (std::bit_cast<std::uint64_t>(x) != std::bit_cast<std::uint64_t>(y)) ++differing;
+        } else {
+          // A stray half draw on both streams: the next write starts on a buffered uint32.
+          EXPECT_EQ(a.rng.next_uint32(), b.rng.next_uint32());
+        }
+        if (op == 6000) memory_flush(b);
+      }
+      EXPECT_EQ(differing, 0u) << "of " << reads << " reads";
+      memory_flush(b);
+      EXPECT_TRUE(pending.entries.empty());
+      for (std::uint32_t c = 0; c < L.cells(); ++c)
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(eager[c]), std::bit_cast<std::uint64_t>(lazy[c])) << "cell " << c;
+      EXPECT_EQ(a.rng, b.rng);
+    }
+}
+
+TEST(IndexedMemory, SkipAndPeekMatchDrawing) {
+  for (std::uint64_t n : {0ull, 1ull, 2ull, 3ull, 799ull, 800ull, 2047ull, 2048ull, 2049ull, 5000ull})
+    for (bool buffered : {false, true}) {
+      Rng drawn = memory_stream(3), skipped = memory_stream(3);
+      if (buffered) {
+        drawn.next_uint32();
+        skipped.next_uint32();
+      }
+      const NumpyGenerator::Position start = skipped.position();
+      for (std::uint64_t k = 0; k < n; ++k) EXPECT_EQ(skipped.peek_uint32(start, k), drawn.next_uint32()) << n << " " << k;
+      skipped.skip_uint32(n);
+      EXPECT_EQ(skipped, drawn) << n << (buffered ? " buffered" : "");
+      EXPECT_EQ(skipped.next_uint32(), drawn.next_uint32());
+    }
+}
+
 // READ: register[dest] = cell (src mod L * MaxReg), every one of the L x MaxReg cells reachable (not
 // PyTPG's 8 of 100 columns), and a read's src range covers the cells when the memory is on.
 TEST(IndexedMemory, ReadsReachEveryCell) {

@@ -55,7 +55,7 @@ inline void execute(const ExecInstruction* code, std::size_t n, double* reg, con
       TPG_OP(Op::kLog, y > 0.0 ? std::log(y) : x)
       TPG_OP(Op::kExp, std::exp(y))
       case 2 * static_cast<unsigned>(Op::kRead):
-        r = mem ? mem->cells[ins.src] : x;
+        r = mem ? memory_read(*mem, ins.src) : x;
         break;
       case 2 * static_cast<unsigned>(Op::kWrite):
         if (mem) memory_write(*mem, reg, ins.src);

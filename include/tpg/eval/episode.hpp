@@ -60,7 +60,9 @@ EvalResult run_episode(E& env, const Policy& policy, ExecutionContext& ctx, std:
     tot.env_ns += env_ns;
     tot.agent_ns += agent_ns;
     tot.physics_ns += step_profile::pending_physics_ns;
-    step_profile::pending_physics_ns = 0;
+    tot.render_ns += step_profile::pending_render_ns;
+    tot.memory_ns += step_profile::pending_memory_ns;
+    step_profile::pending_physics_ns = step_profile::pending_render_ns = step_profile::pending_memory_ns = 0;
     tot.steps += res.length;
     tot.decisions += ctx.decision_count();
     tot.episodes += 1;

@@ -39,9 +39,7 @@ class NumpyGenerator {
 
   std::uint64_t next_uint64() {
     advance();
-    const std::uint64_t x = static_cast<std::uint64_t>(state_ >> 64) ^ static_cast<std::uint64_t>(state_);
-    const unsigned rot = static_cast<unsigned>(state_ >> 122);
-    return (x >> rot) | (x << ((64 - rot) & 63));
+    return output(state_);
   }
   /// Buffered: one 64-bit output serves two calls, low half first (numpy's pcg64_next32).
   std::uint32_t next_uint32() {
@@ -73,7 +71,36 @@ class NumpyGenerator {
 
   bool operator==(const NumpyGenerator&) const = default;
 
+  /// Where the buffered uint32 stream stands: enough to know every later next_uint32() value
+  /// without drawing (deferred memory writes, tpg/core/memory.hpp).
+  struct Position {
+    uint128_t state = 0;
+    bool has_uint32 = false;
+    std::uint32_t uinteger = 0;
+  };
+  Position position() const { return {state_, has_uint32_, uinteger_}; }
+  /// The value that the (i + 1)-th next_uint32() call from `p` returns (i = 0: the next one), for a
+  /// generator with this one's increment: a jump of the LCG by a table lookup and two 128-bit
+  /// multiplies (PCG64 is s' = M s + inc, so k steps are A_k s + inc G_k), no drawing.
+  std::uint32_t peek_uint32(const Position& p, std::uint64_t i) const {
+    if (p.has_uint32) {
+      if (i == 0) return p.uinteger;
+      --i;
+    }
+    const std::uint64_t out = output(jump(p.state, i / 2 + 1));
+    return static_cast<std::uint32_t>(i % 2 == 0 ? out : out >> 32);
+  }
+  /// Exactly as `n` calls of next_uint32(), in O(n / 1024) steps.
+  void skip_uint32(std::uint64_t n);
+
  private:
+  static std::uint64_t output(uint128_t state) {
+    const std::uint64_t x = static_cast<std::uint64_t>(state >> 64) ^ static_cast<std::uint64_t>(state);
+    const unsigned rot = static_cast<unsigned>(state >> 122);
+    return (x >> rot) | (x << ((64 - rot) & 63));
+  }
+  /// The state `steps` LCG steps after `s` (any steps; a table of the first 1024 jumps).
+  uint128_t jump(uint128_t s, std::uint64_t steps) const;
   void advance() { state_ = state_ * multiplier() + inc_; }
   static uint128_t multiplier() {
     return (static_cast<uint128_t>(0x2360ED051FC65DA4ULL) << 64) | 0x4385DF649FCCF645ULL;

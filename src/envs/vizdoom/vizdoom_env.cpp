@@ -3,6 +3,8 @@
 
 #include "tpg/envs/vizdoom/vizdoom_env.hpp"
 
+#include "tpg/util/step_profile.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -65,8 +67,12 @@ VizdoomEnv& VizdoomEnv::operator=(VizdoomEnv&&) noexcept = default;
 
 void VizdoomEnv::observe(std::span<double> obs) {
   game_->scene(scene_);
+  // Timed only when a benchmark switches step_profile on (one predictable branch otherwise).
+  const bool prof = step_profile::on();
+  const std::uint64_t t0 = prof ? step_profile::now_ns() : 0;
   renderer_->render(scene_);
   renderer_->packed(obs);
+  if (prof) step_profile::pending_render_ns += step_profile::now_ns() - t0;
 }
 
 void VizdoomEnv::reset(std::uint64_t seed, std::span<double> obs) {
