@@ -4,6 +4,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <string>
 #include <vector>
 
 #include "tpg/core/interpreter.hpp"
@@ -27,6 +28,37 @@ void BM_MemoryWrite(benchmark::State& state) {
   state.SetLabel(rule == MemoryWrite::kColumn ? "column rule" : "cell rule");
 }
 BENCHMARK(BM_MemoryWrite)->Arg(0)->Arg(1);
+
+// Deferred writes (issue 15): what an episode of ViZDoom's memory agents does, per write: W writes,
+// W reads of random cells in between, and the flush at the episode's end (here every W writes),
+// against the same sequence done at once. Arg: rule (0 column, 1 cell), deferred (0 / 1).
+void BM_MemoryEpisodeMix(benchmark::State& state) {
+  const auto rule = state.range(0) == 0 ? MemoryWrite::kColumn : MemoryWrite::kCell;
+  const bool deferred = state.range(1) == 1;
+  const MemoryLayout L = make_memory_layout(100, 8, rule, MemoryProfile::kQuadratic, 0.25, 0.01);
+  std::vector<double> cells(L.cells(), 0.0);
+  MemoryView v{&L, cells.data(), memory_stream(1)};
+  PendingWrites pending;
+  if (deferred) v.pending = &pending;
+  constexpr int kWrites = 1000;  // about 3 decisions of an evolved TPGr agent of the quick study
+  double reg[8] = {1, 2, 3, 4, 5, 6, 7, 8};
+  std::uint32_t cell = 0;
+  double sink = 0;
+  for (auto _ : state) {
+    for (int k = 0; k < kWrites; ++k) {
+      memory_write(v, reg, 8);
+      reg[k % 8] += 1;
+      cell = (cell * 1103515245u + 12345u) % L.cells();
+      sink += memory_read(v, cell);
+    }
+    memory_flush(v);
+    benchmark::DoNotOptimize(sink);
+  }
+  state.SetItemsProcessed(state.iterations() * kWrites);
+  state.SetLabel(std::string(rule == MemoryWrite::kColumn ? "column rule" : "cell rule") +
+                 (deferred ? ", deferred" : ", at once") + ": per write + read");
+}
+BENCHMARK(BM_MemoryEpisodeMix)->Args({0, 0})->Args({0, 1})->Args({1, 0})->Args({1, 1});
 
 // 64 instructions of one kind in a row: reads of cells spread over the memory, or register adds.
 void BM_Program(benchmark::State& state) {

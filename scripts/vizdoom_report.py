@@ -270,6 +270,36 @@ def selected_agents(scores, doc, short, out, tpg="build/tpg", render_dir="render
     return cmds
 
 
+def training_table(doc, short, out, tau_cycle=25):
+    """Per run and task, over the last curriculum cycle of training (its last `tau_cycle` generations:
+    each task's last window): the best game score of any root, the population's mean and the
+    champion's mean in that window's last generation. The generalist tables above judge held-out play;
+    this is what training itself saw."""
+    order = sorted(range(len(short)), key=lambda i: THESIS_ORDER.index(short[i]) if short[i] in THESIS_ORDER else 99)
+    body = []
+    for r in doc["runs"]:
+        log = r["log"]
+        if log is None:
+            continue
+        n = len(log["generation"])
+        cells = [r["name"], LABEL.get(r["type"], r["type"]), n]
+        for g in order:
+            ks = [k for k in range(max(0, n - tau_cycle), n) if int(log["task"][k]) == g]
+            if not ks:
+                cells += [math.nan] * 3
+                continue
+            cells += [float(max(log["task_best"][k] for k in ks)), float(log["task_mean"][ks[-1]]),
+                      float(log["champ_mean"][ks[-1]])]
+        body.append(cells)
+    header = ["run", "type", "generations"]
+    for g in order:
+        header += [f"{short[g]} best", f"{short[g]} pop", f"{short[g]} champ"]
+    write_table(out, "training", header, body,
+                "Training: each task's last window (the last curriculum cycle), game scores on the training seeds",
+                ["best: the best root's mean over its e episodes in any generation of that window; pop: the "
+                 "population's mean and champ: the champion's mean, in the window's last generation."])
+
+
 def held(log, task_id, col):
     """The column at the generations that played `task_id`, carried forward until the task's next window
     (the thesis plots the population's previously recorded performance); NaN before its first window."""
@@ -362,6 +392,7 @@ def main(argv=None):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    training_table(doc, short, out)
     task_figures(doc, short, out, plt)
     complexity_figure(doc, out, plt)
     for w in wil:

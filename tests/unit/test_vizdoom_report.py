@@ -29,9 +29,10 @@ COMBOS = [c for k in (3, 4, 5) for c in __import__("itertools").combinations(ran
 def write_log(path, gens):
     with open(path, "w") as f:
         f.write("# tpg log.csv schema 3\n")
-        f.write("generation,task,task_mean,champ_mean,champ_sd,champ_inst_reach_all,champ_learners,champ_teams\n")
+        f.write("generation,task,task_best,task_mean,champ_mean,champ_sd,champ_inst_reach_all,champ_learners,"
+                "champ_teams\n")
         for g in range(gens):
-            f.write(f"{g},{(g // 2) % 5},{g},{2 * g},1,{100 + g},{10},{2}\n")
+            f.write(f"{g},{(g // 2) % 5},{g + 1},{g},{2 * g},1,{100 + g},{10},{2}\n")
 
 
 class Report(unittest.TestCase):
@@ -99,6 +100,12 @@ class Report(unittest.TestCase):
         # TPGr's hg (task id 3): agents score 2*4*1 and 2*4*2.
         self.assertAlmostEqual(float(ts[1]["hg mean"]), 12.0)
         self.assertAlmostEqual(float(ts[1]["hg best"]), 16.0)
+        # Training: Basic (task 0) played at generations 0, 1, 10, 11 of the 20.
+        with open(os.path.join(self.root, "training.csv"), newline="") as f:
+            tr = list(csv.DictReader(f))
+        self.assertEqual(float(tr[0]["b best"]), 12.0)
+        self.assertEqual(float(tr[0]["b pop"]), 11.0)
+        self.assertEqual(float(tr[0]["b champ"]), 22.0)
         for name in ("fig_5_1_b", "fig_5_2_dtc", "fig_5_3_dtl", "fig_5_4_hg", "fig_5_5_tc", "fig_5_6_complexity"):
             self.assertGreater(os.path.getsize(os.path.join(self.root, name + ".png")), 1000, name)
 
