@@ -25,7 +25,7 @@ echo "# quick TPGr seed 1 trained in $(( $(date +%s) - start )) s wall with $THR
   tee "$OUT/speed_thesis.txt"
 # The projection: mean wall seconds per generation x 9,000; the evolved population's generation
 # scaled by Table 5.1's episodes per generation over the quick run's (120 x 5 / (40 x 3) = 5).
-/usr/bin/python3 - "$OUT" <<'PY'
+/usr/bin/python3 - "$OUT" <<'PY' | tee "$OUT/speed_projection.txt"
 import json, sys, os
 out = sys.argv[1]
 for name, scale in (("evolved", 120 * 5 / (40 * 3)), ("thesis", 1.0)):
