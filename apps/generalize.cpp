@@ -39,6 +39,11 @@ int cmd_generalize(const GeneralizeArgs& args) {
   // Read and check every folder first, so a bad one fails before hours of evaluation.
   std::vector<tpg::RunFolder> folders;
   for (const fs::path& d : dirs) {
+    // The study's committed runs keep their agents packed (scripts/vizdoom_agents.sh).
+    if (!fs::exists(d / "top") && !fs::exists(d / "champion.json") && fs::exists(d / "agents.tar.xz"))
+      throw tpg::FileError(fmt::format("{}: the agents are packed in agents.tar.xz; unpack them first "
+                                       "(scripts/vizdoom_agents.sh unpack {})",
+                                       d.string(), d.string()));
     folders.push_back(tpg::read_run_folder(d, args.options.top));
     const tpg::RunFolder& f = folders.back();
     if (!f.config.curriculum.on())

@@ -191,6 +191,13 @@ TEST(Cli, CurriculumTrainsAndEvalReportsEveryTask) {
           " --episodes 3 --seed 1 --top 2 --threads 1");
   ASSERT_EQ(o.status, 0) << o.text;
   EXPECT_EQ(tpg::test::read_text(dir / "gen1" / "scores.csv"), scores);
+  // Packed agents (the committed study runs) get a hint, not a missing-file error.
+  fs::rename(dir / "run" / "top", dir / "top_aside");
+  fs::rename(dir / "run" / "champion.json", dir / "champion_aside.json");
+  write(dir / "run" / "agents.tar.xz", "x");
+  o = run("generalize " + (dir / "run").string() + " --out " + (dir / "gen2").string());
+  EXPECT_EQ(o.status, 2) << o.text;
+  EXPECT_NE(o.text.find("unpack them first (scripts/vizdoom_agents.sh unpack"), std::string::npos) << o.text;
   fs::remove_all(dir);
 }
 

@@ -308,7 +308,6 @@ struct BipedalWalkerBase::Impl {
 
   void add_static_polygon(const std::array<std::array<double, 2>, 4>& pts) {
     b2Vec2 v[4];
-    BipedalPolygon drawn;
     for (int k = 0; k < 4; ++k) v[k].Set(static_cast<float>(pts[k][0]), static_cast<float>(pts[k][1]));
     b2PolygonShape shape;
     shape.Set(v, 4);  // convex hull, same vertex order as 2.3's Set (rightmost-lowest first, CCW)
