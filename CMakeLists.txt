@@ -58,6 +58,26 @@ target_link_libraries(tpg_lib PUBLIC TBB::tbb fmt::fmt PRIVATE nlohmann_json::nl
   PkgConfig::CAIRO PkgConfig::GIFLIB)
 set_target_properties(tpg_lib PROPERTIES OUTPUT_NAME tpg)
 
+# The Python module `tpgr` (python/tpgr.cpp; docs/python.md) links the static library into a shared
+# object, so the library is position-independent code.
+set_target_properties(tpg_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# Debian's Python (the one that sees python3-numpy), not a python3 earlier on PATH.
+if(EXISTS /usr/bin/python3 AND NOT Python3_EXECUTABLE)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG QUIET)
+if(TPG_SANITIZE OR TPG_FUZZ)
+  # A sanitized module could only load into an interpreter started with the sanitizer runtime.
+  message(STATUS "sanitizer build: the Python module tpgr is not built")
+elseif(pybind11_FOUND AND Python3_FOUND)
+  pybind11_add_module(tpgr_python python/tpgr.cpp)
+  set_target_properties(tpgr_python PROPERTIES OUTPUT_NAME tpgr LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+  target_link_libraries(tpgr_python PRIVATE tpg_lib)
+else()
+  message(STATUS "pybind11 or Python 3 development files not found: the Python module tpgr is not built")
+endif()
+
 add_executable(tpg apps/main.cpp apps/analyze.cpp apps/generalize.cpp apps/bipedal_fidelity.cpp)
 target_link_libraries(tpg PRIVATE tpg_lib CLI11::CLI11 nlohmann_json::nlohmann_json)
 

@@ -24,6 +24,7 @@
 #include "tpg/envs/vizdoom/scripted_policies.hpp"
 #include "tpg/envs/vizdoom/vizdoom_env.hpp"
 #include "tpg/version.hpp"
+#include "tpg/graph/dot.hpp"
 
 #include "analyze.hpp"
 #include "generalize.hpp"
@@ -533,31 +534,7 @@ int cmd_inspect(const std::string& path, const std::string& dot, std::uint64_t s
              c.inst_reach_all, c.inst_reach_eff, c.inst_exec_all, c.inst_exec_eff);
   fmt::print("  bid / action (reachable, all): {} / {}\n", c.bid_inst_all, c.act_inst_all);
   if (!dot.empty()) {
-    std::vector<bool> won(p.learner_ids.size(), false);
-    for (const auto& w : tr.wins) won[w.learner] = true;
-    std::string s = "digraph tpg {\n  rankdir=TB;\n  node [fontname=\"Helvetica\"];\n";
-    for (std::size_t i = 0; i < p.team_ids.size(); ++i)
-      s += fmt::format("  T{} [shape=triangle,style=filled,fillcolor=\"{}\",label=\"T{}\"];\n", p.team_ids[i],
-                       i == 0 ? "#e05050" : "#f0a0a0", p.team_ids[i]);
-    for (std::size_t i = 0; i < p.learner_ids.size(); ++i) {
-      const tpg::LearnerId l = p.learner_ids[i];
-      const tpg::Learner& L = f.graph.learner(l);
-      s += fmt::format("  L{} [shape=box,style=filled,fillcolor=\"{}\",label=\"L{}\\n{} bid inst\"];\n", l,
-                       won[i] ? "#6090e0" : "#c0d0f0", l, L.bid.instructions.size());
-      if (L.action_type == tpg::ActionType::kTeam) {
-        s += fmt::format("  L{} -> T{};\n", l, L.team);
-      } else {
-        const std::string label = L.action_type == tpg::ActionType::kAtomic
-                                      ? fmt::format("a={}", L.atomic)
-                                      : fmt::format("prog {}", L.action_program.instructions.size());
-        s += fmt::format("  A{} [shape=ellipse,style=filled,fillcolor=\"#f0e060\",label=\"{}\"];\n  L{} -> A{};\n", l,
-                         label, l, l);
-      }
-    }
-    for (std::size_t i = 0; i < p.team_ids.size(); ++i)
-      for (tpg::LearnerId l : f.graph.team(p.team_ids[i]).learners)
-        s += fmt::format("  T{} -> L{};\n", p.team_ids[i], l);
-    s += "}\n";
+    const std::string s = tpg::policy_dot(f.graph, p, tr);
     tpg::write_file_atomic(dot, s);
     fmt::print("dot         {}\n", dot);
   }

@@ -6,7 +6,7 @@ packages=(
   libtbb-dev libfmt-dev nlohmann-json3-dev libtomlplusplus-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libbox2d-dev libcairo2-dev libgif-dev
-  python3-numpy python3-matplotlib python3-scipy graphviz valgrind
+  python3-numpy python3-matplotlib python3-scipy python3-dev pybind11-dev graphviz valgrind
   freedoom
   clang libclang-rt-14-dev
 )

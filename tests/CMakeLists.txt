@@ -33,3 +33,10 @@ if(TPG_VIZDOOM_REPORT_PYTHON EQUAL 0)
   add_test(NAME vizdoom_report COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_vizdoom_report.py)
   set_tests_properties(vizdoom_report PROPERTIES LABELS unit)
 endif()
+
+# The Python module tpgr (issue 16) under Debian's Python, against the tpg binary.
+if(TARGET tpgr_python)
+  add_test(NAME python_tpgr COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_tpgr.py)
+  set_tests_properties(python_tpgr PROPERTIES LABELS unit
+    ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:tpgr_python>;TPG_BINARY=$<TARGET_FILE:tpg>;TPG_TEST_DATA_DIR=${CMAKE_CURRENT_SOURCE_DIR}/data")
+endif()

@@ -1,0 +1,296 @@
+// The Python module `tpgr` (pybind11; issue 16): tpg champions and the C++ environments from Python.
+// PyTPG owns the import name `tpg`, hence `tpgr`.
+//
+//   agent = tpgr.load("champion.json")    # any tpg agent file (TPGd, TPGr, SBB, GP, memory, curriculum)
+//   agent.reset(seed=0)                   # episode start: registers zeroed, a cold memory keyed by seed
+//   action = agent.act(obs)               # numpy in, numpy out
+//   env = tpgr.make("BipedalWalker-v3", physics="2.3")   # Gymnasium's API, C++ speed
+//   obs, info = env.reset(seed=0); obs, r, terminated, truncated, info = env.step(action)
+//
+// Engine errors (bad files, bad parameters, wrong sizes) arrive as Python exceptions carrying the
+// engine's message: ValueError for bad arguments, RuntimeError / OSError for files.
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <fmt/format.h>
+
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "tpg/envs/env.hpp"
+#include "tpg/envs/periodic_inputs.hpp"
+#include "tpg/envs/registry.hpp"
+#include "tpg/eval/output_mapping.hpp"
+#include "tpg/eval/summary.hpp"
+#include "tpg/graph/complexity.hpp"
+#include "tpg/graph/dot.hpp"
+#include "tpg/io/files.hpp"
+#include "tpg/version.hpp"
+
+namespace py = pybind11;
+
+namespace {
+
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// An action as numpy: Box -> float64 (dim,); Discrete -> int64 0-d; MultiButton -> int64 (buttons,) of 0/1.
+py::object action_to_numpy(const tpg::ActionSpace& space, const tpg::Action& a) {
+  switch (space.kind) {
+    case tpg::SpaceKind::kBox: {
+      py::array_t<double> out(static_cast<py::ssize_t>(a.continuous.size()));
+      std::copy(a.continuous.begin(), a.continuous.end(), out.mutable_data());
+      return out;
+    }
+    case tpg::SpaceKind::kDiscrete:
+      return py::array_t<std::int64_t>(std::vector<py::ssize_t>{}, &a.discrete);
+    case tpg::SpaceKind::kMultiButton: {
+      py::array_t<std::int64_t> out(static_cast<py::ssize_t>(space.dim));
+      for (std::size_t i = 0; i < space.dim; ++i) out.mutable_data()[i] = (a.buttons >> i) & 1u;
+      return out;
+    }
+  }
+  throw std::logic_error("unknown action space");
+}
+
+// numpy (or any sequence / number) -> an Action for `space`; `buffer` holds a Box action's values.
+tpg::Action action_from_python(const tpg::ActionSpace& space, const py::handle& obj, std::vector<double>& buffer) {
+  tpg::Action a;
+  switch (space.kind) {
+    case tpg::SpaceKind::kBox: {
+      const Array v = Array::ensure(obj);
+      if (!v || static_cast<std::size_t>(v.size()) != space.dim)
+        throw py::value_error(fmt::format("action: expected {} numbers for {}", space.dim, space.describe()));
+      buffer.assign(v.data(), v.data() + space.dim);
+      for (std::size_t i = 0; i < space.dim; ++i) buffer[i] = std::clamp(buffer[i], space.low[i], space.high[i]);
+      a.continuous = buffer;
+      return a;
+    }
+    case tpg::SpaceKind::kDiscrete: {
+      const std::int64_t k = py::cast<std::int64_t>(py::int_(py::reinterpret_borrow<py::object>(obj)));
+      if (k < 0 || k >= space.n)
+        throw py::value_error(fmt::format("action: {} is outside {}", k, space.describe()));
+      a.discrete = k;
+      return a;
+    }
+    case tpg::SpaceKind::kMultiButton: {
+      const auto v = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(obj);
+      if (!v || static_cast<std::size_t>(v.size()) != space.dim)
+        throw py::value_error(fmt::format("action: expected {} button values (0 or 1) for {}", space.dim,
+                                          space.describe()));
+      for (std::size_t i = 0; i < space.dim; ++i)
+        if (v.data()[i] != 0) a.buttons |= std::uint64_t{1} << i;
+      return a;
+    }
+  }
+  throw std::logic_error("unknown action space");
+}
+
+// Gymnasium-like space objects (duck-typed: no gymnasium import).
+py::object space_object(const tpg::ActionSpace& s) {
+  py::module_ types = py::module_::import("types");
+  switch (s.kind) {
+    case tpg::SpaceKind::kBox: {
+      py::array_t<double> lo(static_cast<py::ssize_t>(s.dim)), hi(static_cast<py::ssize_t>(s.dim));
+      std::copy(s.low.begin(), s.low.end(), lo.mutable_data());
+      std::copy(s.high.begin(), s.high.end(), hi.mutable_data());
+      return types.attr("SimpleNamespace")(py::arg("kind") = "Box", py::arg("shape") = py::make_tuple(s.dim),
+                                           py::arg("low") = lo, py::arg("high") = hi, py::arg("dtype") = "float64");
+    }
+    case tpg::SpaceKind::kDiscrete:
+      return types.attr("SimpleNamespace")(py::arg("kind") = "Discrete", py::arg("n") = s.n,
+                                           py::arg("shape") = py::tuple(), py::arg("dtype") = "int64");
+    case tpg::SpaceKind::kMultiButton:
+      return types.attr("SimpleNamespace")(py::arg("kind") = "MultiBinary", py::arg("n") = s.dim,
+                                           py::arg("shape") = py::make_tuple(s.dim), py::arg("dtype") = "int64");
+  }
+  throw std::logic_error("unknown action space");
+}
+
+py::object observation_space_object(const tpg::ObservationSpace& s) {
+  py::array_t<double> lo(static_cast<py::ssize_t>(s.dim)), hi(static_cast<py::ssize_t>(s.dim));
+  std::copy(s.low.begin(), s.low.end(), lo.mutable_data());
+  std::copy(s.high.begin(), s.high.end(), hi.mutable_data());
+  return py::module_::import("types").attr("SimpleNamespace")(
+      py::arg("kind") = "Box", py::arg("shape") = py::make_tuple(s.dim), py::arg("low") = lo, py::arg("high") = hi,
+      py::arg("dtype") = "float64");
+}
+
+tpg::PeriodicInputs periodic_from_name(const std::string& name) {
+  for (auto p : {tpg::PeriodicInputs::kNone, tpg::PeriodicInputs::kHarness, tpg::PeriodicInputs::kText})
+    if (name == tpg::to_string(p)) return p;
+  throw py::value_error(fmt::format("periodic_inputs = '{}': expected 'none', 'harness' or 'text'", name));
+}
+
+/// A tpg agent file as a policy: the same decisions as `tpg eval`.
+class Agent {
+ public:
+  explicit Agent(const std::string& path)
+      : file_(tpg::read_agent_file(path)),
+        policy_(tpg::agent_policy(file_.graph, file_.root, file_.config)),
+        memory_(file_.config),
+        info_(tpg::make_env(file_.config.env)->info()),
+        mapping_(info_.action) {
+    reset(0);
+  }
+
+  /// Episode start, as `tpg eval` begins each episode: registers zeroed (persistent registers too) and,
+  /// for a memory agent, a cold memory whose writes draw from the stream keyed by `seed`.
+  void reset(std::uint64_t seed) {
+    ctx_.bind(policy_);
+    ctx_.reset_registers();
+    ctx_.set_memory(memory_.cold(seed, cells_, view_));
+  }
+
+  py::object act(const py::handle& obs_in) {
+    const Array obs = Array::ensure(obs_in);
+    if (!obs || static_cast<std::size_t>(obs.size()) != info_.observation.dim)
+      throw py::value_error(fmt::format("act: expected an observation of {} numbers for {}{}, got {}",
+                                        info_.observation.dim, file_.config.env.id,
+                                        file_.config.env.periodic_inputs == tpg::PeriodicInputs::kNone
+                                            ? ""
+                                            : " with its periodic inputs (make the env with periodic_inputs=...)",
+                                        obs ? std::to_string(obs.size()) : "something not numeric"));
+    tpg::NullTracer t;
+    const tpg::Decision d = ctx_.decide(policy_, obs.data(), t);
+    return action_to_numpy(info_.action, mapping_.map(d));
+  }
+
+  py::dict complexity() const {
+    const tpg::RecordingTracer none;
+    const tpg::Complexity c = tpg::complexity(file_.graph, policy_, none);
+    py::dict d;
+    d["teams"] = c.teams;
+    d["learners"] = c.learners;
+    d["instructions"] = c.inst_reach_all;
+    d["effective_instructions"] = c.inst_reach_eff;
+    d["bid_instructions"] = c.bid_inst_all;
+    d["action_instructions"] = c.act_inst_all;
+    return d;
+  }
+
+  std::string dot() const { return tpg::policy_dot(file_.graph, policy_, tpg::RecordingTracer{}); }
+  std::string env_id() const { return file_.config.env.id; }
+  std::vector<std::string> tasks() const {
+    std::vector<std::string> t;
+    for (const tpg::EnvSpec& e : file_.config.curriculum.tasks) t.push_back(e.id);
+    return t;
+  }
+  std::string algorithm() const { return tpg::to_string(file_.config.algorithm); }
+  std::string action_kind() const { return tpg::to_string(file_.config.action); }
+  py::object action_space() const { return space_object(info_.action); }
+  py::object observation_space() const { return observation_space_object(info_.observation); }
+
+ private:
+  tpg::AgentFile file_;
+  tpg::Policy policy_;
+  tpg::EvalMemory memory_;
+  tpg::EnvInfo info_;
+  tpg::OutputMapping mapping_;
+  tpg::ExecutionContext ctx_;
+  std::vector<double> cells_;
+  tpg::MemoryView view_;
+};
+
+/// A C++ environment with Gymnasium's API.
+class Env {
+ public:
+  Env(const std::string& id, const py::kwargs& params) {
+    spec_.id = id;
+    for (const auto& [k, v] : params) {
+      const std::string key = py::str(k);
+      if (key == "periodic_inputs") {
+        spec_.periodic_inputs = periodic_from_name(py::str(v));
+        continue;
+      }
+      try {
+        tpg::set_env_param(spec_, key + "=" + std::string(py::str(v)));
+      } catch (const std::exception& e) {
+        throw py::value_error(e.what());
+      }
+    }
+    env_ = tpg::make_env(spec_);
+    obs_.resize(env_->info().observation.dim);
+  }
+
+  py::tuple reset(std::optional<std::uint64_t> seed, const py::object& /*options*/) {
+    // Gymnasium draws a fresh seed when none is given; here the next seed after the last one, so an
+    // unseeded run is still reproducible.
+    seed_ = seed ? *seed : (started_ ? seed_ + 1 : 0);
+    started_ = true;
+    env_->reset(seed_, obs_);
+    steps_ = 0;
+    return py::make_tuple(observation(), py::dict());
+  }
+
+  py::tuple step(const py::handle& action) {
+    if (!started_) throw py::value_error("step: call reset() first");
+    const tpg::Action a = action_from_python(env_->info().action, action, buffer_);
+    const tpg::StepResult r = env_->step(a, obs_);
+    ++steps_;
+    const bool truncated = r.truncated || (!r.terminated && steps_ >= env_->info().max_episode_steps);
+    return py::make_tuple(observation(), r.reward, r.terminated, truncated, py::dict());
+  }
+
+  py::object action_space() const { return space_object(env_->info().action); }
+  py::object observation_space() const { return observation_space_object(env_->info().observation); }
+  std::uint32_t max_episode_steps() const { return env_->info().max_episode_steps; }
+  std::string id() const { return spec_.id; }
+
+ private:
+  py::array_t<double> observation() const {
+    py::array_t<double> o(static_cast<py::ssize_t>(obs_.size()));
+    std::copy(obs_.begin(), obs_.end(), o.mutable_data());
+    return o;
+  }
+
+  tpg::EnvSpec spec_;
+  std::unique_ptr<tpg::Env> env_;
+  std::vector<double> obs_, buffer_;
+  std::uint64_t seed_ = 0;
+  std::uint32_t steps_ = 0;
+  bool started_ = false;
+};
+
+}  // namespace
+
+PYBIND11_MODULE(tpgr, m) {
+  m.doc() = "tpg: Tangled Program Graphs with real-valued action programs (import name tpgr)";
+  m.attr("__version__") = tpg::code_version();
+  // Bad arguments the engine refuses are ValueErrors; file problems keep their message.
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const std::invalid_argument& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+  py::class_<Agent>(m, "Agent", "A tpg agent file (champion.json, top/agent_K.json) as a policy")
+      .def("reset", &Agent::reset, py::arg("seed") = 0,
+           "Episode start: registers zeroed, a cold memory whose writes use the stream of `seed`")
+      .def("act", &Agent::act, py::arg("obs"), "One decision: numpy observation in, numpy action out")
+      .def("complexity", &Agent::complexity, "Teams, learners and instructions of the reachable graph")
+      .def("dot", &Agent::dot, "The graph as Graphviz text")
+      .def_property_readonly("env_id", &Agent::env_id)
+      .def_property_readonly("tasks", &Agent::tasks)
+      .def_property_readonly("algorithm", &Agent::algorithm)
+      .def_property_readonly("action_kind", &Agent::action_kind)
+      .def_property_readonly("action_space", &Agent::action_space)
+      .def_property_readonly("observation_space", &Agent::observation_space);
+  m.def("load", [](const std::string& path) { return std::make_unique<Agent>(path); }, py::arg("path"),
+        "Reads a tpg agent file");
+  py::class_<Env>(m, "Env", "A tpg C++ environment with Gymnasium's reset / step API")
+      .def("reset", &Env::reset, py::kw_only(), py::arg("seed") = py::none(), py::arg("options") = py::none())
+      .def("step", &Env::step, py::arg("action"))
+      .def("close", [](Env&) {})
+      .def_property_readonly("action_space", &Env::action_space)
+      .def_property_readonly("observation_space", &Env::observation_space)
+      .def_property_readonly("max_episode_steps", &Env::max_episode_steps)
+      .def_property_readonly("id", &Env::id);
+  m.def("make", [](const std::string& id, const py::kwargs& params) { return std::make_unique<Env>(id, params); },
+        py::arg("env_id"), "A C++ environment by Gymnasium id; keyword arguments are its env_params");
+}

@@ -1,0 +1,136 @@
+#!/usr/bin/python3
+"""The Python module tpgr (issue 16): a champion acts through Python exactly as through `tpg eval`;
+tpgr.make episodes equal `tpg play` episodes (Box, Discrete and multi-button spaces); bad files and
+arguments raise Python exceptions with the engine's message and never crash the interpreter.
+Run by ctest with PYTHONPATH = build/python and TPG_BINARY = build/tpg."""
+
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+import numpy as np
+
+import tpgr
+
+TPG = os.environ["TPG_BINARY"]
+DATA = os.environ["TPG_TEST_DATA_DIR"]
+
+
+def tpg(*args):
+    r = subprocess.run([TPG, *args], capture_output=True, text=True)
+    if r.returncode != 0:
+        raise AssertionError(f"tpg {' '.join(args)}: {r.stderr}")
+    return r.stdout
+
+
+def play(agent, env, seed, policy=None):
+    """One episode with Gymnasium's loop; returns (return, length)."""
+    obs, info = env.reset(seed=seed)
+    if agent is not None:
+        agent.reset(seed=seed)
+    ret, n = 0.0, 0
+    while True:
+        action = agent.act(obs) if agent is not None else policy(obs)
+        obs, r, terminated, truncated, info = env.step(action)
+        ret += r
+        n += 1
+        if terminated or truncated:
+            return ret, n
+
+
+class Tpgr(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.champions = {}
+        for name, text in {
+            "pendulum": 'env = "Pendulum-v1"\naction = "program"\nN = 16\nG = 4\ne = 2\nseed = 3\n',
+            "cartpole": 'env = "CartPole-v1"\naction = "discrete"\nN = 16\nG = 4\ne = 2\nseed = 4\n',
+            "memory": 'env = "CartPoleNoVel-v1"\naction = "discrete"\nN = 16\nG = 4\ne = 2\nseed = 5\n'
+                      'ops = "memory"\nmemory_scope = "population"\n',
+        }.items():
+            cfg = os.path.join(cls.tmp.name, name + ".toml")
+            with open(cfg, "w") as f:
+                f.write(text)
+            out = os.path.join(cls.tmp.name, name)
+            tpg("train", cfg, "--out", out, "--threads", "1")
+            cls.champions[name] = os.path.join(out, "champion.json")
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def test_champions_act_as_in_tpg_eval(self):
+        for name, env_id in (("pendulum", "Pendulum-v1"), ("cartpole", "CartPole-v1"), ("memory", "CartPoleNoVel-v1")):
+            with self.subTest(name):
+                want = json.loads(tpg("eval", self.champions[name], "--episodes", "4", "--seed", "7", "--json"))
+                agent, env = tpgr.load(self.champions[name]), tpgr.make(env_id)
+                got = [play(agent, env, 7 + k) for k in range(4)]
+                self.assertEqual([r for r, _ in got], want["returns"])
+                self.assertEqual([n for _, n in got], want["lengths"])
+
+    def test_make_equals_tpg_play(self):
+        # A multi-button ViZDoom task with the idle policy (no button), a Box task played by a champion.
+        want = json.loads(tpg("play", "VizdoomBasic-v0", "--policy", "idle", "--episodes", "2", "--seed", "3", "--json"))
+        env = tpgr.make("VizdoomBasic-v0", frame_skip=4)
+        self.assertEqual(env.action_space.kind, "MultiBinary")
+        got = [play(None, env, 3 + k, policy=lambda obs: np.zeros(env.action_space.n, dtype=np.int64)) for k in range(2)]
+        self.assertEqual([r for r, _ in got], want["returns"])
+        self.assertEqual([n for _, n in got], want["lengths"])
+        want = json.loads(tpg("play", "Pendulum-v1", "--policy", self.champions["pendulum"], "--episodes", "2",
+                              "--seed", "11", "--json"))
+        agent, env = tpgr.load(self.champions["pendulum"]), tpgr.make("Pendulum-v1")
+        self.assertEqual([play(agent, env, 11 + k)[0] for k in range(2)], want["returns"])
+
+    def test_spaces_and_agent_info(self):
+        env = tpgr.make("BipedalWalker-v3", physics="2.3")
+        self.assertEqual(env.observation_space.shape, (24,))
+        self.assertEqual(env.action_space.kind, "Box")
+        self.assertEqual(list(env.action_space.high), [1.0, 1.0, 1.0, 1.0])
+        self.assertEqual(env.max_episode_steps, 1600)
+        obs, info = env.reset(seed=0)
+        self.assertEqual(obs.shape, (24,))
+        self.assertEqual(tpgr.make("CartPole-v1").action_space.n, 2)
+        a = tpgr.load(self.champions["pendulum"])
+        self.assertEqual((a.env_id, a.algorithm, a.action_kind), ("Pendulum-v1", "tpg", "program"))
+        c = a.complexity()
+        self.assertGreaterEqual(c["learners"], 2)
+        self.assertGreaterEqual(c["instructions"], c["effective_instructions"])
+        self.assertTrue(a.dot().startswith("digraph tpg {"))
+        self.assertEqual(a.act(np.zeros(3)).shape, (1,))
+        self.assertEqual(tpgr.load(self.champions["cartpole"]).act([0.0, 0.0, 0.0, 0.0]).shape, ())
+
+    def test_errors_are_exceptions(self):
+        a = tpgr.load(self.champions["pendulum"])
+        with self.assertRaisesRegex(ValueError, "expected an observation of 3 numbers for Pendulum-v1, got 2"):
+            a.act(np.zeros(2))
+        with self.assertRaisesRegex(ValueError, "expected a number"):
+            tpgr.make("Pendulum-v1", g="heavy")
+        with self.assertRaises(Exception) as e:
+            tpgr.make("CartPol-v1")
+        self.assertIn("CartPole-v1", str(e.exception))  # did-you-mean
+        env = tpgr.make("CartPole-v1")
+        with self.assertRaisesRegex(ValueError, "call reset"):
+            env.step(0)
+        env.reset(seed=0)
+        with self.assertRaisesRegex(ValueError, "outside Discrete"):
+            env.step(5)
+        with self.assertRaises(Exception) as e:
+            tpgr.load(os.path.join(self.tmp.name, "missing.json"))
+        self.assertIn("missing.json", str(e.exception))
+
+    def test_malformed_agent_files_raise_and_never_crash(self):
+        folder = os.path.join(DATA, "malformed", "agent")
+        files = sorted(os.listdir(folder))
+        self.assertGreater(len(files), 10)
+        for name in files:
+            with self.subTest(name), self.assertRaises(Exception) as e:
+                tpgr.load(os.path.join(folder, name))
+            self.assertIn(name, str(e.exception))
+
+
+if __name__ == "__main__":
+    unittest.main()
