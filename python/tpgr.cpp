@@ -16,6 +16,8 @@
 
 #include <fmt/format.h>
 
+#include <atomic>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -23,6 +25,8 @@
 #include <vector>
 
 #include "tpg/envs/env.hpp"
+#include "tpg/evolve/trainer.hpp"
+#include "tpg/io/config.hpp"
 #include "tpg/envs/periodic_inputs.hpp"
 #include "tpg/envs/registry.hpp"
 #include "tpg/eval/output_mapping.hpp"
@@ -256,6 +260,64 @@ class Env {
   bool started_ = false;
 };
 
+py::dict stats_dict(const tpg::GenerationStats& s) {
+  py::dict d;
+  d["generation"] = s.generation;
+  d["wall_s"] = s.wall_s;
+  d["evaluated"] = s.evaluated;
+  d["fit_min"] = s.fit_min;
+  d["fit_mean"] = s.fit_mean;
+  d["fit_max"] = s.fit_max;
+  d["best_ever"] = s.best_ever;
+  d["champ_mean"] = s.champ_mean;
+  d["champ_sd"] = s.champ_sd;
+  d["roots"] = s.roots;
+  d["teams"] = s.teams;
+  d["learners"] = s.learners;
+  d["task"] = s.task;
+  d["task_best"] = s.task_best;
+  d["task_mean"] = s.task_mean;
+  d["sbb_row"] = s.sbb_row;
+  return d;
+}
+
+/// `tpg train` from Python, on the config's built-in environment: the same run folder, byte for byte.
+/// `config` is a path to a TOML file or TOML text. `progress(stats)` is called after every
+/// generation; an exception it raises (or Ctrl-C) stops the run after a checkpoint and is re-raised.
+/// The generations run without the GIL, on `threads` threads (0 = all cores).
+std::string train(const std::string& config, const std::string& out, const py::object& env, int threads,
+                  const py::object& progress, std::optional<std::uint64_t> seed,
+                  std::optional<std::uint32_t> generations) {
+  if (!env.is_none())
+    throw py::value_error(
+        "train: env=<Python environment> is not supported yet (issue 16); leave env=None to train on the config's "
+        "built-in environment");
+  if (threads < 0 || threads > 1024) throw py::value_error(fmt::format("train: threads = {}: expected 0..1024", threads));
+  const bool is_file = config.find('\n') == std::string::npos && std::filesystem::is_regular_file(config);
+  tpg::RunConfig cfg = is_file ? tpg::load_config(config) : tpg::parse_config(config, "<config string>");
+  if (seed) cfg.seed = *seed;
+  if (generations) cfg.evo.G = *generations;
+  std::unique_ptr<tpg::Trainer> trainer;
+  std::atomic<bool> stop{false};
+  std::exception_ptr error_cpp;
+  {
+    py::gil_scoped_release nogil;
+    trainer = std::make_unique<tpg::Trainer>(cfg, out, threads);
+    trainer->run(&stop, [&](const tpg::GenerationStats& s) {
+      py::gil_scoped_acquire gil;
+      try {
+        if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+        if (!progress.is_none()) progress(stats_dict(s));
+      } catch (py::error_already_set& e) {
+        error_cpp = std::current_exception();
+        stop = true;
+      }
+    });
+  }
+  if (error_cpp) std::rethrow_exception(error_cpp);
+  return (trainer->out_dir() / "champion.json").string();
+}
+
 }  // namespace
 
 PYBIND11_MODULE(tpgr, m) {
@@ -293,4 +355,8 @@ PYBIND11_MODULE(tpgr, m) {
       .def_property_readonly("id", &Env::id);
   m.def("make", [](const std::string& id, const py::kwargs& params) { return std::make_unique<Env>(id, params); },
         py::arg("env_id"), "A C++ environment by Gymnasium id; keyword arguments are its env_params");
+  m.def("train", &train, py::arg("config"), py::arg("out"), py::arg("env") = py::none(), py::arg("threads") = 0,
+        py::arg("progress") = py::none(), py::arg("seed") = py::none(), py::arg("generations") = py::none(),
+        "Trains from a TOML config (a path or TOML text) into the run folder `out`, as `tpg train`; returns the "
+        "champion's path");
 }

@@ -122,6 +122,44 @@ class Tpgr(unittest.TestCase):
             tpgr.load(os.path.join(self.tmp.name, "missing.json"))
         self.assertIn("missing.json", str(e.exception))
 
+    def test_train_gives_the_cli_run_and_the_same_run_twice(self):
+        text = 'env = "Pendulum-v1"\naction = "program"\nN = 16\nG = 4\ne = 2\nseed = 9\n'
+        cfg = os.path.join(self.tmp.name, "train.toml")
+        with open(cfg, "w") as f:
+            f.write(text)
+        runs = [os.path.join(self.tmp.name, f"py{k}") for k in range(2)]
+        seen = []
+        self.assertEqual(tpgr.train(text, runs[0], threads=2, progress=lambda s: seen.append(s["generation"])),
+                         os.path.join(runs[0], "champion.json"))
+        self.assertEqual(seen, [0, 1, 2, 3])
+        tpgr.train(cfg, runs[1], threads=1)  # a path this time
+        cli = os.path.join(self.tmp.name, "cli")
+        tpg("train", cfg, "--out", cli, "--threads", "2")
+
+        def untimed(path):  # log.csv without its wall_s / cpu_s columns
+            with open(path) as f:
+                return [",".join(c for i, c in enumerate(line.split(",")) if i not in (1, 2)) for line in f]
+        for other in (runs[1], cli):
+            for name in ("champion.json", "checkpoint.json", "config.toml"):
+                with open(os.path.join(runs[0], name)) as a, open(os.path.join(other, name)) as b:
+                    self.assertEqual(a.read(), b.read(), f"{other}/{name}")
+            self.assertEqual(untimed(os.path.join(runs[0], "log.csv")), untimed(os.path.join(other, "log.csv")))
+
+    def test_train_stops_on_a_callback_exception_after_a_checkpoint(self):
+        out = os.path.join(self.tmp.name, "stopped")
+
+        def stop(s):
+            if s["generation"] == 1:
+                raise KeyError("enough")
+        with self.assertRaisesRegex(KeyError, "enough"):
+            tpgr.train('env = "Pendulum-v1"\nN = 16\nG = 50\ne = 2\n', out, progress=stop)
+        self.assertTrue(os.path.exists(os.path.join(out, "checkpoint.json")))
+        tpg("train", "--resume", out, "--generations", "3")  # resumable as any run
+        with self.assertRaisesRegex(Exception, "out of range"):
+            tpgr.train("N = -1\n", os.path.join(self.tmp.name, "bad"))
+        with self.assertRaisesRegex(ValueError, "not supported yet"):
+            tpgr.train('env = "Pendulum-v1"\n', os.path.join(self.tmp.name, "pyenv"), env=object())
+
     def test_malformed_agent_files_raise_and_never_crash(self):
         folder = os.path.join(DATA, "malformed", "agent")
         files = sorted(os.listdir(folder))
