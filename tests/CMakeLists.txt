@@ -39,4 +39,6 @@ if(TARGET tpgr_python)
   add_test(NAME python_tpgr COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_tpgr.py)
   set_tests_properties(python_tpgr PROPERTIES LABELS unit
     ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:tpgr_python>;TPG_BINARY=$<TARGET_FILE:tpg>;TPG_TEST_DATA_DIR=${CMAKE_CURRENT_SOURCE_DIR}/data")
+  add_test(NAME python_readme COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_readme.py)
+  set_tests_properties(python_readme PROPERTIES LABELS unit ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:tpgr_python>")
 endif()
