@@ -20,6 +20,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -130,11 +131,143 @@ tpg::PeriodicInputs periodic_from_name(const std::string& name) {
   throw py::value_error(fmt::format("periodic_inputs = '{}': expected 'none', 'harness' or 'text'", name));
 }
 
+// ---- Python environments (duck-typed Gymnasium: reset(seed=) -> (obs, info), step(a) -> 5-tuple) ----
+
+/// `python:<module>.<qualname>` of an environment object's class: the id a run records.
+std::string python_env_id(const py::handle& env) {
+  const py::handle cls = py::type::handle_of(env);
+  return "python:" + std::string(py::str(cls.attr("__module__"))) + "." + std::string(py::str(cls.attr("__qualname__")));
+}
+
+std::vector<double> numbers(const py::handle& h, const std::string& what) {
+  const Array a = Array::ensure(h);
+  if (!a) throw py::value_error(what + ": expected numbers");
+  return std::vector<double>(a.data(), a.data() + a.size());
+}
+
+/// The spaces of a Python environment, read from observation_space / action_space as Gymnasium
+/// defines them: Box (shape, low, high), Discrete (n) and MultiBinary (n) action spaces.
+tpg::EnvInfo python_env_info(const py::handle& env, const std::string& id, std::uint32_t max_steps) {
+  tpg::EnvInfo info;
+  info.id = id;
+  const py::object os = env.attr("observation_space");
+  info.observation.low = numbers(os.attr("low"), "observation_space.low");
+  info.observation.high = numbers(os.attr("high"), "observation_space.high");
+  info.observation.dim = info.observation.low.size();
+  if (info.observation.dim == 0 || info.observation.high.size() != info.observation.dim)
+    throw py::value_error("observation_space: expected a Box with low and high of the observation's size");
+  const py::object as = env.attr("action_space");
+  const std::string kind = py::str(py::type::handle_of(as).attr("__name__"));
+  if (kind == "Discrete" || (py::hasattr(as, "n") && !py::hasattr(as, "low") && kind != "MultiBinary")) {
+    info.action = tpg::ActionSpace::discrete(py::cast<std::int64_t>(as.attr("n")));
+  } else if (kind == "MultiBinary" || (py::hasattr(as, "kind") && std::string(py::str(as.attr("kind"))) == "MultiBinary")) {
+    info.action = tpg::ActionSpace::multi_button(py::cast<std::size_t>(as.attr("n")));
+  } else if (py::hasattr(as, "low") && py::hasattr(as, "high")) {
+    info.action = tpg::ActionSpace::box(numbers(as.attr("low"), "action_space.low"),
+                                        numbers(as.attr("high"), "action_space.high"));
+  } else {
+    throw py::value_error("action_space: expected a Box (low, high), Discrete (n) or MultiBinary (n) space, got " + kind);
+  }
+  info.max_episode_steps = max_steps;
+  return info;
+}
+
+/// A Python environment object behind tpg::Env. Each call takes the GIL: the engine calls it from
+/// its evaluation thread while Python waits in tpgr.train without the GIL.
+using SharedPyObject = std::shared_ptr<py::object>;
+
+/// Holds a Python object where C++ copies it without the GIL: copies touch no Python reference
+/// count, and the last owner takes the GIL to release it.
+SharedPyObject share(const py::object& o) {
+  return SharedPyObject(new py::object(o), [](py::object* p) {
+    py::gil_scoped_acquire gil;
+    delete p;
+  });
+}
+
+class PythonEnv final : public tpg::Env {
+ public:
+  PythonEnv(SharedPyObject env, tpg::EnvInfo info) : env_(std::move(env)), info_(std::move(info)) {}
+  const tpg::EnvInfo& info() const override { return info_; }
+  void reset(std::uint64_t seed, std::span<double> obs) override {
+    py::gil_scoped_acquire gil;
+    const py::object r = env_->attr("reset")(py::arg("seed") = seed);
+    copy_observation(py::isinstance<py::tuple>(r) ? r.cast<py::tuple>()[0] : r, obs);
+  }
+  tpg::StepResult step(const tpg::Action& a, std::span<double> obs) override {
+    py::gil_scoped_acquire gil;
+    py::object action;
+    switch (info_.action.kind) {
+      case tpg::SpaceKind::kBox: {
+        py::array_t<double> v(static_cast<py::ssize_t>(a.continuous.size()));
+        std::copy(a.continuous.begin(), a.continuous.end(), v.mutable_data());
+        action = v;
+        break;
+      }
+      case tpg::SpaceKind::kDiscrete:
+        action = py::int_(a.discrete);
+        break;
+      case tpg::SpaceKind::kMultiButton: {
+        py::array_t<std::int8_t> v(static_cast<py::ssize_t>(info_.action.dim));
+        for (std::size_t i = 0; i < info_.action.dim; ++i) v.mutable_data()[i] = (a.buttons >> i) & 1u;
+        action = v;
+        break;
+      }
+    }
+    const py::tuple r = env_->attr("step")(action).cast<py::tuple>();
+    if (r.size() != 5) throw py::value_error("env.step: expected (obs, reward, terminated, truncated, info)");
+    copy_observation(r[0], obs);
+    tpg::StepResult s;
+    s.reward = py::cast<double>(r[1]);
+    s.terminated = py::cast<bool>(r[2]);
+    s.truncated = py::cast<bool>(r[3]);
+    return s;
+  }
+
+ private:
+  void copy_observation(const py::handle& h, std::span<double> obs) const {
+    const Array o = Array::ensure(h);
+    if (!o || static_cast<std::size_t>(o.size()) != obs.size())
+      throw py::value_error(fmt::format("{}: the observation has {} numbers, the observation_space {}", info_.id,
+                                        o ? o.size() : 0, obs.size()));
+    std::copy(o.data(), o.data() + o.size(), obs.begin());
+  }
+  SharedPyObject env_;
+  tpg::EnvInfo info_;
+};
+
+/// Registers a Python environment under its id for the lifetime of this object.
+class PythonEnvRegistration {
+ public:
+  PythonEnvRegistration(const py::object& env, std::uint32_t max_steps) : id_(python_env_id(env)) {
+    const tpg::EnvInfo info = python_env_info(env, id_, max_steps);
+    const SharedPyObject shared = share(env);
+    tpg::register_external_env(id_, [shared, info](const tpg::EnvSpec&) {
+      return std::unique_ptr<tpg::Env>(std::make_unique<PythonEnv>(shared, info));
+    });
+  }
+  ~PythonEnvRegistration() { tpg::unregister_external_env(id_); }
+  const std::string& id() const { return id_; }
+
+ private:
+  std::string id_;
+};
+
+// Without a frame cap the engine still needs an episode length; a Python env's own TimeLimit usually
+// ends episodes first (it reports truncated).
+constexpr std::uint32_t kPythonDefaultMaxSteps = 100000;
+
 /// A tpg agent file as a policy: the same decisions as `tpg eval`.
+std::unique_ptr<PythonEnvRegistration> register_if_given(const py::object& env) {
+  if (env.is_none()) return nullptr;
+  return std::make_unique<PythonEnvRegistration>(env, kPythonDefaultMaxSteps);
+}
+
 class Agent {
  public:
-  explicit Agent(const std::string& path)
-      : file_(tpg::read_agent_file(path)),
+  Agent(const std::string& path, const py::object& env)
+      : registration_(register_if_given(env)),
+        file_(tpg::read_agent_file(path)),
         policy_(tpg::agent_policy(file_.graph, file_.root, file_.config)),
         memory_(file_.config),
         info_(tpg::make_env(file_.config.env)->info()),
@@ -190,6 +323,7 @@ class Agent {
   py::object observation_space() const { return observation_space_object(info_.observation); }
 
  private:
+  std::unique_ptr<PythonEnvRegistration> registration_;  // an agent trained on a Python env: its spaces
   tpg::AgentFile file_;
   tpg::Policy policy_;
   tpg::EvalMemory memory_;
@@ -288,15 +422,34 @@ py::dict stats_dict(const tpg::GenerationStats& s) {
 std::string train(const std::string& config, const std::string& out, const py::object& env, int threads,
                   const py::object& progress, std::optional<std::uint64_t> seed,
                   std::optional<std::uint32_t> generations) {
-  if (!env.is_none())
-    throw py::value_error(
-        "train: env=<Python environment> is not supported yet (issue 16); leave env=None to train on the config's "
-        "built-in environment");
   if (threads < 0 || threads > 1024) throw py::value_error(fmt::format("train: threads = {}: expected 0..1024", threads));
   const bool is_file = config.find('\n') == std::string::npos && std::filesystem::is_regular_file(config);
   tpg::RunConfig cfg = is_file ? tpg::load_config(config) : tpg::parse_config(config, "<config string>");
   if (seed) cfg.seed = *seed;
   if (generations) cfg.evo.G = *generations;
+  std::unique_ptr<PythonEnvRegistration> registration;
+  if (!env.is_none()) {
+    // A class or factory is called once; the instance plays every episode.
+    const bool is_class = py::isinstance(env, py::module_::import("builtins").attr("type"));
+    py::object instance = !is_class && py::hasattr(env, "step") ? env : env();
+    // Python environments are evaluated serially: one environment object, and Python code runs one
+    // thread at a time under the GIL, so more evaluation threads would only wait for it.
+    if (threads > 1)
+      throw py::value_error(fmt::format("train: threads = {} with a Python environment: it is evaluated on one "
+                                        "thread (one environment object, and the GIL runs one Python thread at a "
+                                        "time); use threads=1",
+                                        threads));
+    threads = 1;
+    if (cfg.curriculum.on()) throw py::value_error("train: a Python environment cannot be one of a curriculum's [[tasks]]");
+    std::uint32_t max_steps = cfg.frames ? cfg.frames : kPythonDefaultMaxSteps;
+    const py::object spec = py::getattr(instance, "spec", py::none());
+    if (!spec.is_none() && !py::getattr(spec, "max_episode_steps", py::none()).is_none())
+      max_steps = py::cast<std::uint32_t>(spec.attr("max_episode_steps"));
+    else if (py::hasattr(instance, "max_episode_steps"))
+      max_steps = py::cast<std::uint32_t>(instance.attr("max_episode_steps"));
+    registration = std::make_unique<PythonEnvRegistration>(instance, max_steps);
+    cfg.env = tpg::EnvSpec{registration->id(), {}, tpg::PeriodicInputs::kNone};
+  }
   std::unique_ptr<tpg::Trainer> trainer;
   std::atomic<bool> stop{false};
   std::exception_ptr error_cpp;
@@ -343,8 +496,9 @@ PYBIND11_MODULE(tpgr, m) {
       .def_property_readonly("action_kind", &Agent::action_kind)
       .def_property_readonly("action_space", &Agent::action_space)
       .def_property_readonly("observation_space", &Agent::observation_space);
-  m.def("load", [](const std::string& path) { return std::make_unique<Agent>(path); }, py::arg("path"),
-        "Reads a tpg agent file");
+  m.def("load", [](const std::string& path, const py::object& env) { return std::make_unique<Agent>(path, env); },
+        py::arg("path"), py::arg("env") = py::none(),
+        "Reads a tpg agent file; `env`: the Python environment an agent was trained on (python:... ids)");
   py::class_<Env>(m, "Env", "A tpg C++ environment with Gymnasium's reset / step API")
       .def("reset", &Env::reset, py::kw_only(), py::arg("seed") = py::none(), py::arg("options") = py::none())
       .def("step", &Env::step, py::arg("action"))

@@ -6,6 +6,7 @@
 #include <array>
 #include <cctype>
 #include <sstream>
+#include <mutex>
 #include <stdexcept>
 
 #include "tpg/envs/all_envs.hpp"
@@ -52,6 +53,15 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
   return prev[b.size()];
 }
 
+std::mutex& external_mutex() {
+  static std::mutex m;
+  return m;
+}
+std::map<std::string, ExternalEnvFactory>& external_envs() {
+  static std::map<std::string, ExternalEnvFactory> m;
+  return m;
+}
+
 const Entry& find_entry(const std::string& id) {
   for (const Entry& e : kEntries)
     if (id == e.id) return e;
@@ -85,11 +95,41 @@ std::vector<std::string> env_ids() {
   return ids;
 }
 
+void register_external_env(const std::string& id, ExternalEnvFactory make) {
+  if (!is_external_env_id(id)) throw std::invalid_argument("external environment ids start with 'python:', not '" + id + "'");
+  const std::lock_guard lock(external_mutex());
+  external_envs()[id] = std::move(make);
+}
+
+void unregister_external_env(const std::string& id) {
+  const std::lock_guard lock(external_mutex());
+  external_envs().erase(id);
+}
+
 bool is_env_id(const std::string& id) {
+  if (is_external_env_id(id)) {
+    const std::lock_guard lock(external_mutex());
+    return external_envs().count(id) != 0;
+  }
   return std::any_of(kEntries.begin(), kEntries.end(), [&](const Entry& e) { return id == e.id; });
 }
 
-std::unique_ptr<Env> make_env(const EnvSpec& spec) { return find_entry(spec.id).make(spec); }
+std::unique_ptr<Env> make_env(const EnvSpec& spec) {
+  if (is_external_env_id(spec.id)) {
+    ExternalEnvFactory make;
+    {
+      const std::lock_guard lock(external_mutex());
+      const auto it = external_envs().find(spec.id);
+      if (it != external_envs().end()) make = it->second;
+    }
+    if (!make)
+      throw std::invalid_argument("environment '" + spec.id +
+                                  "' is a Python environment, which only Python can supply: evaluate this agent "
+                                  "from Python (tpgr.load(path, env=...); docs/python.md)");
+    return make(spec);
+  }
+  return find_entry(spec.id).make(spec);
+}
 
 EnvInfo env_info(const EnvSpec& spec) { return make_env(spec)->info(); }
 

@@ -53,7 +53,18 @@ class RunnerImpl final : public EpisodeRunner {
 
 }  // namespace
 
+// An environment behind the polymorphic interface (external environments: tpg/envs/registry.hpp),
+// for the runner template; one virtual call per step, which a Python environment's cost dwarfs.
+struct DynamicEnv {
+  explicit DynamicEnv(std::unique_ptr<Env> e) : env(std::move(e)) {}
+  const EnvInfo& info() const { return env->info(); }
+  void reset(std::uint64_t seed, std::span<double> obs) { env->reset(seed, obs); }
+  StepResult step(const Action& a, std::span<double> obs) { return env->step(a, obs); }
+  std::unique_ptr<Env> env;
+};
+
 std::unique_ptr<EpisodeRunner> make_runner(const EnvSpec& spec) {
+  if (is_external_env_id(spec.id)) return std::make_unique<RunnerImpl<DynamicEnv>>(spec, make_env(spec));
 #define TPG_RUNNER_CASE(T)                                                                                 \
   if (spec.id == T::kId) {                                                                                 \
     if (spec.periodic_inputs != PeriodicInputs::kNone)                                                     \

@@ -534,6 +534,10 @@ class Reader {
     const std::string_view expect = "a Gymnasium id string such as \"CartPole-v1\"";
     if (!n.is_string()) wrong_type(key, n, expect);
     const std::string& id = n.as_string()->get();
+    if (is_external_env_id(id) && !is_env_id(id))
+      fail(fmt::format("key '{}' = {} is a Python environment, which only Python can supply: evaluate or resume this "
+                       "run from Python (tpgr; docs/python.md)",
+                       key, quote(id)));
     if (!is_env_id(id)) {
       const std::vector<std::string> ids = env_ids();
       std::string msg =

@@ -41,6 +41,40 @@ def play(agent, env, seed, policy=None):
             return ret, n
 
 
+def untimed(path):
+    """log.csv without its wall_s / cpu_s columns."""
+    with open(path) as f:
+        return [",".join(c for i, c in enumerate(line.split(",")) if i not in (1, 2)) for line in f]
+
+
+class Box:
+    def __init__(self, low, high):
+        self.low, self.high = np.asarray(low, dtype=float), np.asarray(high, dtype=float)
+        self.shape = self.low.shape
+
+
+class Walk:
+    """A 1-D walk to a target drawn from the reset seed: reward -|x - target| per step, 50 steps."""
+    observation_space = Box([-10.0, -10.0], [10.0, 10.0])
+    action_space = Box([-1.0], [1.0])
+    max_episode_steps = 50
+
+    def reset(self, seed=None, options=None):
+        self.rng = np.random.default_rng(seed)
+        self.x, self.target, self.t = 0.0, float(self.rng.uniform(-5, 5)), 0
+        return np.array([self.x, self.target]), {}
+
+    def step(self, action):
+        self.x += float(np.clip(action[0], -1, 1))
+        self.t += 1
+        return np.array([self.x, self.target]), -abs(self.x - self.target), False, self.t >= 50, {}
+
+
+class BrokenWalk(Walk):
+    def step(self, action):
+        raise ZeroDivisionError("broken step")
+
+
 class Tpgr(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -135,10 +169,6 @@ class Tpgr(unittest.TestCase):
         tpgr.train(cfg, runs[1], threads=1)  # a path this time
         cli = os.path.join(self.tmp.name, "cli")
         tpg("train", cfg, "--out", cli, "--threads", "2")
-
-        def untimed(path):  # log.csv without its wall_s / cpu_s columns
-            with open(path) as f:
-                return [",".join(c for i, c in enumerate(line.split(",")) if i not in (1, 2)) for line in f]
         for other in (runs[1], cli):
             for name in ("champion.json", "checkpoint.json", "config.toml"):
                 with open(os.path.join(runs[0], name)) as a, open(os.path.join(other, name)) as b:
@@ -157,8 +187,38 @@ class Tpgr(unittest.TestCase):
         tpg("train", "--resume", out, "--generations", "3")  # resumable as any run
         with self.assertRaisesRegex(Exception, "out of range"):
             tpgr.train("N = -1\n", os.path.join(self.tmp.name, "bad"))
-        with self.assertRaisesRegex(ValueError, "not supported yet"):
-            tpgr.train('env = "Pendulum-v1"\n', os.path.join(self.tmp.name, "pyenv"), env=object())
+
+    def test_train_on_python_environments(self):
+        cfg = 'env = "CartPole-v1"\naction = "discrete"\nN = 16\nG = 4\ne = 2\nseed = 4\n'
+        # The C++ CartPole as a Python object: the same evolution as the built-in environment.
+        builtin = os.path.join(self.tmp.name, "cp_builtin")
+        python = os.path.join(self.tmp.name, "cp_python")
+        tpgr.train(cfg, builtin, threads=1)
+        champion = tpgr.train(cfg, python, env=tpgr.make("CartPole-v1"), threads=1)
+        self.assertEqual(untimed(os.path.join(builtin, "log.csv")), untimed(os.path.join(python, "log.csv")))
+        with open(os.path.join(python, "config.toml")) as f:
+            self.assertIn('env = "python:tpgr.Env"', f.read())
+        # tpg eval cannot build a Python environment, and says where to go.
+        r = subprocess.run([TPG, "eval", champion], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("is a Python environment, which only Python can supply", r.stderr)
+        agent = tpgr.load(champion, env=tpgr.make("CartPole-v1"))
+        want = json.loads(tpg("eval", os.path.join(builtin, "champion.json"), "--episodes", "2", "--json"))
+        env = tpgr.make("CartPole-v1")
+        self.assertEqual([play(agent, env, k)[0] for k in range(2)], want["returns"])
+        # A pure-Python environment class (called once): deterministic runs, and clear refusals.
+        runs = [os.path.join(self.tmp.name, f"walk{k}") for k in range(2)]
+        for run in runs:
+            tpgr.train('N = 12\nG = 3\ne = 2\nseed = 2\naction = "program"\n', run, env=Walk, threads=1)
+        for name in ("champion.json", "checkpoint.json", "config.toml"):
+            with open(os.path.join(runs[0], name)) as a, open(os.path.join(runs[1], name)) as b:
+                self.assertEqual(a.read(), b.read(), name)
+        self.assertEqual(untimed(os.path.join(runs[0], "log.csv")), untimed(os.path.join(runs[1], "log.csv")))
+        with self.assertRaisesRegex(ValueError, "evaluated on one thread"):
+            tpgr.train('N = 12\nG = 3\n', os.path.join(self.tmp.name, "walk_threads"), env=Walk, threads=2)
+        with self.assertRaisesRegex(ZeroDivisionError, "broken step"):
+            tpgr.train('N = 12\nG = 3\naction = "program"\n', os.path.join(self.tmp.name, "walk_broken"),
+                       env=BrokenWalk, threads=1)
 
     def test_malformed_agent_files_raise_and_never_crash(self):
         folder = os.path.join(DATA, "malformed", "agent")

@@ -1,6 +1,7 @@
 #pragma once
 // Environments by Gymnasium id.
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -51,5 +52,14 @@ bool is_env_id(const std::string& id);
 std::unique_ptr<Env> make_env(const EnvSpec& spec);
 /// The static facts of an environment without keeping an instance.
 EnvInfo env_info(const EnvSpec& spec);
+
+/// Environments supplied from outside the engine: the Python module's `python:<module>.<class>` ids
+/// (issue 16). Such an id is known only while its factory is registered (the module registers it for
+/// the duration of a `tpgr.train` or `tpgr.load`); elsewhere, e.g. in `tpg eval`, make_env refuses
+/// it with a message saying to evaluate the agent from Python. Registration is thread-safe.
+using ExternalEnvFactory = std::function<std::unique_ptr<Env>(const EnvSpec&)>;
+inline bool is_external_env_id(std::string_view id) { return id.rfind("python:", 0) == 0; }
+void register_external_env(const std::string& id, ExternalEnvFactory make);
+void unregister_external_env(const std::string& id);
 
 }  // namespace tpg
