@@ -53,7 +53,7 @@ configure_file(src/version.cpp.in ${CMAKE_BINARY_DIR}/generated/version.cpp @ONL
 
 file(GLOB_RECURSE TPG_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 add_library(tpg_lib STATIC ${TPG_SOURCES} ${CMAKE_BINARY_DIR}/generated/version.cpp)
-target_include_directories(tpg_lib PUBLIC include)
+target_include_directories(tpg_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(tpg_lib PUBLIC TBB::tbb fmt::fmt PRIVATE nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus box2d::box2d
   PkgConfig::CAIRO PkgConfig::GIFLIB)
 set_target_properties(tpg_lib PROPERTIES OUTPUT_NAME tpg)
@@ -84,6 +84,27 @@ target_link_libraries(tpg PRIVATE tpg_lib CLI11::CLI11 nlohmann_json::nlohmann_j
 if(TPG_FUZZ)
   add_subdirectory(fuzz)
 endif()
+# Installation (issue 16): `cmake --install build --prefix P` puts the library, the headers, the
+# `tpg` command, the CMake package files (find_package(tpg) gives tpg::tpg; examples/) and the
+# Python module (P/lib/python3/dist-packages) in place.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+add_library(tpg::tpg ALIAS tpg_lib)
+set_target_properties(tpg_lib PROPERTIES EXPORT_NAME tpg)
+install(TARGETS tpg_lib EXPORT tpgTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS tpg RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/tpg DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT tpgTargets NAMESPACE tpg:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tpg)
+configure_package_config_file(cmake/tpgConfig.cmake.in ${CMAKE_BINARY_DIR}/tpgConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tpg)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/tpgConfigVersion.cmake VERSION ${PROJECT_VERSION}
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/tpgConfig.cmake ${CMAKE_BINARY_DIR}/tpgConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tpg)
+if(TARGET tpgr_python)
+  install(TARGETS tpgr_python LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages)
+endif()
+
 if(TPG_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

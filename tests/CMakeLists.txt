@@ -42,3 +42,10 @@ if(TARGET tpgr_python)
   add_test(NAME python_readme COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_readme.py)
   set_tests_properties(python_readme PROPERTIES LABELS unit ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:tpgr_python>")
 endif()
+
+# cmake --install and a find_package(tpg) project (examples/hello), built and run (issue 16).
+if(NOT TPG_SANITIZE)
+  add_test(NAME install_example COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_example.sh ${CMAKE_BINARY_DIR}
+    ${CMAKE_SOURCE_DIR})
+  set_tests_properties(install_example PROPERTIES LABELS install TIMEOUT 600)
+endif()
