@@ -71,7 +71,8 @@ if(TPG_SANITIZE OR TPG_FUZZ)
   # A sanitized module could only load into an interpreter started with the sanitizer runtime.
   message(STATUS "sanitizer build: the Python module tpgr is not built")
 elseif(pybind11_FOUND AND Python3_FOUND)
-  pybind11_add_module(tpgr_python python/tpgr.cpp)
+  # NO_EXTRAS: no link-time optimisation (it doubled the module's build time for no measured gain).
+  pybind11_add_module(tpgr_python NO_EXTRAS python/tpgr.cpp)
   set_target_properties(tpgr_python PROPERTIES OUTPUT_NAME tpgr LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
   target_link_libraries(tpgr_python PRIVATE tpg_lib)
 else()
