@@ -96,16 +96,21 @@ tpg::Action action_from_python(const tpg::ActionSpace& space, const py::handle& 
 }
 
 // Gymnasium-like space objects (duck-typed: no gymnasium import).
+py::object box_object(const std::vector<double>& low, const std::vector<double>& high) {
+  py::array_t<double> lo(static_cast<py::ssize_t>(low.size())), hi(static_cast<py::ssize_t>(high.size()));
+  std::copy(low.begin(), low.end(), lo.mutable_data());
+  std::copy(high.begin(), high.end(), hi.mutable_data());
+  return py::module_::import("types").attr("SimpleNamespace")(py::arg("kind") = "Box",
+                                                              py::arg("shape") = py::make_tuple(low.size()),
+                                                              py::arg("low") = lo, py::arg("high") = hi,
+                                                              py::arg("dtype") = "float64");
+}
+
 py::object space_object(const tpg::ActionSpace& s) {
   py::module_ types = py::module_::import("types");
   switch (s.kind) {
-    case tpg::SpaceKind::kBox: {
-      py::array_t<double> lo(static_cast<py::ssize_t>(s.dim)), hi(static_cast<py::ssize_t>(s.dim));
-      std::copy(s.low.begin(), s.low.end(), lo.mutable_data());
-      std::copy(s.high.begin(), s.high.end(), hi.mutable_data());
-      return types.attr("SimpleNamespace")(py::arg("kind") = "Box", py::arg("shape") = py::make_tuple(s.dim),
-                                           py::arg("low") = lo, py::arg("high") = hi, py::arg("dtype") = "float64");
-    }
+    case tpg::SpaceKind::kBox:
+      return box_object(s.low, s.high);
     case tpg::SpaceKind::kDiscrete:
       return types.attr("SimpleNamespace")(py::arg("kind") = "Discrete", py::arg("n") = s.n,
                                            py::arg("shape") = py::tuple(), py::arg("dtype") = "int64");
@@ -116,14 +121,7 @@ py::object space_object(const tpg::ActionSpace& s) {
   throw std::logic_error("unknown action space");
 }
 
-py::object observation_space_object(const tpg::ObservationSpace& s) {
-  py::array_t<double> lo(static_cast<py::ssize_t>(s.dim)), hi(static_cast<py::ssize_t>(s.dim));
-  std::copy(s.low.begin(), s.low.end(), lo.mutable_data());
-  std::copy(s.high.begin(), s.high.end(), hi.mutable_data());
-  return py::module_::import("types").attr("SimpleNamespace")(
-      py::arg("kind") = "Box", py::arg("shape") = py::make_tuple(s.dim), py::arg("low") = lo, py::arg("high") = hi,
-      py::arg("dtype") = "float64");
-}
+py::object observation_space_object(const tpg::ObservationSpace& s) { return box_object(s.low, s.high); }
 
 tpg::PeriodicInputs periodic_from_name(const std::string& name) {
   for (auto p : {tpg::PeriodicInputs::kNone, tpg::PeriodicInputs::kHarness, tpg::PeriodicInputs::kText})
@@ -270,7 +268,7 @@ class Agent {
         file_(tpg::read_agent_file(path)),
         policy_(tpg::agent_policy(file_.graph, file_.root, file_.config)),
         memory_(file_.config),
-        info_(tpg::make_env(file_.config.env)->info()),
+        info_(tpg::env_info(file_.config.env)),
         mapping_(info_.action) {
     reset(0);
   }

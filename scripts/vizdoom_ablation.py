@@ -14,7 +14,6 @@ per-seed means when there are enough seeds).
 """
 
 import argparse
-import math
 import os
 import re
 import sys
@@ -35,20 +34,13 @@ def main(argv=None):
     out = args.out or args.gen_dir
     doc, tasks, short = vr.load(args.gen_dir)
     scores = vr.read_csv(os.path.join(args.gen_dir, "scores.csv"))
-    agents = {}
-    for s in scores:
-        agents.setdefault((s["run"], int(s["rank"])), [math.nan] * len(tasks))[int(s["task"])] = float(s["mean"])
-    keys = sorted(agents)
-    m = np.array([agents[k] for k in keys])
-    lo, hi = m.min(axis=0), m.max(axis=0)
-    norm = np.where(hi > lo, 100 * (m - lo) / np.where(hi > lo, hi - lo, 1), 0.0)
-    total = norm.sum(axis=1)
+    keys, m, total = vr.agent_table(scores, len(tasks))
 
     def arm_of(run):
         mt = re.fullmatch(r"(.*)_seed(\d+)", run)
         return (mt.group(1), int(mt.group(2))) if mt else (run, -1)
 
-    order = sorted(range(len(short)), key=lambda i: vr.THESIS_ORDER.index(short[i]) if short[i] in vr.THESIS_ORDER else 99)
+    order = vr.thesis_order(short)
     body, per_arm = [], {}
     for arm, label in ARMS:
         runs = sorted({k[0] for k in keys if arm_of(k[0])[0] == arm}, key=lambda r: arm_of(r)[1])

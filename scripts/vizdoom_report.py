@@ -28,6 +28,9 @@ import warnings
 
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from study_report import read_log  # noqa: E402  log.csv as {column: numpy array}, the chapter 6 report's reader
+
 # Before a task's first window its curves are NaN at every run: a mean of NaNs is NaN, not a warning.
 warnings.filterwarnings("ignore", message="Mean of empty slice")
 
@@ -58,24 +61,6 @@ def read_csv(path):
         return list(csv.DictReader(f))
 
 
-def read_log(path):
-    """log.csv as {column: numpy array}; text columns stay lists of strings."""
-    with open(path, newline="") as f:
-        first = f.readline()
-        if not first.startswith("# tpg log.csv schema "):
-            raise SystemExit(f"{path}: line 1: expected '# tpg log.csv schema N', got {first.strip()!r}")
-        rows = list(csv.reader(f))
-    header, body = rows[0], [r for r in rows[1:] if r]
-    cols = {}
-    for i, name in enumerate(header):
-        cells = [r[i] for r in body]
-        try:
-            cols[name] = np.array([float(c) for c in cells], dtype=float)
-        except ValueError:
-            cols[name] = cells
-    return cols
-
-
 def load(gen_dir):
     path = os.path.join(gen_dir, "generalization.json")
     if not os.path.exists(path):
@@ -98,6 +83,24 @@ def load(gen_dir):
         if r["log"] is None:
             note(f"{log} not found: run {r['name']} is left out of the figures")
     return doc, tasks, short
+
+
+def thesis_order(short):
+    """Task ids in the thesis's order (b, hg, dtl, dtc, tc); other tasks after them."""
+    return sorted(range(len(short)), key=lambda i: THESIS_ORDER.index(short[i]) if short[i] in THESIS_ORDER else 99)
+
+
+def agent_table(scores, tasks):
+    """Every agent of scores.csv as (keys, m, total): keys (run, rank) sorted, m[i][g] = s_i(g), and
+    total[i] = the sum over all tasks of its eq. 5.2-normalised scores, every agent normalised together."""
+    agents = {}
+    for s in scores:
+        agents.setdefault((s["run"], int(s["rank"])), [math.nan] * tasks)[int(s["task"])] = float(s["mean"])
+    keys = sorted(agents)
+    m = np.array([agents[k] for k in keys])
+    lo, hi = m.min(axis=0), m.max(axis=0)
+    norm = np.where(hi > lo, 100 * (m - lo) / np.where(hi > lo, hi - lo, 1), 0.0)
+    return keys, m, norm.sum(axis=1)
 
 
 def combination_key(ids, short):
@@ -181,20 +184,23 @@ def table_5_2(table_rows, short, out):
                          np.array([float(v["tpgd"][stat]) for _, v in keyed]))
         ranks = {s: signed_ranks(res[s][0] - res[s][1]) for s in res}
         agents = (int(keyed[0][1]["tpgr"]["agents"]), int(keyed[0][1]["tpgd"]["agents"]))
+        # The thesis's values, quoted, where the combinations are its 16 (its five tasks).
+        thesis = THESIS_5_2 if sorted(short) == sorted(THESIS_ORDER) and len(labels) == len(THESIS_5_2) else None
         body = []
         for i, lab in enumerate(labels):
             r_m, d_m = res["mean"][0][i], res["mean"][1][i]
             r_b, d_b = res["best"][0][i], res["best"][1][i]
             body.append([lab if len(lab.split("-")) < len(short) else f"all {len(short)} tasks", r_m, d_m, r_m - d_m,
-                         float(ranks["mean"][i]), r_b, d_b, r_b - d_b, float(ranks["best"][i])])
+                         float(ranks["mean"][i]), r_b, d_b, r_b - d_b, float(ranks["best"][i])] +
+                        (list(thesis[i]) if thesis else [math.nan, math.nan]))
         notes = [f"Agents normalised together (eq. 5.2): {agents[0]} TPGr and {agents[1]} TPGd "
                  f"({'every run' if g == 'pooled' else 'the runs of ' + g}). Each cell is eq. 5.3's sum of "
                  "normalised scores (0..100 per task) over the combination: the mean over a type's agents, "
                  "and its best agent. Rank: the signed rank of |TPGr - TPGd| among the 16 (Wilcoxon's).",
-                 "Thesis Table 5.2's TPGr column, for comparison, reads 128.6..264.8, its TPGd column 68.6..168.1."]
+                 "thesis TPGr / TPGd: the thesis's Table 5.2 (one run per type, quoted), rows in its order."]
         write_table(out, f"table_5_2_{g}",
                     ["tasks", "TPGr mean", "TPGd mean", "TPGr - TPGd", "rank", "TPGr best", "TPGd best",
-                     "best diff", "best rank"], body, f"Table 5.2 ({g}): generalization over combinations of tasks",
+                     "best diff", "best rank", "thesis TPGr", "thesis TPGd"], body, f"Table 5.2 ({g}): generalization over combinations of tasks",
                     notes)
         for s in ("mean", "best"):
             wp, wm, n, p2, pg, pl = wilcoxon(res[s][0], res[s][1])
@@ -213,7 +219,7 @@ def table_5_2(table_rows, short, out):
 
 def task_scores(scores, doc, short, out):
     body = []
-    order = sorted(range(len(short)), key=lambda i: THESIS_ORDER.index(short[i]) if short[i] in THESIS_ORDER else 99)
+    order = thesis_order(short)
     per_type = {}
     for r in doc["runs"]:
         rows = [s for s in scores if s["run"] == r["name"]]
@@ -242,15 +248,7 @@ def selected_agents(scores, doc, short, out, tpg="build/tpg", render_dir="render
     """Per run, the agent with the best sum of pooled normalised scores over every task (eq. 5.2 over
     all agents in scores.csv, eq. 5.3 over all tasks): the run's generalist, whose renders show it on
     each task. Writes selected.md/.csv; returns the render commands."""
-    tasks = len(short)
-    agents = {}
-    for s in scores:
-        agents.setdefault((s["run"], int(s["rank"])), [math.nan] * tasks)[int(s["task"])] = float(s["mean"])
-    keys = list(agents)
-    m = np.array([agents[k] for k in keys])
-    lo, hi = m.min(axis=0), m.max(axis=0)
-    norm = np.where(hi > lo, 100 * (m - lo) / np.where(hi > lo, hi - lo, 1), 0.0)
-    total = norm.sum(axis=1)
+    keys, m, total = agent_table(scores, len(short))
     body, cmds = [], []
     runs = {r["name"]: r for r in doc["runs"]}
     for name in runs:
@@ -275,7 +273,7 @@ def training_table(doc, short, out, tau_cycle=25):
     each task's last window): the best game score of any root, the population's mean and the
     champion's mean in that window's last generation. The generalist tables above judge held-out play;
     this is what training itself saw."""
-    order = sorted(range(len(short)), key=lambda i: THESIS_ORDER.index(short[i]) if short[i] in THESIS_ORDER else 99)
+    order = thesis_order(short)
     body = []
     for r in doc["runs"]:
         log = r["log"]

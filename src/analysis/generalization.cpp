@@ -28,14 +28,6 @@ std::string run_kind(const RunConfig& c) {
   }
 }
 
-// A CSV cell: quoted when it holds a comma, a quote or a line break (paths may).
-std::string csv(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string o = "\"";
-  for (const char c : s) o += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return o + "\"";
-}
-
 nlohmann::json env_params_json(const EnvSpec& e) {
   nlohmann::json p = nlohmann::json::object();
   for (const auto& [k, v] : e.params) p[k] = is_named_env_param(k) ? nlohmann::json(env_param_text(k, v)) : nlohmann::json(v);
@@ -204,7 +196,7 @@ std::string generalization_scores_csv(const std::vector<RunGeneralization>& runs
     for (const AgentGeneralization& a : r.agents)
       for (std::size_t g = 0; g < r.tasks.size(); ++g) {
         const ReturnSummary& m = a.summary[g];
-        s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csv(r.name), r.type, r.seed, a.rank,
+        s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csv_cell(r.name), r.type, r.seed, a.rank,
                          a.training_fitness, g, r.tasks[g].id, a.returns[g].size(), m.mean, m.std, m.median, m.min,
                          m.max);
       }
@@ -217,7 +209,7 @@ std::string generalization_returns_csv(const std::vector<RunGeneralization>& run
     for (const AgentGeneralization& a : r.agents)
       for (std::size_t g = 0; g < r.tasks.size(); ++g)
         for (std::size_t k = 0; k < a.returns[g].size(); ++k)
-          s += fmt::format("{},{},{},{},{},{},{}\n", csv(r.name), r.type, a.rank, g, first_seed + k, a.returns[g][k],
+          s += fmt::format("{},{},{},{},{},{},{}\n", csv_cell(r.name), r.type, a.rank, g, first_seed + k, a.returns[g][k],
                            a.lengths[g][k]);
   return s;
 }

@@ -47,14 +47,6 @@ std::string str(const std::string& s) {
   return o + "\"";
 }
 
-// A CSV cell: quoted when it holds a comma, a quote or a line break (paths may).
-std::string csv(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string o = "\"";
-  for (const char c : s) o += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return o + "\"";
-}
-
 template <class T, class F>
 std::string array(const std::vector<T>& v, F&& f) {
   std::string s = "[";
@@ -294,9 +286,9 @@ std::string runs_csv(const std::vector<RunAnalysis>& runs) {
   for (const RunAnalysis& a : runs) {
     const CandidateScore& c = a.champion();
     const Complexity &e = a.episode_complexity, &t = a.test_complexity;
-    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},", csv(a.name), csv(a.dir),
+    s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},", csv_cell(a.name), csv_cell(a.dir),
                      to_string(a.type), a.algorithm, a.env, a.seed, a.generations, a.final_best_ever,
-                     a.candidates.size(), c.rank, csv(c.file.string()), c.training_fitness, c.summary.mean,
+                     a.candidates.size(), c.rank, csv_cell(c.file.string()), c.training_fitness, c.summary.mean,
                      c.summary.median, c.summary.std, a.test.mean, a.test.median, a.test.std);
     s += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", e.teams, e.learners, e.learners_bidding,
                      e.learners_winning, a.episode_action_programs_run, e.inst_reach_all, e.inst_exec_all,
@@ -312,10 +304,10 @@ std::string returns_csv(const std::vector<RunAnalysis>& runs) {
   for (const RunAnalysis& a : runs) {
     for (const CandidateScore& c : a.candidates)
       for (std::size_t k = 0; k < c.returns.size(); ++k)
-        s += fmt::format("{},{},select,{},{},{}\n", csv(a.name), to_string(a.type), c.rank, a.options.select_seed + k,
+        s += fmt::format("{},{},select,{},{},{}\n", csv_cell(a.name), to_string(a.type), c.rank, a.options.select_seed + k,
                          c.returns[k]);
     for (std::size_t k = 0; k < a.test_returns.size(); ++k)
-      s += fmt::format("{},{},test,{},{},{}\n", csv(a.name), to_string(a.type), a.champion().rank,
+      s += fmt::format("{},{},test,{},{},{}\n", csv_cell(a.name), to_string(a.type), a.champion().rank,
                        a.options.test_seed + k, a.test_returns[k]);
   }
   return s;

@@ -8,8 +8,6 @@
 
 namespace tpg {
 
-// The write itself; memory_write adds the benchmarks' optional timing around it.
-static void write_cells(MemoryView& m, const double* registers, std::uint32_t n);
 
 const char* to_string(MemoryWrite w) { return w == MemoryWrite::kColumn ? "column" : "cell"; }
 
@@ -75,6 +73,23 @@ MemoryLayout make_memory_layout(std::uint32_t columns, std::uint32_t rows, Memor
 
 namespace {
 
+// The writes done at once (no PendingWrites record).
+void write_cells(MemoryView& m, const double* registers, std::uint32_t n) {
+  const MemoryLayout& L = *m.layout;
+  n = std::min(n, L.rows);
+  double* col = m.cells;
+  if (L.write == MemoryWrite::kColumn) {
+    for (std::uint32_t k = 0; k < L.columns; ++k, col += L.rows)
+      if (m.rng.next_uint32() < L.threshold[k]) std::copy(registers, registers + n, col);
+  } else {
+    for (std::uint32_t k = 0; k < L.columns; ++k, col += L.rows) {
+      const std::uint64_t t = L.threshold[k];
+      for (std::uint32_t r = 0; r < n; ++r)
+        if (m.rng.next_uint32() < t) col[r] = registers[r];
+    }
+  }
+}
+
 // A deferred write is resolved for one cell at a time; past this many the record is flushed, so a
 // read never looks back further (a flush costs about one look-back per cell and write reached).
 constexpr std::size_t kMaxPending = 4096;
@@ -121,22 +136,6 @@ void memory_flush(MemoryView& m) {
   const std::uint32_t cells = m.layout->cells();
   for (std::uint32_t c = 0; c < cells; ++c) m.cells[c] = memory_resolve(m, c);
   m.pending->clear();
-}
-
-static void write_cells(MemoryView& m, const double* registers, std::uint32_t n) {
-  const MemoryLayout& L = *m.layout;
-  n = std::min(n, L.rows);
-  double* col = m.cells;
-  if (L.write == MemoryWrite::kColumn) {
-    for (std::uint32_t k = 0; k < L.columns; ++k, col += L.rows)
-      if (m.rng.next_uint32() < L.threshold[k]) std::copy(registers, registers + n, col);
-  } else {
-    for (std::uint32_t k = 0; k < L.columns; ++k, col += L.rows) {
-      const std::uint64_t t = L.threshold[k];
-      for (std::uint32_t r = 0; r < n; ++r)
-        if (m.rng.next_uint32() < t) col[r] = registers[r];
-    }
-  }
 }
 
 Rng memory_stream(std::uint64_t key) { return make_stream(key, Purpose::kMemoryWrite, 0, 0); }

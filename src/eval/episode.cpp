@@ -51,8 +51,6 @@ class RunnerImpl final : public EpisodeRunner {
   PendingWrites pending_;
 };
 
-}  // namespace
-
 // An environment behind the polymorphic interface (external environments: tpg/envs/registry.hpp),
 // for the runner template; one virtual call per step, which a Python environment's cost dwarfs.
 struct DynamicEnv {
@@ -62,6 +60,8 @@ struct DynamicEnv {
   StepResult step(const Action& a, std::span<double> obs) { return env->step(a, obs); }
   std::unique_ptr<Env> env;
 };
+
+}  // namespace
 
 std::unique_ptr<EpisodeRunner> make_runner(const EnvSpec& spec) {
   if (is_external_env_id(spec.id)) return std::make_unique<RunnerImpl<DynamicEnv>>(spec, make_env(spec));

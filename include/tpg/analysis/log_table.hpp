@@ -25,6 +25,10 @@ struct LogTable {
   const std::string& text(std::size_t row, const std::string& column) const;
 };
 
+/// A CSV cell as the analysis writers write it: quoted when it holds a comma, a quote or a line break
+/// (paths may), quotes doubled.
+std::string csv_cell(const std::string& s);
+
 /// Reads and checks a log.csv (schema line, header, every row as wide as the header). Throws FileError.
 LogTable read_log_csv(const std::filesystem::path& path);
 
