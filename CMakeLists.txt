@@ -79,7 +79,8 @@ else()
   message(STATUS "pybind11 or Python 3 development files not found: the Python module tpgr is not built")
 endif()
 
-add_executable(tpg apps/main.cpp apps/analyze.cpp apps/generalize.cpp apps/bipedal_fidelity.cpp)
+add_executable(tpg apps/main.cpp apps/cli_common.cpp apps/train.cpp apps/eval.cpp apps/play.cpp apps/inspect.cpp
+               apps/analyze.cpp apps/generalize.cpp apps/bipedal_fidelity.cpp)
 target_link_libraries(tpg PRIVATE tpg_lib CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 if(TPG_FUZZ)

@@ -1,0 +1,124 @@
+// Helpers shared by several `tpg` subcommands (apps/cli_common.hpp).
+#include "cli_common.hpp"
+
+#include <fmt/format.h>
+
+#include <charconv>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "tpg/eval/episode.hpp"
+#include "tpg/eval/summary.hpp"
+
+namespace tpg_app {
+namespace {
+
+// The returns and lengths of `episodes` episodes of the agent on `env`, seeds seed..seed+episodes-1.
+void play_episodes(const tpg::AgentFile& f, const tpg::EnvSpec& env, std::uint32_t episodes, std::uint64_t seed,
+                   tpg::EvalMemory& memory, std::vector<double>& returns, std::vector<std::uint32_t>& lengths) {
+  const tpg::Policy p = tpg::agent_policy(f.graph, f.root, f.config);
+  auto runner = tpg::make_runner(env);
+  std::vector<double> cells;
+  for (std::uint32_t k = 0; k < episodes; ++k) {
+    tpg::EvalJob job;
+    job.env = env;
+    job.seed = seed + k;
+    job.max_steps = f.config.frames;
+    tpg::MemoryView view;
+    const tpg::EvalResult r = runner->run(p, job, memory.cold(job.seed, cells, view));
+    returns.push_back(r.episode_return);
+    lengths.push_back(r.length);
+  }
+}
+
+}  // namespace
+
+// Checked here rather than left to CLI11: CLI11 reads "-1" into an unsigned option as 2^64 - 1, and a
+// seed above 2^63 - 1 would be written into config.toml, which TOML (int64) cannot read back.
+CLI::Validator integer_in(std::uint64_t lo, std::uint64_t hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& s) -> std::string {
+        std::uint64_t v = 0;
+        const auto [p, err] = std::from_chars(s.data(), s.data() + s.size(), v);
+        if (s.empty() || err != std::errc{} || p != s.data() + s.size() || v < lo || v > hi)
+          return fmt::format("'{}' is not an integer in [{}, {}]", s, lo, hi);
+        return "";
+      },
+      fmt::format("INT in [{}, {}]", lo, hi));
+}
+
+std::string env_text(const tpg::EnvSpec& e) {
+  std::string params;
+  for (const auto& [k, v] : e.params)
+    params += fmt::format("{}{}={}", params.empty() ? "" : ", ", k, tpg::env_param_text(k, v));
+  return params.empty() ? e.id : fmt::format("{} ({})", e.id, params);
+}
+
+void print_summary(const std::vector<double>& returns, const std::vector<std::uint32_t>& lengths, bool json) {
+  const tpg::ReturnSummary s = tpg::summarize(returns);
+  if (json) {
+    nlohmann::json j = {{"returns", returns}, {"lengths", lengths}, {"mean", s.mean}, {"std", s.std},
+                        {"median", s.median}, {"min", s.min},       {"max", s.max}};
+    std::cout << j.dump() << "\n";
+    return;
+  }
+  fmt::print("episodes {}\nmean     {:.4f}\nmedian   {:.4f}\nsd       {:.4f}\nmin      {:.4f}\nmax      {:.4f}\n",
+             returns.size(), s.mean, s.median, s.std, s.min, s.max);
+}
+
+int play_agent(const tpg::AgentFile& f, std::uint32_t episodes, std::uint64_t seed, bool json,
+               const std::string& memory_file) {
+  // A memory agent plays every episode from a cold memory (tpg::EvalMemory).
+  tpg::EvalMemory memory(f.config);
+  if (!memory_file.empty()) {
+    if (!memory.layout())
+      throw tpg::FileError(memory_file +
+                           ": --memory given, but the agent has no indexed memory (memory_scope = \"off\")");
+    // Chain 0 of the snapshot: every episode starts from it.
+    memory.set_start(tpg::read_memory_snapshot(memory_file, memory.layout()->columns, memory.layout()->rows).at(0));
+    if (!json) fmt::print("memory: every episode starts from chain 0 of {}\n", memory_file);
+  }
+  if (!f.config.curriculum.on()) {
+    std::vector<double> returns;
+    std::vector<std::uint32_t> lengths;
+    play_episodes(f, f.config.env, episodes, seed, memory, returns, lengths);
+    print_summary(returns, lengths, json);
+    return 0;
+  }
+  // A multi-task agent (thesis 4.3) plays every task of its curriculum on the same seeds.
+  nlohmann::json all = nlohmann::json::array();
+  const auto& tasks = f.config.curriculum.tasks;
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    std::vector<double> returns;
+    std::vector<std::uint32_t> lengths;
+    play_episodes(f, tasks[i], episodes, seed, memory, returns, lengths);
+    if (json) {
+      const tpg::ReturnSummary s = tpg::summarize(returns);
+      all.push_back({{"task", i},
+                     {"env", tasks[i].id},
+                     {"returns", returns},
+                     {"lengths", lengths},
+                     {"mean", s.mean},
+                     {"std", s.std},
+                     {"median", s.median},
+                     {"min", s.min},
+                     {"max", s.max}});
+    } else {
+      fmt::print("{}task {}: {}\n", i ? "\n" : "", i, env_text(tasks[i]));
+      print_summary(returns, lengths, false);
+    }
+  }
+  if (json) std::cout << nlohmann::json{{"tasks", all}}.dump() << "\n";
+  return 0;
+}
+
+void apply_env_params(tpg::EnvSpec& spec, const std::vector<std::string>& env_params, const std::string& what) {
+  for (const std::string& kv : env_params) {
+    const std::string before = tpg::set_env_param(spec, kv);
+    const std::string key = kv.substr(0, kv.find('='));
+    fmt::print(stderr, "tpg: {}: env parameter {} = {} (--env-param; {})\n", what, key,
+               tpg::env_param_text(key, spec.params.at(key)), before.empty() ? "not set before" : "was " + before);
+  }
+}
+
+}  // namespace tpg_app

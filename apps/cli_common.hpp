@@ -1,0 +1,38 @@
+#pragma once
+// Helpers shared by several `tpg` subcommands: integer option checks, environment text, episode summaries.
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "tpg/envs/registry.hpp"
+#include "tpg/io/files.hpp"
+
+namespace tpg_app {
+
+/// A decimal integer in [lo, hi], checked before CLI11 converts it.
+CLI::Validator integer_in(std::uint64_t lo, std::uint64_t hi);
+
+/// The largest seed: config.toml stores it as a TOML integer (int64).
+constexpr std::uint64_t kMaxSeed = static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
+constexpr std::uint64_t kU32Max = std::numeric_limits<std::uint32_t>::max();
+
+/// An environment as a user reads it: "Pendulum-v1 (g=2)".
+std::string env_text(const tpg::EnvSpec& e);
+
+/// Prints the summary of episode returns (mean, median, sd, min, max), or one JSON object with `json`.
+void print_summary(const std::vector<double>& returns, const std::vector<std::uint32_t>& lengths, bool json);
+
+/// Plays `episodes` episodes of the agent on seeds seed..seed+episodes-1 (every task of a curriculum
+/// agent) and prints their summary; `memory_file`: start every episode from chain 0 of this snapshot.
+int play_agent(const tpg::AgentFile& f, std::uint32_t episodes, std::uint64_t seed, bool json,
+               const std::string& memory_file = "");
+
+/// --env-param KEY=VALUE on `tpg eval` / `tpg play`: overrides a recorded (or default) environment
+/// parameter, and says so on stderr.
+void apply_env_params(tpg::EnvSpec& spec, const std::vector<std::string>& env_params, const std::string& what);
+
+}  // namespace tpg_app

@@ -1,0 +1,56 @@
+// `tpg inspect`: teams, learners and instructions reachable and executed on a traced episode; DOT output.
+#include "inspect.hpp"
+
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+
+#include "cli_common.hpp"
+#include "tpg/eval/episode.hpp"
+#include "tpg/eval/summary.hpp"
+#include "tpg/graph/complexity.hpp"
+#include "tpg/graph/dot.hpp"
+#include "tpg/io/files.hpp"
+
+namespace tpg_app {
+
+CLI::App* add_inspect_subcommand(CLI::App& app, InspectArgs& a) {
+  auto* inspect = app.add_subcommand("inspect", "Complexity of a champion and a Graphviz drawing");
+  inspect->add_option("champion", a.champion, "champion.json")->required()->check(CLI::ExistingFile);
+  inspect->add_option("--dot", a.dot, "Write a Graphviz DOT file");
+  inspect->add_option("--seed", a.seed, "Seed of the traced episode")->check(integer_in(0, kMaxSeed));
+  return inspect;
+}
+
+int cmd_inspect(const InspectArgs& args) {
+  const std::string& path = args.champion;
+  const std::uint64_t seed = args.seed;
+  const tpg::AgentFile f = tpg::read_agent_file(path);
+  const tpg::Policy p = tpg::agent_policy(f.graph, f.root, f.config);
+  tpg::RecordingTracer tr;
+  tpg::EvalJob job;
+  job.env = f.config.env;
+  job.seed = seed;
+  job.max_steps = f.config.frames;
+  const tpg::EvalResult r = tpg::make_runner(f.config.env)->run_traced(p, job, tr);
+  const tpg::Complexity c = tpg::complexity(f.graph, p, tr);
+  fmt::print("agent       {} ({} {}), env {}, generation {}, code {}\n", path, tpg::to_string(f.config.algorithm),
+             tpg::to_string(f.config.action), f.config.env.id, f.generation, f.code_version);
+  const tpg::Team& root = f.graph.team(f.root);
+  if (root.fitness) fmt::print("training    fitness {:.4f} over {} episodes\n", *root.fitness, root.episodes.size());
+  fmt::print("traced      seed {}: return {:.4f}, {} steps, {} decisions\n", seed, r.episode_return, r.length,
+             tr.decisions());
+  fmt::print("teams       {}\nlearners    reachable {}, bidding {}, winning {}\n", c.teams, c.learners,
+             c.learners_bidding, c.learners_winning);
+  fmt::print("instructions          all   effective\n  reachable    {:>9} {:>11}\n  executed     {:>9} {:>11}\n",
+             c.inst_reach_all, c.inst_reach_eff, c.inst_exec_all, c.inst_exec_eff);
+  fmt::print("  bid / action (reachable, all): {} / {}\n", c.bid_inst_all, c.act_inst_all);
+  if (!args.dot.empty()) {
+    const std::string s = tpg::policy_dot(f.graph, p, tr);
+    tpg::write_file_atomic(args.dot, s);
+    fmt::print("dot         {}\n", args.dot);
+  }
+  return 0;
+}
+
+}  // namespace tpg_app

@@ -1,0 +1,393 @@
+// `tpg play`: built-in policies and champions on an environment, with BipedalWalker and ViZDoom rendering.
+#include "play.hpp"
+
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <array>
+#include <filesystem>
+#include <memory>
+
+#include "cli_common.hpp"
+#include "tpg/envs/bipedal/bipedal_walker.hpp"
+#include "tpg/envs/bipedal/heuristic.hpp"
+#include "tpg/envs/periodic_inputs.hpp"
+#include "tpg/envs/vizdoom/renderer.hpp"
+#include "tpg/envs/vizdoom/scripted_policies.hpp"
+#include "tpg/envs/vizdoom/vizdoom_env.hpp"
+#include "tpg/eval/episode.hpp"
+#include "tpg/eval/summary.hpp"
+#include "tpg/io/files.hpp"
+#include "tpg/render/bipedal_render.hpp"
+#include "tpg/render/vizdoom_render.hpp"
+#include "tpg/rng/streams.hpp"
+
+namespace tpg_app {
+namespace {
+
+// `tpg play ENV --policy CHAMPION`: a single-task champion must have been trained on ENV; a curriculum
+// champion plays its first task on ENV (the others are `tpg eval`'s).
+void narrow_to_env(tpg::AgentFile& f, const std::string& env_id, const std::string& policy) {
+  if (!f.config.curriculum.on()) {
+    if (f.config.env.id != env_id)
+      throw std::invalid_argument(fmt::format("{} was trained on {}, not {}", policy, f.config.env.id, env_id));
+    return;
+  }
+  std::string ids;
+  for (const tpg::EnvSpec& t : f.config.curriculum.tasks) {
+    if (t.id == env_id) {
+      f.config.env = t;
+      f.config.curriculum = {};
+      return;
+    }
+    ids += (ids.empty() ? "" : ", ") + t.id;
+  }
+  throw std::invalid_argument(fmt::format("{} was trained on the tasks {}, not {}", policy, ids, env_id));
+}
+
+// Plays episodes of `env_id` with a built-in policy: `act(obs, action, step)` fills the action for
+// the observation of the previous step (step 0: the reset observation).
+template <class Policy>
+int play_builtin(const tpg::EnvSpec& spec, std::uint32_t episodes, std::uint64_t seed, bool json,
+                 Policy&& make_policy) {
+  auto env = tpg::make_env(spec);
+  const tpg::EnvInfo& info = env->info();
+  std::vector<double> obs(info.observation.dim), act(info.action.dim);
+  std::vector<double> returns;
+  std::vector<std::uint32_t> lengths;
+  for (std::uint32_t k = 0; k < episodes; ++k) {
+    auto policy = make_policy(seed + k);
+    env->reset(seed + k, obs);
+    double ret = 0;
+    std::uint32_t len = 0;
+    for (;;) {
+      const tpg::Action a = policy(info, obs, act, len);
+      const tpg::StepResult s = env->step(a, obs);
+      ret += s.reward;
+      ++len;
+      if (s.terminated || s.truncated) break;
+    }
+    returns.push_back(ret);
+    lengths.push_back(len);
+  }
+  print_summary(returns, lengths, json);
+  return 0;
+}
+
+// play_builtin's loop on a BipedalWalker stepped directly, drawing every frame (after reset and after
+// each step) into `dir` (one episode) or dir/episode_<seed>/ (several): frame PNGs, strip.png,
+// episode.gif.
+template <class Policy>
+int play_rendered(const tpg::EnvSpec& spec, std::uint32_t episodes, std::uint64_t seed, bool json,
+                  const std::string& dir, Policy&& make_policy) {
+  const std::string& env_id = spec.id;
+  const bool hardcore = env_id == tpg::BipedalWalkerHardcore::kId;
+  if (!hardcore && env_id != tpg::BipedalWalker::kId)
+    throw std::invalid_argument("--render draws BipedalWalker-v3 and BipedalWalkerHardcore-v3 only, not " + env_id);
+  tpg::BipedalWalkerBase env(
+      hardcore ? tpg::BipedalWalkerHardcore::kId : tpg::BipedalWalker::kId, hardcore,
+      hardcore ? tpg::BipedalWalkerHardcore::kMaxEpisodeSteps : tpg::BipedalWalker::kMaxEpisodeSteps, spec.params);
+  const tpg::EnvInfo& info = env.info();
+  const std::uint32_t cap = info.max_episode_steps;
+  std::vector<double> obs(info.observation.dim), act(info.action.dim);
+  std::vector<double> returns;
+  std::vector<std::uint32_t> lengths;
+  for (std::uint32_t k = 0; k < episodes; ++k) {
+    auto policy = make_policy(seed + k);
+    env.reset(seed + k, obs);
+    const std::string ep_dir =
+        episodes == 1 ? dir : (std::filesystem::path(dir) / fmt::format("episode_{}", seed + k)).string();
+    tpg::BipedalEpisodeRecorder rec(ep_dir, env);
+    rec.record(env.scene());
+    double ret = 0;
+    std::uint32_t len = 0;
+    while (len < cap) {
+      const tpg::Action a = policy(info, obs, act, len);
+      const tpg::StepResult s = env.step(a, obs);
+      ret += s.reward;
+      ++len;
+      rec.record(env.scene());
+      if (s.terminated || s.truncated) break;
+    }
+    rec.finish();
+    fmt::print(stderr, "rendered {} frames into {}\n", rec.frames(), ep_dir);
+    returns.push_back(ret);
+    lengths.push_back(len);
+  }
+  print_summary(returns, lengths, json);
+  return 0;
+}
+
+// The walker under any observation wrapper, for the renderer.
+template <class E>
+const tpg::BipedalWalkerBase& walker_of(const E& env) {
+  if constexpr (requires { env.inner(); })
+    return walker_of(env.inner());
+  else
+    return env;
+}
+
+// Draws a BipedalWalker episode (after reset and after every step) into `dir`.
+class BipedalFrames {
+ public:
+  explicit BipedalFrames(std::string dir) : dir_(std::move(dir)) {}
+  template <class E>
+  void operator()(const E& env) {
+    if (!rec_) rec_ = std::make_unique<tpg::BipedalEpisodeRecorder>(dir_, walker_of(env));
+    rec_->record(walker_of(env).scene());
+  }
+  void finish() {
+    rec_->finish();
+    fmt::print(stderr, "rendered {} frames into {}\n", rec_->frames(), dir_);
+  }
+
+ private:
+  std::string dir_;
+  std::unique_ptr<tpg::BipedalEpisodeRecorder> rec_;
+};
+
+// A champion's episodes, played by run_episode itself (so the rendered episode is the one `tpg eval`
+// scores, prefix conventions and frame cap included) with a step hook drawing every frame:
+// `make_frames(episode_seed)` gives the hook of one episode (operator()(const E&), finish()).
+template <class E, class MakeFrames>
+int render_champion(E env, const tpg::AgentFile& f, std::uint32_t episodes, std::uint64_t seed, bool json,
+                    MakeFrames&& make_frames) {
+  const tpg::Policy p = tpg::agent_policy(f.graph, f.root, f.config);
+  tpg::ExecutionContext ctx;
+  std::vector<double> obs(env.info().observation.dim);
+  std::vector<double> returns;
+  std::vector<std::uint32_t> lengths;
+  for (std::uint32_t k = 0; k < episodes; ++k) {
+    tpg::EvalJob job;
+    job.env = f.config.env;
+    job.seed = seed + k;
+    job.max_steps = f.config.frames;
+    auto frames = make_frames(seed + k);
+    tpg::NullTracer tracer;
+    const tpg::EvalResult r = tpg::run_episode(env, p, ctx, obs, job, tracer, std::ref(frames));
+    frames.finish();
+    returns.push_back(r.episode_return);
+    lengths.push_back(r.length);
+  }
+  print_summary(returns, lengths, json);
+  return 0;
+}
+
+/// The folder of one episode: `dir` itself for a single episode, dir/episode_<seed>/ for several.
+std::string episode_dir(const std::string& dir, std::uint32_t episodes, std::uint64_t episode_seed) {
+  return episodes == 1 || dir.empty() ? dir
+                                      : (std::filesystem::path(dir) / fmt::format("episode_{}", episode_seed)).string();
+}
+
+template <class Walker>
+int render_champion_on(const tpg::AgentFile& f, std::uint32_t episodes, std::uint64_t seed, bool json,
+                       const std::string& dir) {
+  const tpg::EnvSpec& spec = f.config.env;
+  auto frames = [&](std::uint64_t episode_seed) { return BipedalFrames(episode_dir(dir, episodes, episode_seed)); };
+  if (spec.periodic_inputs != tpg::PeriodicInputs::kNone)
+    return render_champion(tpg::WithPeriodicInputs<Walker>(spec.periodic_inputs, spec.params), f, episodes, seed, json,
+                           frames);
+  return render_champion(Walker(spec.params), f, episodes, seed, json, frames);
+}
+
+bool is_vizdoom(const std::string& env_id) { return env_id.rfind("Vizdoom", 0) == 0 && tpg::is_env_id(env_id); }
+
+tpg::vizdoom::Scenario vizdoom_scenario(const std::string& env_id) {
+  for (const tpg::vizdoom::ScenarioConfig& c : tpg::vizdoom::kScenarioConfigs)
+    if (c.id == env_id) return c.scenario;
+  throw std::invalid_argument("not a ViZDoom scenario: " + env_id);
+}
+
+// Draws a ViZDoom episode frame by frame (after reset and after every step) when `dir` is set.
+class VizdoomFrames {
+ public:
+  VizdoomFrames(const std::string& dir, std::uint32_t episodes, std::uint64_t episode_seed, std::uint32_t frame_skip)
+      : dir_(episode_dir(dir, episodes, episode_seed)), frame_skip_(frame_skip) {}
+  void operator()(const tpg::VizdoomEnv& env) {
+    if (dir_.empty()) return;
+    const tpg::vizdoom::DoomRenderer& r = env.renderer();
+    if (!rec_) {
+      tpg::VizdoomRenderOptions opt;
+      opt.fps = 35.0 / frame_skip_;
+      opt.scale = r.width() >= 320 ? 1 : 2;
+      rec_ = std::make_unique<tpg::VizdoomEpisodeRecorder>(dir_, r.width(), r.height(), opt);
+      rgb_.resize(static_cast<std::size_t>(r.width()) * r.height() * 3);
+    }
+    r.rgb(rgb_.data());
+    rec_->record(rgb_.data());
+  }
+  void finish() {
+    if (!rec_) return;
+    rec_->finish();
+    fmt::print(stderr, "rendered {} frames into {}\n", rec_->frames(), dir_);
+  }
+
+ private:
+  std::string dir_;
+  std::uint32_t frame_skip_;
+  std::unique_ptr<tpg::VizdoomEpisodeRecorder> rec_;
+  std::vector<std::uint8_t> rgb_;
+};
+
+// A ViZDoom scenario with a built-in policy: idle (no button), random (each of the task's buttons
+// pressed with probability 1/2 per step, from the stream (seed, kEnvAction)), scripted
+// (tpg/envs/vizdoom/scripted_policies.hpp). The summary adds the kill count and the final health.
+int play_vizdoom(const tpg::EnvSpec& spec, const std::string& policy, std::uint32_t episodes, std::uint64_t seed,
+                 bool json, const std::string& dir) {
+  const std::string& env_id = spec.id;
+  if (policy != "idle" && policy != "random" && policy != "scripted")
+    throw std::invalid_argument("--policy for " + env_id + " is idle, random, scripted or a CHAMPION file, not '" +
+                                policy + "'");
+  tpg::VizdoomEnv env(vizdoom_scenario(env_id), spec.params);
+  const tpg::vizdoom::ScriptedPolicy scripted(env.scenario(), env.frame_skip());
+  std::vector<double> obs(env.info().observation.dim);
+  std::vector<double> returns;
+  std::vector<std::uint32_t> lengths;
+  for (std::uint32_t k = 0; k < episodes; ++k) {
+    tpg::Rng rng = tpg::make_stream(seed + k, tpg::Purpose::kEnvAction, 0, 0);
+    VizdoomFrames frames(dir, episodes, seed + k, env.frame_skip());
+    env.reset(seed + k, obs);
+    frames(env);
+    double ret = 0;
+    std::uint32_t len = 0;
+    while (len < env.info().max_episode_steps) {
+      tpg::Action a;
+      if (policy == "random")
+        a.buttons = rng.next_uint64() & env.config().buttons;
+      else if (policy == "scripted")
+        a.buttons = scripted(env.game());
+      const tpg::StepResult s = env.step(a, obs);
+      frames(env);
+      ret += s.reward;
+      ++len;
+      if (s.terminated || s.truncated) break;
+    }
+    frames.finish();
+    returns.push_back(ret);
+    lengths.push_back(len);
+  }
+  print_summary(returns, lengths, json);
+  return 0;
+}
+
+// A champion trained on a ViZDoom scenario, rendered as render_champion does for the walker.
+int render_vizdoom_champion(const tpg::AgentFile& f, std::uint32_t episodes, std::uint64_t seed, bool json,
+                            const std::string& dir) {
+  if (f.config.env.periodic_inputs != tpg::PeriodicInputs::kNone)
+    throw std::invalid_argument("--render of a ViZDoom champion with periodic inputs is not supported");
+  tpg::VizdoomEnv env(vizdoom_scenario(f.config.env.id), f.config.env.params);
+  const std::uint32_t frame_skip = env.frame_skip();
+  return render_champion(std::move(env), f, episodes, seed, json, [&](std::uint64_t episode_seed) {
+    return VizdoomFrames(dir, episodes, episode_seed, frame_skip);
+  });
+}
+
+// Uniform random actions from the stream (seed, kEnvAction) of each episode's seed.
+auto random_policy(std::uint64_t episode_seed) {
+  return [rng = tpg::make_stream(episode_seed, tpg::Purpose::kEnvAction, 0, 0)](
+             const tpg::EnvInfo& info, const std::vector<double>&, std::vector<double>& act, std::uint32_t) mutable {
+    tpg::Action a;
+    switch (info.action.kind) {
+      case tpg::SpaceKind::kBox:
+        for (std::size_t i = 0; i < info.action.dim; ++i) act[i] = rng.uniform(info.action.low[i], info.action.high[i]);
+        a.continuous = act;
+        break;
+      case tpg::SpaceKind::kDiscrete:
+        a.discrete = rng.integers(0, info.action.n);
+        break;
+      case tpg::SpaceKind::kMultiButton:
+        a.buttons = rng.next_uint64() & ((1ull << info.action.dim) - 1);
+        break;
+    }
+    return a;
+  };
+}
+
+// Gymnasium's bundled BipedalWalker heuristic, driven as its demo loop does: zero action on the
+// first step, then the heuristic of the previous step's observation (bipedal-walker.md section 9).
+auto heuristic_policy(std::uint64_t) {
+  return [h = tpg::BipedalHeuristic{}](const tpg::EnvInfo&, const std::vector<double>& obs, std::vector<double>& act,
+                                       std::uint32_t step) mutable {
+    if (step == 0) {
+      std::fill(act.begin(), act.end(), 0.0);
+    } else {
+      const std::array<double, 4> a = h(obs);
+      std::copy(a.begin(), a.end(), act.begin());
+    }
+    tpg::Action out;
+    out.continuous = act;
+    return out;
+  };
+}
+
+}  // namespace
+
+CLI::App* add_play_subcommand(CLI::App& app, PlayArgs& a) {
+  auto* play = app.add_subcommand("play", "Play an environment with a built-in policy or a champion");
+  play->add_option("env", a.env_id, "Gymnasium id, e.g. CartPole-v1")->required();
+  play->add_option("--policy", a.policy,
+                   "random | heuristic (BipedalWalker) | idle, scripted (Vizdoom*) | CHAMPION file");
+  play->add_option("--episodes", a.episodes, "Number of episodes")->check(integer_in(1, kU32Max));
+  play->add_option("--seed", a.seed, "First Gymnasium seed")->check(integer_in(0, kMaxSeed));
+  play->add_flag("--json", a.json, "JSON output");
+  play->add_option("--env-param", a.env_params,
+                   "KEY=VALUE: an env parameter (a champion's recorded one is overridden), e.g. physics=2.4.1");
+  play->add_option("--render", a.render_dir,
+                   "BipedalWalker and Vizdoom*: write frame PNGs, strip.png or sheet.png, and episode.gif into DIR "
+                   "(DIR/episode_<seed>/ for several episodes)");
+  return play;
+}
+
+int cmd_play(const PlayArgs& args) {
+  const std::string& env_id = args.env_id;
+  const std::string& policy = args.policy;
+  const std::string& render_dir = args.render_dir;
+  const std::uint32_t episodes = args.episodes;
+  const std::uint64_t seed = args.seed;
+  const bool json = args.json;
+  const bool render = !render_dir.empty();
+  if (!tpg::is_env_id(env_id)) tpg::make_env(tpg::EnvSpec{env_id, {}});  // throws: known ids, did-you-mean
+  tpg::EnvSpec builtin_spec{env_id, {}};
+  const bool vizdoom_builtin = is_vizdoom(env_id) && (policy == "idle" || policy == "scripted");
+  if (policy == "random" || policy == "heuristic" || vizdoom_builtin)
+    apply_env_params(builtin_spec, args.env_params, env_id);
+  if (is_vizdoom(env_id)) {
+    if (policy == "idle" || policy == "random" || policy == "scripted")
+      return play_vizdoom(builtin_spec, policy, episodes, seed, json, render_dir);
+    if (!std::filesystem::exists(policy))
+      throw std::invalid_argument("--policy for " + env_id +
+                                  " is idle, random, scripted or a CHAMPION file; there is no file '" + policy + "'");
+    tpg::AgentFile f = tpg::read_agent_file(policy);
+    narrow_to_env(f, env_id, policy);
+    apply_env_params(f.config.env, args.env_params, policy);
+    return render ? render_vizdoom_champion(f, episodes, seed, json, render_dir) : play_agent(f, episodes, seed, json);
+  }
+  if (render && env_id != tpg::BipedalWalker::kId && env_id != tpg::BipedalWalkerHardcore::kId)
+    throw std::invalid_argument("--render draws BipedalWalker-v3, BipedalWalkerHardcore-v3 and Vizdoom*, not " +
+                                env_id);
+  if (policy == "random")
+    return render ? play_rendered(builtin_spec, episodes, seed, json, render_dir, random_policy)
+                  : play_builtin(builtin_spec, episodes, seed, json, random_policy);
+  if (policy == "heuristic") {
+    if (env_id.rfind("BipedalWalker", 0) != 0)
+      throw std::invalid_argument("--policy heuristic is BipedalWalker's bundled controller; " + env_id + " has none");
+    return render ? play_rendered(builtin_spec, episodes, seed, json, render_dir, heuristic_policy)
+                  : play_builtin(builtin_spec, episodes, seed, json, heuristic_policy);
+  }
+  if (!std::filesystem::exists(policy)) {
+    const bool walker = env_id.rfind("BipedalWalker", 0) == 0;
+    throw std::invalid_argument(fmt::format("--policy for {} is {} or a CHAMPION file; there is no file '{}'", env_id,
+                                            walker ? "random, heuristic" : "random", policy));
+  }
+  tpg::AgentFile f = tpg::read_agent_file(policy);
+  narrow_to_env(f, env_id, policy);
+  apply_env_params(f.config.env, args.env_params, policy);
+  if (render)
+    return env_id == tpg::BipedalWalker::kId
+               ? render_champion_on<tpg::BipedalWalker>(f, episodes, seed, json, render_dir)
+               : render_champion_on<tpg::BipedalWalkerHardcore>(f, episodes, seed, json, render_dir);
+  return play_agent(f, episodes, seed, json);
+}
+
+}  // namespace tpg_app
