@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(tpg VERSION 0.1.0 LANGUAGES CXX)
+project(tpg VERSION 0.1.0 LANGUAGES CXX C)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -79,7 +79,7 @@ else()
   message(STATUS "pybind11 or Python 3 development files not found: the Python module tpgr is not built")
 endif()
 
-add_executable(tpg apps/main.cpp apps/cli_common.cpp apps/train.cpp apps/eval.cpp apps/play.cpp apps/inspect.cpp
+add_executable(tpg apps/main.cpp apps/cli_common.cpp apps/train.cpp apps/eval.cpp apps/play.cpp apps/inspect.cpp apps/export.cpp
                apps/analyze.cpp apps/generalize.cpp apps/bipedal_fidelity.cpp)
 target_link_libraries(tpg PRIVATE tpg_lib CLI11::CLI11 nlohmann_json::nlohmann_json)
 

@@ -11,6 +11,7 @@
 #include "analyze.hpp"
 #include "bipedal_fidelity.hpp"
 #include "eval.hpp"
+#include "export.hpp"
 #include "generalize.hpp"
 #include "inspect.hpp"
 #include "play.hpp"
@@ -31,6 +32,8 @@ int main(int argc, char** argv) {
   auto* play = tpg_app::add_play_subcommand(app, play_args);
   tpg_app::InspectArgs inspect_args;
   auto* inspect = tpg_app::add_inspect_subcommand(app, inspect_args);
+  tpg_app::ExportArgs export_args;
+  auto* exporter = tpg_app::add_export_subcommand(app, export_args);
   tpg_app::AnalyzeArgs analyze_args;
   auto* analyze = tpg_app::add_analyze_subcommand(app, analyze_args);
   tpg_app::GeneralizeArgs generalize_args;
@@ -48,6 +51,7 @@ int main(int argc, char** argv) {
     if (*eval) return tpg_app::cmd_eval(eval_args);
     if (*play) return tpg_app::cmd_play(play_args);
     if (*inspect) return tpg_app::cmd_inspect(inspect_args);
+    if (*exporter) return tpg_app::cmd_export(export_args);
     if (*analyze) return tpg_app::cmd_analyze(analyze_args);
     if (*generalize) return tpg_app::cmd_generalize(generalize_args);
     if (*bipedal_replay) return tpg_app::cmd_bipedal_replay(fidelity_args);
