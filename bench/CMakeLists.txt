@@ -13,4 +13,32 @@ target_link_libraries(callgrind_workload PRIVATE tpg_lib)
 add_executable(bench_thesis_scale bench_thesis_scale.cpp)
 target_link_libraries(bench_thesis_scale PRIVATE tpg_lib nlohmann_json::nlohmann_json)
 
-add_custom_target(benchmarks DEPENDS ${TPG_BENCHMARKS} callgrind_workload bench_thesis_scale)
+# Exported C vs the interpreter (issue 17): the agents are exported at build time by
+# export_bench_agents and compiled as C99 with the project's flags (-ffp-contract=off above).
+add_executable(export_bench_agents export_bench_agents.cpp)
+target_link_libraries(export_bench_agents PRIVATE tpg_lib)
+set(TPG_EXPORTED_DIR ${CMAKE_CURRENT_BINARY_DIR}/exported)
+set(TPG_EXPORTED_NAMES thesis_agent tpgr_champion tpgr_champion_wrapped gp_champion gp_champion_wrapped)
+set(TPG_EXPORTED_FILES)
+foreach(n IN LISTS TPG_EXPORTED_NAMES)
+  list(APPEND TPG_EXPORTED_FILES ${TPG_EXPORTED_DIR}/${n}.c ${TPG_EXPORTED_DIR}/${n}.h)
+endforeach()
+add_custom_command(OUTPUT ${TPG_EXPORTED_FILES}
+  COMMAND export_bench_agents ${TPG_EXPORTED_DIR} ${CMAKE_SOURCE_DIR}/tests/data/export
+  DEPENDS export_bench_agents ${CMAKE_SOURCE_DIR}/tests/data/export/bipedal_tpgr_seed1.json
+          ${CMAKE_SOURCE_DIR}/tests/data/export/bipedal_gp_seed1.json
+  COMMENT "Exporting the benchmark agents as C")
+list(FILTER TPG_EXPORTED_FILES INCLUDE REGEX "\\.c$")
+add_executable(bench_export bench_export.cpp ${TPG_EXPORTED_FILES})
+set_source_files_properties(${TPG_EXPORTED_FILES} PROPERTIES LANGUAGE C)
+set_target_properties(bench_export PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_include_directories(bench_export PRIVATE ${TPG_EXPORTED_DIR})
+target_compile_definitions(bench_export PRIVATE TPG_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data/export")
+target_link_libraries(bench_export PRIVATE tpg_lib benchmark::benchmark m)
+# callgrind_workload counts the exported thesis-sized agent beside the interpreter.
+target_sources(callgrind_workload PRIVATE ${TPG_EXPORTED_DIR}/thesis_agent.c)
+target_include_directories(callgrind_workload PRIVATE ${TPG_EXPORTED_DIR})
+set_target_properties(callgrind_workload PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_link_libraries(callgrind_workload PRIVATE m)
+
+add_custom_target(benchmarks DEPENDS ${TPG_BENCHMARKS} bench_export callgrind_workload bench_thesis_scale)

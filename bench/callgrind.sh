@@ -35,3 +35,4 @@ row "interpreter, pytpg ops"              "$(ir phase_interpreter_pytpg)" "$inst
 row "decide, NullTracer"                 "$(ir phase_decide_null)"       "$decisions" decision
 row "decide, no tracer (reference copy)" "$(ir phase_decide_no_tracer)"  "$decisions" decision
 row "decide, RecordingTracer"            "$(ir phase_decide_recording)"  "$decisions" decision
+row "exported C (tpg export)"            "$(ir phase_decide_exported)"   "$decisions" decision

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "bench_common.hpp"
+#include "thesis_agent.h"  // the same agent exported as C (bench/export_bench_agents.cpp)
 #include "tpg/core/interpreter.hpp"
 
 namespace tpg::bench {
@@ -61,6 +62,20 @@ double decisions(const Policy& p, const std::vector<double>& inputs, Tracer& tra
   return sum;
 }
 
+// The bench_decision agent exported as C (issue 17): the same decisions (bench_export checks them
+// bit for bit), so the ratio to phase_decide_null is the export's gain in machine instructions.
+[[gnu::noinline]] double phase_decide_exported(const std::vector<double>& inputs) {
+  thesis_agent_state s;
+  double out[kActions];
+  double sum = 0;
+  for (std::size_t i = 0; i < kDecisions; ++i) {
+    if (i % kEpisode == 0) thesis_agent_reset(&s, 0);
+    thesis_agent_act(&s, inputs.data() + (i % kInputVectors) * kInputs, out);
+    sum += out[0];
+  }
+  return sum;
+}
+
 }  // namespace tpg::bench
 
 int main() {
@@ -75,6 +90,7 @@ int main() {
   double sink = phase_interpreter_arith(arith, inputs) + phase_interpreter_pytpg(pytpg, inputs);
   sink += phase_decide_null(agent.policy, inputs) + phase_decide_no_tracer(agent.policy, inputs);
   sink += phase_decide_recording(agent.policy, inputs, tr);
+  sink += phase_decide_exported(inputs);
   // Printed for callgrind.sh: the workload's sizes, and the checksum so nothing is optimised away.
   std::printf("interpreter_instructions %zu\n", kLength * kRuns);
   std::printf("decisions %zu\n", kDecisions);

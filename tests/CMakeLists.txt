@@ -45,6 +45,15 @@ if(TARGET tpgr_python)
   set_tests_properties(python_readme PROPERTIES LABELS unit ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:tpgr_python>")
 endif()
 
+# README's C export block and examples/c_export/pendulum.c against tpg eval (issue 17); numpy draws the
+# start states of Gymnasium's reset(seed).
+execute_process(COMMAND /usr/bin/python3 -c "import numpy" RESULT_VARIABLE TPG_NUMPY_PYTHON OUTPUT_QUIET ERROR_QUIET)
+if(TPG_NUMPY_PYTHON EQUAL 0 AND NOT TPG_SANITIZE)
+  add_test(NAME c_export_example COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/c_export_example.py
+    ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+  set_tests_properties(c_export_example PROPERTIES LABELS unit TIMEOUT 300)
+endif()
+
 # cmake --install and a find_package(tpg) project (examples/hello), built and run (issue 16).
 if(NOT TPG_SANITIZE)
   add_test(NAME install_example COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_example.sh ${CMAKE_BINARY_DIR}

@@ -260,13 +260,13 @@ std::string header_comment(const Facts& F, const CExportOptions& o) {
 // ---------------------------------------------------------------------------------------------------
 // Helpers written into the file, with @n@ for the prefix.
 
-constexpr const char* kSanitize = R"(/* The interpreter's sanitize: NaN -> 0, +-inf -> +-DBL_MAX, after every instruction that can make
-   them. */
-static double @n@_san(double v) {
-  v = v != v ? 0.0 : v;
-  v = v > DBL_MAX ? DBL_MAX : v;
-  return v < -DBL_MAX ? -DBL_MAX : v;
-}
+// The interpreter's sanitize as a test and a call, not a select: each instruction has its own
+// branch, predicted "finite" almost always, so the common case adds no latency to the register's
+// dependency chain (the branch-free select of the interpreter, which shares one site for all
+// instructions, adds about 4 cycles to every instruction; 30 % of a decision of the thesis-sized
+// agent, docs/export.md).
+constexpr const char* kSanitize = R"(/* The interpreter's sanitize for a value that is not finite: NaN -> 0, +-inf -> +-DBL_MAX. */
+static double @n@_fix(double v) { return v != v ? 0.0 : (v > 0.0 ? DBL_MAX : -DBL_MAX); }
 
 )";
 
@@ -315,18 +315,6 @@ static uint64_t @n@_next64(@n@_pcg64 *g) {
   x = g->state_hi ^ g->state_lo;
   rot = (unsigned)(g->state_hi >> 58);
   return (x >> rot) | (x << ((64u - rot) & 63u));
-}
-
-static uint32_t @n@_next32(@n@_pcg64 *g) {
-  uint64_t next;
-  if (g->has_buffer) {
-    g->has_buffer = 0;
-    return g->buffer;
-  }
-  next = @n@_next64(g);
-  g->has_buffer = 1;
-  g->buffer = (uint32_t)(next >> 32);
-  return (uint32_t)next;
 }
 
 static uint32_t @n@_hashmix(uint32_t v, uint32_t *h) {
@@ -381,9 +369,27 @@ std::string with_name(const char* text, const std::string& n) {
   return s;
 }
 
-std::string memory_helpers(const Facts& F) {
+constexpr const char* kNext32 = R"(/* numpy's buffered 32-bit draw: one 64-bit output serves two, low half first. */
+static uint32_t @n@_next32(@n@_pcg64 *g) {
+  uint64_t next;
+  if (g->has_buffer) {
+    g->has_buffer = 0;
+    return g->buffer;
+  }
+  next = @n@_next64(g);
+  g->has_buffer = 1;
+  g->buffer = (uint32_t)(next >> 32);
+  return (uint32_t)next;
+}
+
+)";
+
+/// The write stream's generator (reset keys it) and, when the agent's code writes, the write.
+std::string memory_helpers(const Facts& F, bool writes) {
   const MemoryLayout& L = F.layout;
   std::string o = with_name(kRandom, F.n);
+  if (!writes) return o;
+  o += with_name(kNext32, F.n);
   o += fmt::format("/* Per column: a write reaches it when a 32-bit draw is below this (eq. 5.1, {} profile). */\n",
                    to_string(F.file->config.memory.profile));
   o += fmt::format("static const uint64_t {}_threshold[{}] = {{", F.n, L.columns);
@@ -447,9 +453,9 @@ std::string statement(const Facts& F, const ExecInstruction& ins) {
     case Op::kMul:
       e = x + " * " + y;
       break;
-    case Op::kDiv:
-      e = fmt::format("{1} != 0.0 ? {0} / {1} : {0}", x, y);
-      break;
+    case Op::kDiv:  // x unchanged when y == 0 (rare: a branch, not a select, as for sanitize)
+      return fmt::format("  if ({1} != 0.0) {{\n    {0} = {0} / {1};\n    if (!(fabs({0}) <= DBL_MAX)) {0} = {2}_fix({0});\n  }}\n",
+                         x, y, F.n);
     case Op::kNegIfGreater:
       e = fmt::format("{0} > {1} ? -{0} : {0}", x, y);
       finite = true;
@@ -485,7 +491,8 @@ std::string statement(const Facts& F, const ExecInstruction& ins) {
     }
   }
   if (e.empty()) return "";
-  return finite ? fmt::format("  {} = {};\n", x, e) : fmt::format("  {} = {}_san({});\n", x, F.n, e);
+  if (finite) return fmt::format("  {} = {};\n", x, e);
+  return fmt::format("  {0} = {1};\n  if (!(fabs({0}) <= DBL_MAX)) {0} = {2}_fix({0});\n", x, e, F.n);
 }
 
 /// A program as a static function. Bids return register 0; action programs write `outputs` values.
@@ -734,9 +741,9 @@ std::string export_c(const AgentFile& file, const CExportOptions& options) {
   o += public_block(F);
   o += "\n#include <float.h>\n#include <math.h>\n#include <string.h>\n\n";
   const std::string code = programs(F);
-  if (code.find(F.n + "_san(") != std::string::npos) o += with_name(kSanitize, F.n);
+  if (code.find(F.n + "_fix(") != std::string::npos) o += with_name(kSanitize, F.n);
   if (F.any_program && F.info.action.kind == SpaceKind::kDiscrete) o += with_name(kDiscrete, F.n);
-  if (F.memory) o += memory_helpers(F);
+  if (F.memory) o += memory_helpers(F, code.find(F.n + "_write(") != std::string::npos);
   if (F.periodic != PeriodicInputs::kNone) o += periodic_helper(F);
   o += code;
   o += act_function(F);

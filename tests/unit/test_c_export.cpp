@@ -193,6 +193,19 @@ TEST(CExport, TextFormPeriodicInputs) {
   expect_identical(f, "text");
 }
 
+// A memory that the agent's code never reads or writes: the file has no write helper (nothing
+// unused under -Werror) and decides as before.
+TEST(CExport, MemoryOnWithoutMemoryOps) {
+  AgentFile f = read_agent_file(fs::path(TPG_TEST_DATA_DIR) / "export" / "bipedal_tpgr_seed1.json");
+  f.config.memory.scope = MemoryScope::kEpisode;
+  CExportOptions o;
+  o.name = "m";
+  const std::string c = export_c(f, o);
+  EXPECT_EQ(c.find("m_write("), std::string::npos);
+  EXPECT_NE(c.find("m_stream("), std::string::npos);
+  expect_identical(f, "memory_unused", 2000);
+}
+
 // TPGd (atomic actions) with registers zeroed per decision, and TPGr on a Discrete space (the action
 // program's register 0 through floor and modulo) with persistent registers.
 TEST(CExport, CartPoleTpgdAndTpgr) {
