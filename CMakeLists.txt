@@ -52,6 +52,7 @@ endif()
 configure_file(src/version.cpp.in ${CMAKE_BINARY_DIR}/generated/version.cpp @ONLY)
 
 file(GLOB_RECURSE TPG_SOURCES CONFIGURE_DEPENDS src/*.cpp)
+list(FILTER TPG_SOURCES EXCLUDE REGEX "/src/eval/mpi/")  # tpg_mpi below
 add_library(tpg_lib STATIC ${TPG_SOURCES} ${CMAKE_BINARY_DIR}/generated/version.cpp)
 target_include_directories(tpg_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(tpg_lib PUBLIC TBB::tbb fmt::fmt PRIVATE nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus box2d::box2d
@@ -81,7 +82,20 @@ endif()
 
 add_executable(tpg apps/main.cpp apps/cli_common.cpp apps/train.cpp apps/eval.cpp apps/play.cpp apps/inspect.cpp apps/export.cpp
                apps/analyze.cpp apps/generalize.cpp apps/bipedal_fidelity.cpp)
-target_link_libraries(tpg PRIVATE tpg_lib CLI11::CLI11 nlohmann_json::nlohmann_json)
+# Distributed evaluation (issue 18; docs/distributed.md): Debian's OpenMPI when found, else a stub
+# that says how to get it. Only the tpg command links it, so the library and the Python module do
+# not depend on MPI.
+find_package(MPI COMPONENTS C)
+if(MPI_C_FOUND AND NOT TPG_FUZZ)
+  add_library(tpg_mpi STATIC src/eval/mpi/mpi_backend.cpp)
+  target_link_libraries(tpg_mpi PUBLIC tpg_lib MPI::MPI_C)
+  # The C API only: OpenMPI's mpi.h otherwise pulls in the removed C++ bindings.
+  target_compile_definitions(tpg_mpi PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+else()
+  add_library(tpg_mpi STATIC src/eval/mpi/mpi_stub.cpp)
+  target_link_libraries(tpg_mpi PUBLIC tpg_lib)
+endif()
+target_link_libraries(tpg PRIVATE tpg_lib tpg_mpi CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 if(TPG_FUZZ)
   add_subdirectory(fuzz)

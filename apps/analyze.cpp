@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+
+#include "cli_common.hpp"
 #include <filesystem>
 #include <limits>
 
@@ -27,6 +29,7 @@ CLI::App* add_analyze_subcommand(CLI::App& app, AnalyzeArgs& a) {
       ->check(CLI::Range(1u, std::numeric_limits<std::uint32_t>::max()));
   sub->add_option("--threads", a.options.threads, "Evaluation threads (0 = all cores); results do not depend on it")
       ->check(CLI::Range(0, 1024));
+  add_backend_option(*sub, a.backend);
   return sub;
 }
 
@@ -38,7 +41,7 @@ int cmd_analyze(const AnalyzeArgs& args) {
   // Read every folder first, so a bad one fails before hours of evaluation.
   std::vector<tpg::RunFolder> folders;
   for (const fs::path& d : dirs) folders.push_back(tpg::read_run_folder(d, args.options.top));
-  auto backend = tpg::make_tbb_backend(args.options.threads);
+  return with_backend(args.backend, args.options.threads, [&](std::unique_ptr<tpg::EvaluationBackend> backend) {
   const fs::path out = args.out;
   fs::create_directories(out);
   std::vector<tpg::RunAnalysis> runs;
@@ -70,6 +73,7 @@ int cmd_analyze(const AnalyzeArgs& args) {
              "/usr/bin/python3 scripts/study_report.py {}\n",
              out.string(), out.string());
   return 0;
+  });
 }
 
 }  // namespace tpg_app

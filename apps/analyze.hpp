@@ -15,6 +15,7 @@ namespace tpg_app {
 struct AnalyzeArgs {
   std::vector<std::string> runs;
   std::string out;
+  std::string backend = "thread";
   tpg::AnalysisOptions options;
 };
 

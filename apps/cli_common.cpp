@@ -1,6 +1,11 @@
 // Helpers shared by several `tpg` subcommands (apps/cli_common.hpp).
 #include "cli_common.hpp"
 
+#include <cstdio>
+
+#include "tpg/analysis/champion_selection.hpp"
+#include "tpg/eval/mpi_backend.hpp"
+
 #include <fmt/format.h>
 
 #include <charconv>
@@ -15,7 +20,14 @@ namespace {
 
 // The returns and lengths of `episodes` episodes of the agent on `env`, seeds seed..seed+episodes-1.
 void play_episodes(const tpg::AgentFile& f, const tpg::EnvSpec& env, std::uint32_t episodes, std::uint64_t seed,
-                   tpg::EvalMemory& memory, std::vector<double>& returns, std::vector<std::uint32_t>& lengths) {
+                   tpg::EvalMemory& memory, std::vector<double>& returns, std::vector<std::uint32_t>& lengths,
+                   tpg::EvaluationBackend* backend) {
+  if (backend) {  // one batch: the same episodes (cold memory keyed by seed), played where the backend plays
+    tpg::AgentFile task = f;
+    task.config.env = env;
+    returns = tpg::evaluate_returns(task, tpg::SeedRange{seed, episodes}, *backend, &lengths);
+    return;
+  }
   const tpg::Policy p = tpg::agent_policy(f.graph, f.root, f.config);
   auto runner = tpg::make_runner(env);
   std::vector<double> cells;
@@ -67,10 +79,13 @@ void print_summary(const std::vector<double>& returns, const std::vector<std::ui
 }
 
 int play_agent(const tpg::AgentFile& f, std::uint32_t episodes, std::uint64_t seed, bool json,
-               const std::string& memory_file) {
+               const std::string& memory_file, tpg::EvaluationBackend* backend) {
   // A memory agent plays every episode from a cold memory (tpg::EvalMemory).
   tpg::EvalMemory memory(f.config);
   if (!memory_file.empty()) {
+    if (backend)
+      throw std::invalid_argument("--memory: not with --backend mpi (its episodes start from a cold memory); "
+                                  "evaluate from a snapshot with the thread backend");
     if (!memory.layout())
       throw tpg::FileError(memory_file +
                            ": --memory given, but the agent has no indexed memory (memory_scope = \"off\")");
@@ -81,7 +96,7 @@ int play_agent(const tpg::AgentFile& f, std::uint32_t episodes, std::uint64_t se
   if (!f.config.curriculum.on()) {
     std::vector<double> returns;
     std::vector<std::uint32_t> lengths;
-    play_episodes(f, f.config.env, episodes, seed, memory, returns, lengths);
+    play_episodes(f, f.config.env, episodes, seed, memory, returns, lengths, backend);
     print_summary(returns, lengths, json);
     return 0;
   }
@@ -91,7 +106,7 @@ int play_agent(const tpg::AgentFile& f, std::uint32_t episodes, std::uint64_t se
   for (std::size_t i = 0; i < tasks.size(); ++i) {
     std::vector<double> returns;
     std::vector<std::uint32_t> lengths;
-    play_episodes(f, tasks[i], episodes, seed, memory, returns, lengths);
+    play_episodes(f, tasks[i], episodes, seed, memory, returns, lengths, backend);
     if (json) {
       const tpg::ReturnSummary s = tpg::summarize(returns);
       all.push_back({{"task", i},
@@ -119,6 +134,49 @@ void apply_env_params(tpg::EnvSpec& spec, const std::vector<std::string>& env_pa
     fmt::print(stderr, "tpg: {}: env parameter {} = {} (--env-param; {})\n", what, key,
                tpg::env_param_text(key, spec.params.at(key)), before.empty() ? "not set before" : "was " + before);
   }
+}
+
+void add_backend_option(CLI::App& sub, std::string& backend) {
+  sub.add_option("--backend", backend,
+                 "Where episodes are played: thread (this machine) or mpi (under mpirun: rank 0 evolves, the other "
+                 "ranks play; results are the same)")
+      ->check(CLI::IsMember({"thread", "mpi"}))
+      ->capture_default_str();
+}
+
+int with_backend(const std::string& backend, int threads,
+                 const std::function<int(std::unique_ptr<tpg::EvaluationBackend>)>& body) {
+  if (backend != "mpi") return body(tpg::make_tbb_backend(threads));
+  const tpg::mpi::World w = tpg::mpi::init();
+  if (w.rank > 0) {
+    try {
+      tpg::mpi::serve(threads);
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "tpg: error: MPI rank {}: {}\n", w.rank, e.what());
+      tpg::mpi::abort(2);
+    }
+    tpg::mpi::finalize();
+    return 0;
+  }
+  int rc = 0;
+  try {
+    rc = body(tpg::mpi::make_backend(threads));
+  } catch (const std::exception& e) {
+    // The workers may be waiting in the middle of a batch: end the whole job (files are written
+    // atomically; resume from the last checkpoint).
+    fmt::print(stderr, "tpg: error: {}\n", e.what());
+    std::fflush(stderr);
+    tpg::mpi::abort(2);
+  }
+  const tpg::mpi::Traffic& t = tpg::mpi::traffic();
+  fmt::print(stderr,
+             "mpi: {} ranks; {} work units of {} jobs; sent {:.2f} MB ({} agent encodings, {:.2f} MB; {} found cached), "
+             "received {:.2f} MB\n",
+             w.size, t.units, t.jobs, t.bytes_sent / 1e6, t.policies_sent, t.policy_bytes_sent / 1e6, t.policies_cached,
+             t.bytes_received / 1e6);
+  tpg::mpi::stop_workers();
+  tpg::mpi::finalize();
+  return rc;
 }
 
 }  // namespace tpg_app

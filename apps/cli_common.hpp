@@ -2,13 +2,16 @@
 // Helpers shared by several `tpg` subcommands: integer option checks, environment text, episode summaries.
 
 #include <cstdint>
+#include <functional>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "tpg/envs/registry.hpp"
+#include "tpg/eval/backend.hpp"
 #include "tpg/io/files.hpp"
 
 namespace tpg_app {
@@ -28,8 +31,18 @@ void print_summary(const std::vector<double>& returns, const std::vector<std::ui
 
 /// Plays `episodes` episodes of the agent on seeds seed..seed+episodes-1 (every task of a curriculum
 /// agent) and prints their summary; `memory_file`: start every episode from chain 0 of this snapshot.
+/// With `backend` the episodes are evaluated as one batch on it (no `memory_file` then).
 int play_agent(const tpg::AgentFile& f, std::uint32_t episodes, std::uint64_t seed, bool json,
-               const std::string& memory_file = "");
+               const std::string& memory_file = "", tpg::EvaluationBackend* backend = nullptr);
+
+/// --backend on train / eval / analyze / generalize: "thread" (oneTBB on this machine) or "mpi".
+void add_backend_option(CLI::App& sub, std::string& backend);
+
+/// Runs `body` with the chosen evaluation backend (`threads` per rank). Under MPI (started by mpirun)
+/// rank 0 runs `body` while every other rank plays the work units it sends, and all return body's
+/// code; an error on any rank aborts the whole job (MPI_Abort) after printing it.
+int with_backend(const std::string& backend, int threads,
+                 const std::function<int(std::unique_ptr<tpg::EvaluationBackend>)>& body);
 
 /// --env-param KEY=VALUE on `tpg eval` / `tpg play`: overrides a recorded (or default) environment
 /// parameter, and says so on stderr.

@@ -19,6 +19,7 @@ CLI::App* add_eval_subcommand(CLI::App& app, EvalArgs& a) {
       ->check(CLI::ExistingFile);
   eval->add_option("--env-param", a.env_params,
                    "KEY=VALUE overriding a recorded env parameter, e.g. physics=2.3 (BipedalWalker); repeatable");
+  add_backend_option(*eval, a.backend);
   return eval;
 }
 
@@ -31,7 +32,11 @@ int cmd_eval(const EvalArgs& args) {
   } else {
     apply_env_params(f.config.env, args.env_params, args.champion);
   }
-  return play_agent(f, args.episodes, args.seed, args.json, args.memory_file);
+  // The thread backend keeps the serial loop (the same returns; --memory start snapshots need it).
+  if (args.backend == "thread") return play_agent(f, args.episodes, args.seed, args.json, args.memory_file);
+  return with_backend(args.backend, 0, [&](std::unique_ptr<tpg::EvaluationBackend> b) {
+    return play_agent(f, args.episodes, args.seed, args.json, args.memory_file, b.get());
+  });
 }
 
 }  // namespace tpg_app

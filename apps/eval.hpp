@@ -18,6 +18,7 @@ struct EvalArgs {
   std::uint64_t seed = 0;
   bool json = false;
   std::vector<std::string> env_params;  ///< KEY=VALUE
+  std::string backend = "thread";
 };
 
 /// Registers the `eval` subcommand on `app`, filling `args`.

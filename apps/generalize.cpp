@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+
+#include "cli_common.hpp"
 #include <filesystem>
 #include <limits>
 
@@ -28,6 +30,7 @@ CLI::App* add_generalize_subcommand(CLI::App& app, GeneralizeArgs& a) {
       ->check(CLI::Range(1u, std::numeric_limits<std::uint32_t>::max()));
   sub->add_option("--threads", a.options.threads, "Evaluation threads (0 = all cores); results do not depend on it")
       ->check(CLI::Range(0, 1024));
+  add_backend_option(*sub, a.backend);
   return sub;
 }
 
@@ -55,7 +58,7 @@ int cmd_generalize(const GeneralizeArgs& args) {
                                        "their curriculum",
                                        d.string(), dirs.front().string()));
   }
-  auto backend = tpg::make_tbb_backend(args.options.threads);
+  return with_backend(args.backend, args.options.threads, [&](std::unique_ptr<tpg::EvaluationBackend> backend) {
   const fs::path out = args.out;
   fs::create_directories(out);
   std::vector<tpg::RunGeneralization> runs;
@@ -91,6 +94,7 @@ int cmd_generalize(const GeneralizeArgs& args) {
              "/usr/bin/python3 scripts/vizdoom_report.py {}\n",
              out.string(), out.string());
   return 0;
+  });
 }
 
 }  // namespace tpg_app

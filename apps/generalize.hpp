@@ -16,6 +16,7 @@ namespace tpg_app {
 struct GeneralizeArgs {
   std::vector<std::string> runs;
   std::string out;
+  std::string backend = "thread";
   tpg::GeneralizationOptions options;
 };
 

@@ -41,6 +41,7 @@ CLI::App* add_train_subcommand(CLI::App& app, TrainArgs& a) {
   train->add_option("--seed", a.seed, "Override the config's seed")->check(integer_in(0, kMaxSeed));
   train->add_option("--generations", a.generations, "Override G (with --resume: run until this generation)")
       ->check(integer_in(1, kU32Max));
+  add_backend_option(*train, a.backend);
   train->callback([&a] {
     if (a.config_path.empty() == a.resume_dir.empty())
       throw CLI::ValidationError("train", "give either CONFIG or --resume DIR");
@@ -48,7 +49,9 @@ CLI::App* add_train_subcommand(CLI::App& app, TrainArgs& a) {
   return train;
 }
 
-int cmd_train(const TrainArgs& args) {
+namespace {
+
+int train_on(const TrainArgs& args, std::unique_ptr<tpg::EvaluationBackend> backend) {
   const std::optional<std::uint32_t>& generations = args.generations;
   std::unique_ptr<tpg::Trainer> trainer;
   if (!args.resume_dir.empty()) {
@@ -69,6 +72,7 @@ int cmd_train(const TrainArgs& args) {
       out = "runs/" + std::filesystem::path(args.config_path).stem().string() + "-s" + std::to_string(cfg.seed);
     trainer = std::make_unique<tpg::Trainer>(cfg, out, args.threads);
   }
+  trainer->set_backend(std::move(backend));
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   const bool tty = ::isatty(fileno(stderr));
@@ -118,6 +122,13 @@ int cmd_train(const TrainArgs& args) {
     fmt::print(stderr, "no champion yet (no TPG generation has run; the SBBr phase's population is in {})\n",
                (trainer->out_dir() / "checkpoint.json").string());
   return g_stop ? 130 : 0;
+}
+
+}  // namespace
+
+int cmd_train(const TrainArgs& args) {
+  return with_backend(args.backend, args.threads,
+                      [&](std::unique_ptr<tpg::EvaluationBackend> b) { return train_on(args, std::move(b)); });
 }
 
 }  // namespace tpg_app

@@ -18,6 +18,7 @@ struct TrainArgs {
   int threads = 0;
   std::optional<std::uint64_t> seed;
   std::optional<std::uint32_t> generations;
+  std::string backend = "thread";
 };
 
 /// Registers the `train` subcommand on `app`, filling `args`.

@@ -9,6 +9,7 @@ packages=(
   python3-numpy python3-matplotlib python3-scipy python3-dev pybind11-dev graphviz valgrind
   freedoom
   clang libclang-rt-14-dev
+  libopenmpi-dev openmpi-bin
 )
 missing=()
 for p in "${packages[@]}"; do

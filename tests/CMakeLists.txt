@@ -54,6 +54,14 @@ if(TPG_NUMPY_PYTHON EQUAL 0 AND NOT TPG_SANITIZE)
   set_tests_properties(c_export_example PROPERTIES LABELS unit TIMEOUT 300)
 endif()
 
+# The MPI backend under mpirun -np 3 --oversubscribe (issue 18): byte-identical runs, resume, a killed
+# worker. Not in the sanitizer build (OpenMPI's own allocations would be reported as leaks).
+find_program(TPG_MPIRUN mpirun)
+if(TARGET tpg_mpi AND MPI_C_FOUND AND TPG_MPIRUN AND NOT TPG_SANITIZE AND NOT TPG_FUZZ)
+  add_test(NAME mpi_backend COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/test_mpi_backend.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(mpi_backend PROPERTIES LABELS mpi TIMEOUT 600)
+endif()
+
 # cmake --install and a find_package(tpg) project (examples/hello), built and run (issue 16).
 if(NOT TPG_SANITIZE)
   add_test(NAME install_example COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_example.sh ${CMAKE_BINARY_DIR}
