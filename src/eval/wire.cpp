@@ -121,6 +121,7 @@ void put_job(Writer& w, const EvalJob& j) {
   w.put(j.memory_chain);
   w.put(j.memory_key);
   w.put<std::uint8_t>(j.record_actions ? 1 : 0);
+  w.put<std::uint8_t>(j.record_trace ? 1 : 0);
 }
 
 EvalJob get_job(Reader& r) {
@@ -143,6 +144,7 @@ EvalJob get_job(Reader& r) {
   j.memory_chain = r.get<std::int32_t>();
   j.memory_key = r.get<std::uint64_t>();
   j.record_actions = r.get<std::uint8_t>() != 0;
+  j.record_trace = r.get<std::uint8_t>() != 0;
   return j;
 }
 
@@ -154,6 +156,12 @@ void put_result(Writer& w, const EvalResult& res) {
   w.put<std::uint8_t>(res.truncated ? 1 : 0);
   w.put(res.decisions);
   w.put_vector(res.actions);
+  w.put_vector(res.visited);
+  w.put<std::uint64_t>(res.won.size());
+  for (const auto& [t, l] : res.won) {
+    w.put(t);
+    w.put(l);
+  }
 }
 
 EvalResult get_result(Reader& r) {
@@ -165,6 +173,12 @@ EvalResult get_result(Reader& r) {
   res.truncated = r.get<std::uint8_t>() != 0;
   res.decisions = r.get<std::uint64_t>();
   res.actions = r.get_vector<double>();
+  res.visited = r.get_vector<std::uint32_t>();
+  const std::uint64_t n = r.get<std::uint64_t>();
+  for (std::uint64_t k = 0; k < n; ++k) {
+    const std::uint32_t t = r.get<std::uint32_t>();
+    res.won.emplace_back(t, r.get<std::uint32_t>());
+  }
   return res;
 }
 

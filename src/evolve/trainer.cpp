@@ -253,12 +253,15 @@ std::vector<double> Trainer::trace_memory() const {
   return std::vector<double>(memory_layout_.cells(), 0.0);
 }
 
+std::uint64_t Trainer::trace_key(std::uint64_t index) const {
+  return make_stream(config_.seed, Purpose::kMemoryKey, generation_, (std::uint64_t{2} << 40) | index).next_uint64();
+}
+
 MemoryView Trainer::trace_view(std::vector<double>& cells, std::uint64_t index) const {
   MemoryView v;
   v.layout = &memory_layout_;
   v.cells = cells.data();
-  v.rng = memory_stream(
-      make_stream(config_.seed, Purpose::kMemoryKey, generation_, (std::uint64_t{2} << 40) | index).next_uint64());
+  v.rng = memory_stream(trace_key(index));
   return v;
 }
 
@@ -325,22 +328,32 @@ std::uint32_t Trainer::remove_hitchhikers() {
   const std::vector<TeamId> roots = graph_.roots();
   std::set<std::pair<TeamId, LearnerId>> won;
   std::set<TeamId> visited;
-  const EnvSpec& env = current_env();
-  auto runner = make_runner(env);
+  // One traced episode per root, played by the backend (in parallel, or on MPI workers: at the
+  // thesis's scale these 360 episodes would otherwise be a serial part of every g_hh-th generation).
+  // With the memory on, each trace starts from a copy of the memory (trace_memory), never a chain,
+  // and writes from the stream trace_view gives trace 1 + k.
+  std::vector<Policy> policies;
+  std::vector<EvalJob> jobs;
   for (std::size_t k = 0; k < roots.size(); ++k) {
-    const TeamId r = roots[k];
-    const Policy p = policy_for(r);
-    RecordingTracer tr;
+    policies.push_back(policy_for(roots[k]));
     EvalJob job;
-    job.env = env;
+    job.job_id = k;
+    job.agent.index = static_cast<std::uint32_t>(k);
+    job.env = current_env();
     job.seed = training_episode_seed(config_.seed, generation_, 0);
     job.max_steps = config_.frames;
-    // With the memory on, each trace starts from a copy of the memory (trace_memory), never a chain.
-    std::vector<double> cells = trace_memory();
-    MemoryView view = trace_view(cells, 1 + k);
-    runner->run_traced(p, job, tr, cells.empty() ? nullptr : &view);
-    for (const auto& w : tr.wins) won.insert({p.team_ids[w.team], p.learner_ids[w.learner]});
-    for (std::uint32_t t : tr.visits) visited.insert(p.team_ids[t]);
+    job.record_trace = true;
+    job.memory_key = trace_key(1 + k);
+    jobs.push_back(std::move(job));
+  }
+  const std::vector<double> start = trace_memory();
+  std::vector<EvalResult> traces(jobs.size());
+  backend_->evaluate(policies, jobs, traces,
+                     MemoryBank{config_.memory.on() ? &memory_layout_ : nullptr, nullptr, start.empty() ? nullptr : &start});
+  for (std::size_t k = 0; k < roots.size(); ++k) {
+    const Policy& p = policies[k];
+    for (const auto& [team, learner] : traces[k].won) won.insert({p.team_ids[team], p.learner_ids[learner]});
+    for (std::uint32_t t : traces[k].visited) visited.insert(p.team_ids[t]);
   }
   std::map<LearnerId, std::uint32_t> visited_memberships;
   for (TeamId t : visited)

@@ -2,8 +2,8 @@
 # The MPI backend (issue 18) against the thread backend, on this machine:
 #   tests/mpi/test_mpi_backend.sh BUILD_DIR
 # 1. Byte-identical runs under `mpirun -np 3 --oversubscribe ... --backend mpi` (1 and 2 threads per
-#    rank) for TPGd, population memory in 3 chains, TPGr+SBBr (hand-overs, recorded actions) and a
-#    curriculum: champion.json, checkpoint.json, top/, memory.json and log.csv (timing aside) equal.
+#    rank) for TPGd, population memory in 3 chains with hitchhiker removal (traces on the workers,
+#    from the population's memory), TPGr+SBBr (hand-overs, recorded actions) and a curriculum: champion.json, checkpoint.json, top/, memory.json and log.csv (timing aside) equal.
 # 2. Checkpoint and resume under MPI: a run stopped at generation 3 and resumed under MPI equals the
 #    uninterrupted one.
 # 3. A worker killed (SIGKILL) in the middle of a run: mpirun aborts the job, the files on disk are
@@ -49,6 +49,7 @@ ops = "memory"
 memory_scope = "population"
 memory_columns = 10
 memory_chains = 3
+g_hh = 2
 N = 16
 G = 6
 e = 2

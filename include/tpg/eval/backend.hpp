@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <span>
+#include <vector>
 
 #include "tpg/eval/episode.hpp"
 
@@ -16,6 +17,9 @@ namespace tpg {
 struct MemoryBank {
   const MemoryLayout* layout = nullptr;
   std::vector<std::vector<double>>* chains = nullptr;
+  /// Chain -1 jobs start from a copy of these cells instead of a cold memory (hitchhiker traces start
+  /// from the population's memory); nullptr: cold.
+  const std::vector<double>* start = nullptr;
 };
 
 class EvaluationBackend {
@@ -29,6 +33,16 @@ class EvaluationBackend {
   }
   virtual int threads() const = 0;
 };
+
+/// The units a batch with a memory runs as, each on one thread from start to end: each chain's jobs
+/// in job order, and every chain -1 job alone (with a cold memory). So a chain's memory passes from
+/// job to job in a fixed order whatever the thread or rank count. Throws for a chain the bank lacks.
+std::vector<std::vector<std::size_t>> memory_groups(std::span<const EvalJob> jobs, const MemoryBank& memory);
+
+/// Plays one job as every backend does: on `runner` (replaced when the job's environment differs),
+/// with the memory of its chain (memory.chains, which it updates) or a cold one in `cold`, or none.
+EvalResult run_job(const Policy& policy, const EvalJob& job, const MemoryBank& memory,
+                   std::unique_ptr<EpisodeRunner>& runner, std::vector<double>& cold);
 
 /// oneTBB work-stealing pool limited to `threads` workers (0 = all cores).
 std::unique_ptr<EvaluationBackend> make_tbb_backend(int threads);

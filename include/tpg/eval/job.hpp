@@ -2,6 +2,7 @@
 // The one evaluation job / result schema (serialisable; an MPI backend ships these as they are).
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "tpg/envs/registry.hpp"
@@ -33,6 +34,9 @@ struct EvalJob {
   std::int32_t memory_chain = -1;
   std::uint64_t memory_key = 0;
   bool record_actions = false;                    ///< return the actions taken (for later prefixes)
+  /// Trace the episode (hitchhiker removal): return the teams visited and the (team, learner) wins.
+  /// Never stored in files (traces are made and used within one generation).
+  bool record_trace = false;
   bool operator==(const EvalJob&) const = default;
 };
 
@@ -45,6 +49,10 @@ struct EvalResult {
   bool truncated = false;
   std::uint64_t decisions = 0;
   std::vector<double> actions;  ///< when record_actions: every action from the true start
+  /// When record_trace: the policy's local team indices visited, and its (team, learner) local
+  /// index pairs that won, each set once, ascending.
+  std::vector<std::uint32_t> visited;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> won;
   bool operator==(const EvalResult&) const = default;
 };
 

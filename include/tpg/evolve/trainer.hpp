@@ -151,6 +151,8 @@ class Trainer {
   std::vector<double> trace_memory() const;
   /// A view on `cells` for a traced episode, its writes keyed by (generation, 2, index).
   MemoryView trace_view(std::vector<double>& cells, std::uint64_t index) const;
+  /// The write key of trace `index` of this generation (0: the champion's, 1 + k: root k's).
+  std::uint64_t trace_key(std::uint64_t index) const;
   std::vector<AgentFile> top_;  ///< the last ranking's best roots (write_champion), config left empty
 };
 

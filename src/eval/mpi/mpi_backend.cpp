@@ -4,7 +4,8 @@
 // Protocol (MPI_COMM_WORLD, MPI_BYTE messages; rank 0 and worker w talk in order, as MPI keeps the
 // order of messages between a pair):
 //   kHello  w -> 0   the worker's thread count (int32)
-//   kWork   0 -> w   a unit: batch number, unit number, memory layout and chain cells (if any), the
+//   kWork   0 -> w   a unit: batch number, unit number, memory layout and chain cells or start cells
+//                    (if any), the
 //                    unit's policies (key; the encoding only if w does not hold it), its jobs
 //   kResult w -> 0   unit number, results in the unit's job order, the chain's cells after it
 //   kError  w -> 0   a message: the unit failed (rank 0 throws it)
@@ -15,6 +16,11 @@
 // the size of about two populations.
 
 #include <mpi.h>
+#include <tbb/concurrent_queue.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/task_arena.h>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
 
 #include <time.h>
 
@@ -22,6 +28,7 @@
 #include <cstring>
 #include <deque>
 #include <map>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -33,6 +40,18 @@ namespace tpg::mpi {
 namespace {
 
 enum Tag : int { kHello = 1, kWork = 2, kResult = 3, kError = 4, kStop = 5 };
+
+/// A unit as a worker holds it while a task plays it.
+struct Unit {
+  std::uint64_t id = 0;
+  bool has_memory = false;
+  MemoryLayout layout;
+  int chain = -1;
+  std::vector<std::vector<double>> chains;  ///< the chain's cells (one), when chain >= 0
+  std::unique_ptr<std::vector<double>> start;  ///< the cells chain -1 jobs start from (else cold)
+  std::vector<Policy> policies;
+  std::vector<EvalJob> jobs;
+};
 
 Traffic g_traffic;
 bool g_stopped = false;
@@ -87,6 +106,12 @@ class MpiBackend final : public EvaluationBackend {
     }
   }
 
+  int max_threads() const {
+    int t = 1;
+    for (int w = 1; w <= workers_; ++w) t = std::max(t, threads_[static_cast<std::size_t>(w)]);
+    return t;
+  }
+
   int threads() const override {
     int t = 0;
     for (int w = 1; w <= workers_; ++w) t += threads_[static_cast<std::size_t>(w)];
@@ -119,9 +144,10 @@ class MpiBackend final : public EvaluationBackend {
       ++total_units;
       return true;
     };
-    // Two units in flight per worker: the next one waits in the worker's queue while it plays.
-    for (int round = 0; round < 2; ++round)
-      for (int w = 1; w <= workers_; ++w) send_next(w);
+    // Two units in flight per worker thread: the next ones wait in the worker's queue while it plays.
+    for (int round = 0; round < 2 * max_threads(); ++round)
+      for (int w = 1; w <= workers_; ++w)
+        if (in_flight[static_cast<std::size_t>(w)] < 2 * threads_[static_cast<std::size_t>(w)]) send_next(w);
     while (!pending.empty()) {
       const MPI_Status st = wait_message(-1, -1);
       const std::vector<char> b = receive(st);
@@ -161,23 +187,7 @@ class MpiBackend final : public EvaluationBackend {
     groups_.clear();
     next_group_ = 0;
     next_job_ = 0;
-    if (!memory_->layout) return;
-    std::vector<std::int64_t> group_of_chain(memory_->chains ? memory_->chains->size() : 0, -1);
-    for (std::size_t i = 0; i < jobs_.size(); ++i) {
-      const std::int32_t c = jobs_[i].memory_chain;
-      if (c < 0) {
-        groups_.push_back({i});
-        continue;
-      }
-      if (!memory_->chains || static_cast<std::size_t>(c) >= memory_->chains->size())
-        throw std::invalid_argument("evaluation job " + std::to_string(jobs_[i].job_id) + " names memory chain " +
-                                    std::to_string(c) + ", which the batch does not have");
-      if (group_of_chain[static_cast<std::size_t>(c)] < 0) {
-        group_of_chain[static_cast<std::size_t>(c)] = static_cast<std::int64_t>(groups_.size());
-        groups_.emplace_back();
-      }
-      groups_[static_cast<std::size_t>(group_of_chain[static_cast<std::size_t>(c)])].push_back(i);
-    }
+    if (memory_->layout) groups_ = memory_groups(jobs_, *memory_);
   }
 
   bool next_unit(int w, std::vector<std::size_t>& unit, int& chain) {
@@ -189,11 +199,9 @@ class MpiBackend final : public EvaluationBackend {
       chain = c;
       return true;
     }
+    (void)w;
     if (next_job_ == jobs_.size()) return false;
-    const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(threads_[static_cast<std::size_t>(w)]),
-                                                jobs_.size() - next_job_);
-    unit.clear();
-    for (std::size_t k = 0; k < n; ++k) unit.push_back(next_job_++);
+    unit.assign(1, next_job_++);
     return true;
   }
 
@@ -224,6 +232,9 @@ class MpiBackend final : public EvaluationBackend {
         std::vector<double> cells = (*memory_->chains)[static_cast<std::size_t>(chain)];
         cells.resize(memory_->layout->cells(), 0.0);
         m.put_vector(cells);
+      } else {
+        m.put<std::uint8_t>(memory_->start ? 1 : 0);  // the start of chain -1 jobs (else cold)
+        if (memory_->start) m.put_vector(*memory_->start);
       }
     }
     // The unit's distinct policies, in first-use order; jobs name them by position.
@@ -317,10 +328,17 @@ World init() {
 std::unique_ptr<EvaluationBackend> make_backend(int threads) { return std::make_unique<MpiBackend>(threads); }
 
 void serve(int threads) {
-  const std::unique_ptr<EvaluationBackend> local = make_tbb_backend(threads);
+  // The main thread does all MPI calls (MPI_THREAD_FUNNELED) and the cache bookkeeping; each unit
+  // runs as a task on `threads` threads and hands its encoded result back through a queue, so a long
+  // episode holds one thread, not the rank.
+  // Units are enqueued into an arena whose slots are all for TBB's worker threads (the main thread
+  // never plays), and the global pool is raised to match (by default it holds cores - 1 workers).
+  const int slots = threads > 0 ? threads : tbb::info::default_concurrency();
+  tbb::global_control pool(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(slots) + 1);
+  tbb::task_arena arena(slots, 0);
   {
     wire::Writer h;
-    h.put<std::int32_t>(local->threads());
+    h.put<std::int32_t>(slots);
     check(MPI_Send(h.bytes().data(), static_cast<int>(h.bytes().size()), MPI_BYTE, 0, kHello, MPI_COMM_WORLD),
           "MPI_Send");
   }
@@ -328,34 +346,61 @@ void serve(int threads) {
     wire::OwnedPolicy policy;
     std::uint64_t batch = 0;
   };
+  struct Done {
+    int tag;
+    std::vector<char> bytes;
+  };
   std::unordered_map<wire::PolicyKey, Entry, wire::PolicyKeyHash> cache;
+  tbb::concurrent_queue<Done> done;
+  tbb::enumerable_thread_specific<std::unique_ptr<EpisodeRunner>> runners;
+  tbb::enumerable_thread_specific<std::vector<double>> colds;
   std::uint64_t current = 0;
+  int running = 0;
+  auto send_done = [&] {
+    Done d;
+    bool any = false;
+    while (done.try_pop(d)) {
+      check(MPI_Send(d.bytes.data(), static_cast<int>(d.bytes.size()), MPI_BYTE, 0, d.tag, MPI_COMM_WORLD),
+            "MPI_Send");
+      --running;
+      any = true;
+    }
+    return any;
+  };
   for (;;) {
-    const MPI_Status st = wait_message(0, -1);
+    const bool sent = send_done();
+    int flag = 0;
+    MPI_Status st;
+    check(MPI_Iprobe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st), "MPI_Iprobe");
+    if (!flag) {
+      if (!sent) nap();
+      continue;
+    }
     const std::vector<char> b = receive(st);
-    if (st.MPI_TAG == kStop) return;
-    std::uint64_t id = 0;
+    if (st.MPI_TAG == kStop) {  // rank 0 stops only with no unit out, but be sure
+      while (running > 0)
+        if (!send_done()) nap();
+      return;
+    }
+    auto unit = std::make_shared<Unit>();
     try {
       wire::Reader r(b);
       const std::uint64_t batch = r.get<std::uint64_t>();
-      id = r.get<std::uint64_t>();
-      if (batch != current) {
+      unit->id = r.get<std::uint64_t>();
+      if (batch != current) {  // rank 0 starts a batch only when the last one's units are all back
         for (auto it = cache.begin(); it != cache.end();) it = it->second.batch + 1 < batch ? cache.erase(it) : std::next(it);
         current = batch;
       }
-      MemoryLayout layout;
-      std::vector<std::vector<double>> chains;
-      MemoryBank bank;
-      int chain = -1;
       if (r.get<std::uint8_t>()) {
-        layout = wire::get_layout(r);
-        bank.layout = &layout;
-        chain = r.get<std::int32_t>();
-        if (chain >= 0) chains.push_back(r.get_vector<double>());
-        bank.chains = &chains;
+        unit->layout = wire::get_layout(r);
+        unit->has_memory = true;
+        unit->chain = r.get<std::int32_t>();
+        if (unit->chain >= 0)
+          unit->chains.push_back(r.get_vector<double>());
+        else if (r.get<std::uint8_t>())
+          unit->start = std::make_unique<std::vector<double>>(r.get_vector<double>());
       }
       const std::uint64_t np = r.get<std::uint64_t>();
-      std::vector<Policy> policies;
       for (std::uint64_t k = 0; k < np; ++k) {
         wire::PolicyKey key;
         key.hash = r.get<std::uint64_t>();
@@ -368,25 +413,44 @@ void serve(int threads) {
         const auto it = cache.find(key);
         if (it == cache.end()) throw std::runtime_error("a unit names a policy this worker does not hold");
         it->second.batch = batch;
-        policies.push_back(it->second.policy.policy);
+        unit->policies.push_back(it->second.policy.policy);  // its code stays in the cache entry
       }
       const std::uint64_t nj = r.get<std::uint64_t>();
-      std::vector<EvalJob> jobs;
-      for (std::uint64_t k = 0; k < nj; ++k) jobs.push_back(wire::get_job(r));
-      std::vector<EvalResult> results(jobs.size());
-      local->evaluate(policies, jobs, results, bank);
-      wire::Writer out;
-      out.put(id);
-      out.put<std::uint64_t>(results.size());
-      for (const EvalResult& res : results) wire::put_result(out, res);
-      if (chain >= 0) out.put_vector(chains[0]);
-      check(MPI_Send(out.bytes().data(), static_cast<int>(out.bytes().size()), MPI_BYTE, 0, kResult, MPI_COMM_WORLD),
-            "MPI_Send");
+      for (std::uint64_t k = 0; k < nj; ++k) unit->jobs.push_back(wire::get_job(r));
     } catch (const std::exception& e) {
       wire::Writer err;
       err.put_string(e.what());
-      MPI_Send(err.bytes().data(), static_cast<int>(err.bytes().size()), MPI_BYTE, 0, kError, MPI_COMM_WORLD);
+      done.push({kError, std::move(err.bytes())});
+      ++running;
+      continue;
     }
+    ++running;
+    arena.enqueue([&, unit] {
+      {
+        Done d{kResult, {}};
+        try {
+          MemoryBank bank;
+          if (unit->has_memory) {
+            bank.layout = &unit->layout;
+            bank.chains = &unit->chains;
+            bank.start = unit->start.get();
+          }
+          wire::Writer out;
+          out.put(unit->id);
+          out.put<std::uint64_t>(unit->jobs.size());
+          std::unique_ptr<EpisodeRunner>& runner = runners.local();
+          for (const EvalJob& j : unit->jobs)
+            wire::put_result(out, run_job(unit->policies[j.agent.index], j, bank, runner, colds.local()));
+          if (unit->chain >= 0) out.put_vector(unit->chains[0]);
+          d.bytes = std::move(out.bytes());
+        } catch (const std::exception& e) {
+          wire::Writer err;
+          err.put_string(e.what());
+          d = Done{kError, std::move(err.bytes())};
+        }
+        done.push(std::move(d));
+      }
+    });
   }
 }
 
