@@ -1,6 +1,8 @@
 // Helpers shared by several `tpg` subcommands (apps/cli_common.hpp).
 #include "cli_common.hpp"
 
+#include <sys/resource.h>
+
 #include <cstdio>
 
 #include "tpg/analysis/champion_selection.hpp"
@@ -169,11 +171,15 @@ int with_backend(const std::string& backend, int threads,
     tpg::mpi::abort(2);
   }
   const tpg::mpi::Traffic& t = tpg::mpi::traffic();
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);  // rank 0 sleeps while it waits: its CPU time is its own work
+  const double cpu = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+                     1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
   fmt::print(stderr,
              "mpi: {} ranks; {} work units of {} jobs; sent {:.2f} MB ({} agent encodings, {:.2f} MB; {} found cached), "
-             "received {:.2f} MB\n",
+             "received {:.2f} MB; rank 0 CPU {:.2f} s\n",
              w.size, t.units, t.jobs, t.bytes_sent / 1e6, t.policies_sent, t.policy_bytes_sent / 1e6, t.policies_cached,
-             t.bytes_received / 1e6);
+             t.bytes_received / 1e6, cpu);
   tpg::mpi::stop_workers();
   tpg::mpi::finalize();
   return rc;
