@@ -8,7 +8,7 @@
 #    uninterrupted one.
 # 3. A worker killed (SIGKILL) in the middle of a run: mpirun aborts the job, the files on disk are
 #    whole, and `--resume` continues to exactly the uninterrupted run's files.
-# 4. `tpg eval` and `tpg analyze` with --backend mpi print / write what they print / write with threads.
+# 4. `tpg eval`, `tpg analyze` and `tpg generalize` with --backend mpi print / write what they print / write with threads.
 set -euo pipefail
 build=$(cd "$1" && pwd)
 tpg="$build/tpg"
@@ -163,5 +163,8 @@ cmp "$tmp/eval-thread.json" "$tmp/eval-mpi.json"
 "$tpg" analyze "$tmp/tpgd-thread" --out "$tmp/an-thread" --threads 2 2> /dev/null
 mpi 3 "$tpg" analyze "$tmp/tpgd-thread" --out "$tmp/an-mpi" --threads 1 --backend mpi 2> /dev/null
 diff -r "$tmp/an-thread" "$tmp/an-mpi" > /dev/null || { echo "FAIL: analyze differs under MPI"; exit 1; }
-echo "ok: eval and analyze identical under MPI"
+"$tpg" generalize "$tmp/curriculum-thread" --out "$tmp/gen-thread" --episodes 4 --threads 2 2> /dev/null
+mpi 3 "$tpg" generalize "$tmp/curriculum-thread" --out "$tmp/gen-mpi" --episodes 4 --threads 1 --backend mpi 2> /dev/null
+diff -r "$tmp/gen-thread" "$tmp/gen-mpi" > /dev/null || { echo "FAIL: generalize differs under MPI"; exit 1; }
+echo "ok: eval, analyze and generalize identical under MPI"
 echo "1 passed, 0 failed"
