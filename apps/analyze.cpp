@@ -4,9 +4,9 @@
 
 #include <CLI/CLI.hpp>
 
-#include "cli_common.hpp"
 #include <filesystem>
 #include <limits>
+#include "cli_common.hpp"
 
 #include "tpg/io/files.hpp"
 
@@ -34,45 +34,46 @@ CLI::App* add_analyze_subcommand(CLI::App& app, AnalyzeArgs& a) {
 }
 
 int cmd_analyze(const AnalyzeArgs& args) {
-  namespace fs = std::filesystem;
-  tpg::validate(args.options);
-  std::vector<fs::path> dirs(args.runs.begin(), args.runs.end());
-  const std::vector<std::string> names = tpg::unique_run_names(dirs);
-  // Read every folder first, so a bad one fails before hours of evaluation.
-  std::vector<tpg::RunFolder> folders;
-  for (const fs::path& d : dirs) folders.push_back(tpg::read_run_folder(d, args.options.top));
+  // Under MPI only rank 0 reads the runs; the other ranks go straight to playing units.
   return with_backend(args.backend, args.options.threads, [&](std::unique_ptr<tpg::EvaluationBackend> backend) {
-  const fs::path out = args.out;
-  fs::create_directories(out);
-  std::vector<tpg::RunAnalysis> runs;
-  for (std::size_t i = 0; i < folders.size(); ++i) {
-    const tpg::RunFolder& f = folders[i];
-    if (f.top_from_champion)
-      fmt::print(stderr, "tpg analyze: warning: {} has no top/ folder; selecting among champion.json alone\n",
-                 f.dir.string());
-    else if (f.top.size() < args.options.top)
-      fmt::print(stderr, "tpg analyze: warning: {} has {} top agents, fewer than --top {}\n", f.dir.string(),
-                 f.top.size(), args.options.top);
-    fmt::print(stderr, "analyzing {} ({}, {} generations, {} candidates) ...\n", f.dir.string(), tpg::to_string(f.type),
-               f.generations(), f.top.size());
-    runs.push_back(tpg::analyze_run(f, names[i], args.options, *backend));
-    const tpg::RunAnalysis& a = runs.back();
-    for (const tpg::CandidateScore& c : a.candidates)
-      fmt::print(stderr, "  rank {}: select mean {:9.3f} median {:9.3f} sd {:8.3f}{}\n", c.rank, c.summary.mean,
-                 c.summary.median, c.summary.std, c.rank == a.champion().rank ? "  <- selected" : "");
-    fmt::print(stderr, "  test seeds {}..{}: mean {:9.3f} median {:9.3f} sd {:8.3f}\n", args.options.test_seed,
-               args.options.test_seed + args.options.episodes - 1, a.test.mean, a.test.median, a.test.std);
-    fs::create_directories(out / a.name);
-    tpg::write_file_atomic(out / a.name / "analysis.json", tpg::analysis_json(a) + "\n");
-  }
-  tpg::write_file_atomic(out / "runs.json", tpg::runs_json(runs));
-  tpg::write_file_atomic(out / "runs.csv", tpg::runs_csv(runs));
-  tpg::write_file_atomic(out / "returns.csv", tpg::returns_csv(runs));
-  fmt::print(stderr,
-             "wrote {} (runs.json, runs.csv, returns.csv, <run>/analysis.json); tables and figures: "
-             "/usr/bin/python3 scripts/study_report.py {}\n",
-             out.string(), out.string());
-  return 0;
+    namespace fs = std::filesystem;
+    tpg::validate(args.options);
+    std::vector<fs::path> dirs(args.runs.begin(), args.runs.end());
+    const std::vector<std::string> names = tpg::unique_run_names(dirs);
+    // Read every folder first, so a bad one fails before hours of evaluation.
+    std::vector<tpg::RunFolder> folders;
+    for (const fs::path& d : dirs) folders.push_back(tpg::read_run_folder(d, args.options.top));
+    const fs::path out = args.out;
+    fs::create_directories(out);
+    std::vector<tpg::RunAnalysis> runs;
+    for (std::size_t i = 0; i < folders.size(); ++i) {
+      const tpg::RunFolder& f = folders[i];
+      if (f.top_from_champion)
+        fmt::print(stderr, "tpg analyze: warning: {} has no top/ folder; selecting among champion.json alone\n",
+                   f.dir.string());
+      else if (f.top.size() < args.options.top)
+        fmt::print(stderr, "tpg analyze: warning: {} has {} top agents, fewer than --top {}\n", f.dir.string(),
+                   f.top.size(), args.options.top);
+      fmt::print(stderr, "analyzing {} ({}, {} generations, {} candidates) ...\n", f.dir.string(),
+                 tpg::to_string(f.type), f.generations(), f.top.size());
+      runs.push_back(tpg::analyze_run(f, names[i], args.options, *backend));
+      const tpg::RunAnalysis& a = runs.back();
+      for (const tpg::CandidateScore& c : a.candidates)
+        fmt::print(stderr, "  rank {}: select mean {:9.3f} median {:9.3f} sd {:8.3f}{}\n", c.rank, c.summary.mean,
+                   c.summary.median, c.summary.std, c.rank == a.champion().rank ? "  <- selected" : "");
+      fmt::print(stderr, "  test seeds {}..{}: mean {:9.3f} median {:9.3f} sd {:8.3f}\n", args.options.test_seed,
+                 args.options.test_seed + args.options.episodes - 1, a.test.mean, a.test.median, a.test.std);
+      fs::create_directories(out / a.name);
+      tpg::write_file_atomic(out / a.name / "analysis.json", tpg::analysis_json(a) + "\n");
+    }
+    tpg::write_file_atomic(out / "runs.json", tpg::runs_json(runs));
+    tpg::write_file_atomic(out / "runs.csv", tpg::runs_csv(runs));
+    tpg::write_file_atomic(out / "returns.csv", tpg::returns_csv(runs));
+    fmt::print(stderr,
+               "wrote {} (runs.json, runs.csv, returns.csv, <run>/analysis.json); tables and figures: "
+               "/usr/bin/python3 scripts/study_report.py {}\n",
+               out.string(), out.string());
+    return 0;
   });
 }
 

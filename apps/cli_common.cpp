@@ -86,8 +86,9 @@ int play_agent(const tpg::AgentFile& f, std::uint32_t episodes, std::uint64_t se
   tpg::EvalMemory memory(f.config);
   if (!memory_file.empty()) {
     if (backend)
-      throw std::invalid_argument("--memory: not with --backend mpi (its episodes start from a cold memory); "
-                                  "evaluate from a snapshot with the thread backend");
+      throw std::invalid_argument(
+          "--memory: not with --backend mpi (its episodes start from a cold memory); "
+          "evaluate from a snapshot with the thread backend");
     if (!memory.layout())
       throw tpg::FileError(memory_file +
                            ": --memory given, but the agent has no indexed memory (memory_scope = \"off\")");
@@ -175,11 +176,12 @@ int with_backend(const std::string& backend, int threads,
   getrusage(RUSAGE_SELF, &ru);  // rank 0 sleeps while it waits: its CPU time is its own work
   const double cpu = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
                      1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
-  fmt::print(stderr,
-             "mpi: {} ranks; {} work units of {} jobs; sent {:.2f} MB ({} agent encodings, {:.2f} MB; {} found cached), "
-             "received {:.2f} MB; rank 0 CPU {:.2f} s\n",
-             w.size, t.units, t.jobs, t.bytes_sent / 1e6, t.policies_sent, t.policy_bytes_sent / 1e6, t.policies_cached,
-             t.bytes_received / 1e6, cpu);
+  fmt::print(
+      stderr,
+      "mpi: {} ranks; {} work units of {} jobs; sent {:.2f} MB ({} agent encodings, {:.2f} MB; {} found cached), "
+      "received {:.2f} MB; rank 0 CPU {:.2f} s\n",
+      w.size, t.units, t.jobs, t.bytes_sent / 1e6, t.policies_sent, t.policy_bytes_sent / 1e6, t.policies_cached,
+      t.bytes_received / 1e6, cpu);
   tpg::mpi::stop_workers();
   tpg::mpi::finalize();
   return rc;

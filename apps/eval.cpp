@@ -24,19 +24,20 @@ CLI::App* add_eval_subcommand(CLI::App& app, EvalArgs& a) {
 }
 
 int cmd_eval(const EvalArgs& args) {
-  tpg::AgentFile f = tpg::read_agent_file(args.champion);
-  if (f.config.curriculum.on()) {
-    for (tpg::EnvSpec& t : f.config.curriculum.tasks)
-      apply_env_params(t, args.env_params, args.champion + " (" + t.id + ")");
-    f.config.env = f.config.curriculum.tasks.front();
-  } else {
-    apply_env_params(f.config.env, args.env_params, args.champion);
-  }
+  auto play = [&](tpg::EvaluationBackend* backend) {
+    tpg::AgentFile f = tpg::read_agent_file(args.champion);
+    if (f.config.curriculum.on()) {
+      for (tpg::EnvSpec& t : f.config.curriculum.tasks)
+        apply_env_params(t, args.env_params, args.champion + " (" + t.id + ")");
+      f.config.env = f.config.curriculum.tasks.front();
+    } else {
+      apply_env_params(f.config.env, args.env_params, args.champion);
+    }
+    return play_agent(f, args.episodes, args.seed, args.json, args.memory_file, backend);
+  };
   // The thread backend keeps the serial loop (the same returns; --memory start snapshots need it).
-  if (args.backend == "thread") return play_agent(f, args.episodes, args.seed, args.json, args.memory_file);
-  return with_backend(args.backend, 0, [&](std::unique_ptr<tpg::EvaluationBackend> b) {
-    return play_agent(f, args.episodes, args.seed, args.json, args.memory_file, b.get());
-  });
+  if (args.backend == "thread") return play(nullptr);
+  return with_backend(args.backend, 0, [&](std::unique_ptr<tpg::EvaluationBackend> b) { return play(b.get()); });
 }
 
 }  // namespace tpg_app

@@ -4,9 +4,9 @@
 
 #include <CLI/CLI.hpp>
 
-#include "cli_common.hpp"
 #include <filesystem>
 #include <limits>
+#include "cli_common.hpp"
 
 #include "tpg/analysis/run_analysis.hpp"
 #include "tpg/io/files.hpp"
@@ -22,7 +22,8 @@ CLI::App* add_generalize_subcommand(CLI::App& app, GeneralizeArgs& a) {
   sub->add_option("runs", a.runs, "Curriculum run folders written by `tpg train`")
       ->required()
       ->check(CLI::ExistingDirectory);
-  sub->add_option("--out", a.out, "Output folder (scores.csv, returns.csv, generalization.json, table.csv)")->required();
+  sub->add_option("--out", a.out, "Output folder (scores.csv, returns.csv, generalization.json, table.csv)")
+      ->required();
   sub->add_option("--episodes", a.options.episodes, "Initialisations per task (thesis: 50)")
       ->check(CLI::Range(1u, std::numeric_limits<std::uint32_t>::max()));
   sub->add_option("--seed", a.options.seed, "First held-out seed: every agent plays seeds SEED.. on every task");
@@ -35,65 +36,69 @@ CLI::App* add_generalize_subcommand(CLI::App& app, GeneralizeArgs& a) {
 }
 
 int cmd_generalize(const GeneralizeArgs& args) {
-  namespace fs = std::filesystem;
-  tpg::validate(args.options);
-  std::vector<fs::path> dirs(args.runs.begin(), args.runs.end());
-  const std::vector<std::string> names = tpg::unique_run_names(dirs);
-  // Read and check every folder first, so a bad one fails before hours of evaluation.
-  std::vector<tpg::RunFolder> folders;
-  for (const fs::path& d : dirs) {
-    // The study's committed runs keep their agents packed (scripts/vizdoom_agents.sh).
-    if (!fs::exists(d / "top") && !fs::exists(d / "champion.json") && fs::exists(d / "agents.tar.xz"))
-      throw tpg::FileError(fmt::format("{}: the agents are packed in agents.tar.xz; unpack them first "
-                                       "(scripts/vizdoom_agents.sh unpack {})",
-                                       d.string(), d.string()));
-    folders.push_back(tpg::read_run_folder(d, args.options.top));
-    const tpg::RunFolder& f = folders.back();
-    if (!f.config.curriculum.on())
-      throw tpg::FileError(fmt::format("{}: a single-task run (env '{}'); `tpg generalize` needs curriculum runs "
-                                       "([[tasks]]); use `tpg analyze` for a single-task run",
-                                       d.string(), f.config.env.id));
-    if (f.config.curriculum.tasks != folders.front().config.curriculum.tasks)
-      throw tpg::FileError(fmt::format("{}: its tasks differ from those of {}; runs assessed together must share "
-                                       "their curriculum",
-                                       d.string(), dirs.front().string()));
-  }
+  // Under MPI only rank 0 reads the runs; the other ranks go straight to playing units.
   return with_backend(args.backend, args.options.threads, [&](std::unique_ptr<tpg::EvaluationBackend> backend) {
-  const fs::path out = args.out;
-  fs::create_directories(out);
-  std::vector<tpg::RunGeneralization> runs;
-  for (std::size_t i = 0; i < folders.size(); ++i) {
-    const tpg::RunFolder& f = folders[i];
-    if (f.top_from_champion)
-      fmt::print(stderr, "tpg generalize: warning: {} has no top/ folder; assessing champion.json alone\n",
-                 f.dir.string());
-    else if (f.top.size() < args.options.top)
-      fmt::print(stderr, "tpg generalize: warning: {} has {} top agents, fewer than --top {}\n", f.dir.string(),
-                 f.top.size(), args.options.top);
-    fmt::print(stderr, "generalizing {} ({} generations, {} agents x {} tasks x {} episodes) ...\n", f.dir.string(),
-               f.generations(), std::min<std::size_t>(f.top.size(), args.options.top),
-               f.config.curriculum.tasks.size(), args.options.episodes);
-    runs.push_back(tpg::generalize_run(f, names[i], args.options, *backend));
-    const tpg::RunGeneralization& r = runs.back();
-    for (std::size_t g = 0; g < r.tasks.size(); ++g) {
-      double best = -std::numeric_limits<double>::infinity(), sum = 0;
-      for (const tpg::AgentGeneralization& a : r.agents) {
-        best = std::max(best, a.summary[g].mean);
-        sum += a.summary[g].mean;
-      }
-      fmt::print(stderr, "  task {} {:<26} agents' mean {:9.3f}  best agent {:9.3f}\n", g, r.tasks[g].id,
-                 sum / static_cast<double>(r.agents.size()), best);
+    namespace fs = std::filesystem;
+    tpg::validate(args.options);
+    std::vector<fs::path> dirs(args.runs.begin(), args.runs.end());
+    const std::vector<std::string> names = tpg::unique_run_names(dirs);
+    // Read and check every folder first, so a bad one fails before hours of evaluation.
+    std::vector<tpg::RunFolder> folders;
+    for (const fs::path& d : dirs) {
+      // The study's committed runs keep their agents packed (scripts/vizdoom_agents.sh).
+      if (!fs::exists(d / "top") && !fs::exists(d / "champion.json") && fs::exists(d / "agents.tar.xz"))
+        throw tpg::FileError(
+            fmt::format("{}: the agents are packed in agents.tar.xz; unpack them first "
+                        "(scripts/vizdoom_agents.sh unpack {})",
+                        d.string(), d.string()));
+      folders.push_back(tpg::read_run_folder(d, args.options.top));
+      const tpg::RunFolder& f = folders.back();
+      if (!f.config.curriculum.on())
+        throw tpg::FileError(
+            fmt::format("{}: a single-task run (env '{}'); `tpg generalize` needs curriculum runs "
+                        "([[tasks]]); use `tpg analyze` for a single-task run",
+                        d.string(), f.config.env.id));
+      if (f.config.curriculum.tasks != folders.front().config.curriculum.tasks)
+        throw tpg::FileError(
+            fmt::format("{}: its tasks differ from those of {}; runs assessed together must share "
+                        "their curriculum",
+                        d.string(), dirs.front().string()));
     }
-  }
-  tpg::write_file_atomic(out / "scores.csv", tpg::generalization_scores_csv(runs));
-  tpg::write_file_atomic(out / "returns.csv", tpg::generalization_returns_csv(runs, args.options.seed));
-  tpg::write_file_atomic(out / "generalization.json", tpg::generalization_json(runs, args.options));
-  tpg::write_file_atomic(out / "table.csv", tpg::generalization_table_csv(tpg::generalization_table(runs)));
-  fmt::print(stderr,
-             "wrote {} (scores.csv, returns.csv, generalization.json, table.csv); Table 5.2 with its Wilcoxon tests: "
-             "/usr/bin/python3 scripts/vizdoom_report.py {}\n",
-             out.string(), out.string());
-  return 0;
+    const fs::path out = args.out;
+    fs::create_directories(out);
+    std::vector<tpg::RunGeneralization> runs;
+    for (std::size_t i = 0; i < folders.size(); ++i) {
+      const tpg::RunFolder& f = folders[i];
+      if (f.top_from_champion)
+        fmt::print(stderr, "tpg generalize: warning: {} has no top/ folder; assessing champion.json alone\n",
+                   f.dir.string());
+      else if (f.top.size() < args.options.top)
+        fmt::print(stderr, "tpg generalize: warning: {} has {} top agents, fewer than --top {}\n", f.dir.string(),
+                   f.top.size(), args.options.top);
+      fmt::print(stderr, "generalizing {} ({} generations, {} agents x {} tasks x {} episodes) ...\n", f.dir.string(),
+                 f.generations(), std::min<std::size_t>(f.top.size(), args.options.top),
+                 f.config.curriculum.tasks.size(), args.options.episodes);
+      runs.push_back(tpg::generalize_run(f, names[i], args.options, *backend));
+      const tpg::RunGeneralization& r = runs.back();
+      for (std::size_t g = 0; g < r.tasks.size(); ++g) {
+        double best = -std::numeric_limits<double>::infinity(), sum = 0;
+        for (const tpg::AgentGeneralization& a : r.agents) {
+          best = std::max(best, a.summary[g].mean);
+          sum += a.summary[g].mean;
+        }
+        fmt::print(stderr, "  task {} {:<26} agents' mean {:9.3f}  best agent {:9.3f}\n", g, r.tasks[g].id,
+                   sum / static_cast<double>(r.agents.size()), best);
+      }
+    }
+    tpg::write_file_atomic(out / "scores.csv", tpg::generalization_scores_csv(runs));
+    tpg::write_file_atomic(out / "returns.csv", tpg::generalization_returns_csv(runs, args.options.seed));
+    tpg::write_file_atomic(out / "generalization.json", tpg::generalization_json(runs, args.options));
+    tpg::write_file_atomic(out / "table.csv", tpg::generalization_table_csv(tpg::generalization_table(runs)));
+    fmt::print(stderr,
+               "wrote {} (scores.csv, returns.csv, generalization.json, table.csv); Table 5.2 with its Wilcoxon tests: "
+               "/usr/bin/python3 scripts/vizdoom_report.py {}\n",
+               out.string(), out.string());
+    return 0;
   });
 }
 

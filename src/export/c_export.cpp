@@ -206,7 +206,11 @@ std::string header_comment(const Facts& F, const CExportOptions& o) {
   std::string c;
   c += fmt::format("/*\n * {}: a TPG agent as standalone C99, exported by tpg {} (`tpg export --lang c`)\n", n,
                    code_version());
-  if (!o.source.empty()) c += fmt::format(" * from {}\n", o.source);
+  if (!o.source.empty()) {
+    std::string src = o.source;  // a path holding "*/" must not end the comment
+    replace_all(src, "*/", "*\\/");
+    c += fmt::format(" * from {}\n", src);
+  }
   c += fmt::format(" *\n * agent    {} {}, generation {}, trained by tpg {}\n", to_string(f.config.algorithm),
                    to_string(f.config.action), f.generation, f.code_version);
   c += fmt::format(" * env      {}\n", env);
@@ -534,9 +538,9 @@ std::string program_function(const Facts& F, const std::string& fname, const Exe
   std::string body;
   for (std::uint32_t i = 0; i < len; ++i) {
     const std::string st = statement(F, code[i]);
-    if (code[i].code % 2 == 1 && static_cast<Op>(code[i].code / 2) != Op::kRead &&
-        static_cast<Op>(code[i].code / 2) != Op::kWrite)
-      uses_in = true;
+    // An input-mode instruction uses `in` only if its op reads the source (neg does not).
+    const Op op = static_cast<Op>(code[i].code / 2);
+    if (code[i].code % 2 == 1 && op != Op::kRead && op != Op::kWrite && operand_reads(op).y) uses_in = true;
     body += st;
   }
   if (!uses_in) o += "  (void)in;\n";
@@ -679,7 +683,7 @@ std::string act_function(const Facts& F) {
       case SpaceKind::kMultiButton: {
         o += "  {\n    int64_t m = 0;\n";
         for (std::size_t i = 0; i < A.dim; ++i)
-          o += fmt::format("    if (out[{0}] > 0.0) m |= (int64_t)1 << {0};\n", i);
+          o += fmt::format("    if (out[{0}] > 0.0) m |= (int64_t)(UINT64_C(1) << {0});\n", i);
         for (std::size_t i = 0; i < A.dim; ++i) o += fmt::format("    action[{0}] = (double)((m >> {0}) & 1);\n", i);
         o += "    return m;\n  }\n";
         break;
@@ -693,7 +697,7 @@ std::string act_function(const Facts& F) {
     } else {
       // TPGd on buttons (vizdoom-scenarios.md section 0): atomic 0 is the no-op, a >= 1 presses
       // button a - 1 alone.
-      o += "  {\n    const int64_t m = atomic > 0 ? (int64_t)1 << (atomic - 1) : 0;\n";
+      o += "  {\n    const int64_t m = atomic > 0 ? (int64_t)(UINT64_C(1) << (atomic - 1)) : 0;\n";
       for (std::size_t i = 0; i < A.dim; ++i) o += fmt::format("    action[{0}] = (double)((m >> {0}) & 1);\n", i);
       o += "    return m;\n  }\n";
     }

@@ -337,6 +337,24 @@ TEST(CExport, SharedLearnersEveryOpAndNonFiniteInputs) {
   fs::remove_all(d);
 }
 
+// A program whose only input-mode instruction is neg (which reads no source): its function does not
+// use `in`, and still compiles under -Werror (unused parameter).
+TEST(CExport, NegOnAnInputReadsNoInput) {
+  AgentFile f;
+  f.config = parse_config("algorithm = \"gp\"\nenv = \"Pendulum-v1\"\nregisters = \"episode\"\n", "neg.toml");
+  f.graph.set_gp(true);
+  Learner L;
+  L.action_type = ActionType::kProgram;
+  L.action_program.instructions = {Instruction{0, 0, Op::kNeg, Mode::kInput, 0}};
+  compile(L.action_program, ProgramShape{3, f.config.evo.actProg_regs, 1, RegisterMode::kEpisode});
+  ASSERT_EQ(L.action_program.effective.size(), 1u);
+  const LearnerId l = f.graph.add_learner(std::move(L));
+  Team t;
+  t.learners = {l};
+  f.root = f.graph.add_team(std::move(t));
+  expect_identical(f, "neg_only", 600);
+}
+
 // What the file promises in its header comment, and the errors.
 TEST(CExport, HeaderDocumentsTheEntryPointsAndBadNamesAreRefused) {
   const AgentFile f = read_agent_file(fs::path(TPG_TEST_DATA_DIR) / "export" / "bipedal_tpgr_seed1.json");

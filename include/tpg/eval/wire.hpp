@@ -107,6 +107,9 @@ void put_policy(Writer& w, const Policy& p);
 OwnedPolicy get_policy(Reader& r);
 
 /// The key a policy is cached by on workers: a 64-bit hash of its encoding and the encoding's length.
+/// Two different agents of the same encoded length collide with probability 2^-64 per pair; a run
+/// sends some 10^6 distinct agents, so about 10^-8 over a run: accepted (a full-content check would
+/// send every agent again).
 struct PolicyKey {
   std::uint64_t hash = 0;
   std::uint64_t size = 0;

@@ -93,6 +93,12 @@ int world_size() {
 
 class MpiBackend final : public EvaluationBackend {
  public:
+  // Sends still in flight when the backend goes (an error unwinding to MPI_Abort) keep their
+  // buffers: MPI may still read them.
+  ~MpiBackend() override {
+    if (!sends_.empty()) new std::deque<Send>(std::move(sends_));  // deliberately never freed
+  }
+
   explicit MpiBackend(int threads) : local_(make_tbb_backend(threads)), workers_(world_size() - 1) {
     // Every worker says how many threads it runs: its units are that many jobs.
     threads_.assign(static_cast<std::size_t>(workers_) + 1, 1);
