@@ -41,4 +41,8 @@ target_include_directories(callgrind_workload PRIVATE ${TPG_EXPORTED_DIR})
 set_target_properties(callgrind_workload PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_link_libraries(callgrind_workload PRIVATE m)
 
-add_custom_target(benchmarks DEPENDS ${TPG_BENCHMARKS} bench_export callgrind_workload bench_thesis_scale)
+# What an exact early stop could save, from real generations' returns (issue 19 part 1).
+add_executable(early_stop_bound early_stop_bound.cpp)
+target_link_libraries(early_stop_bound PRIVATE tpg_lib nlohmann_json::nlohmann_json)
+
+add_custom_target(benchmarks DEPENDS early_stop_bound ${TPG_BENCHMARKS} bench_export callgrind_workload bench_thesis_scale)
