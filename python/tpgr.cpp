@@ -32,6 +32,7 @@
 #include "tpg/envs/registry.hpp"
 #include "tpg/eval/output_mapping.hpp"
 #include "tpg/eval/summary.hpp"
+#include "tpg/export/c_export.hpp"
 #include "tpg/graph/complexity.hpp"
 #include "tpg/graph/dot.hpp"
 #include "tpg/io/files.hpp"
@@ -265,6 +266,7 @@ class Agent {
  public:
   Agent(const std::string& path, const py::object& env)
       : registration_(register_if_given(env)),
+        path_(path),
         file_(tpg::read_agent_file(path)),
         policy_(tpg::agent_policy(file_.graph, file_.root, file_.config)),
         memory_(file_.config),
@@ -309,6 +311,17 @@ class Agent {
   }
 
   std::string dot() const { return tpg::policy_dot(file_.graph, policy_, tpg::RecordingTracer{}); }
+  std::string export_c(const std::string& name, bool periodic_wrapper) const {
+    tpg::CExportOptions o;
+    o.name = name;
+    o.periodic_wrapper = periodic_wrapper;
+    o.source = path_;
+    try {
+      return tpg::export_c(file_, o);
+    } catch (const std::invalid_argument& e) {
+      throw py::value_error(e.what());
+    }
+  }
   std::string env_id() const { return file_.config.env.id; }
   std::vector<std::string> tasks() const {
     std::vector<std::string> t;
@@ -322,6 +335,7 @@ class Agent {
 
  private:
   std::unique_ptr<PythonEnvRegistration> registration_;  // an agent trained on a Python env: its spaces
+  std::string path_;
   tpg::AgentFile file_;
   tpg::Policy policy_;
   tpg::EvalMemory memory_;
@@ -488,6 +502,8 @@ PYBIND11_MODULE(tpgr, m) {
       .def("act", &Agent::act, py::arg("obs"), "One decision: numpy observation in, numpy action out")
       .def("complexity", &Agent::complexity, "Teams, learners and instructions of the reachable graph")
       .def("dot", &Agent::dot, "The graph as Graphviz text")
+      .def("export_c", &Agent::export_c, py::arg("name") = "policy", py::arg("periodic_wrapper") = true,
+           "The agent as standalone C99 source, as `tpg export --lang c` writes it (docs/export.md)")
       .def_property_readonly("env_id", &Agent::env_id)
       .def_property_readonly("tasks", &Agent::tasks)
       .def_property_readonly("algorithm", &Agent::algorithm)

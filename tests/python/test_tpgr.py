@@ -134,6 +134,15 @@ class Tpgr(unittest.TestCase):
         self.assertGreaterEqual(c["learners"], 2)
         self.assertGreaterEqual(c["instructions"], c["effective_instructions"])
         self.assertTrue(a.dot().startswith("digraph tpg {"))
+        # The C export from Python is the command's, byte for byte.
+        with tempfile.TemporaryDirectory() as tmp:
+            c = os.path.join(tmp, "walker.c")
+            subprocess.run([TPG, "export", self.champions["pendulum"], "--lang", "c", "-o", c, "--name", "walker"],
+                           check=True, capture_output=True)
+            with open(c) as f:
+                self.assertEqual(a.export_c("walker"), f.read())
+        with self.assertRaises(ValueError):
+            a.export_c("9lives")
         self.assertEqual(a.act(np.zeros(3)).shape, (1,))
         self.assertEqual(tpgr.load(self.champions["cartpole"]).act([0.0, 0.0, 0.0, 0.0]).shape, ())
 
