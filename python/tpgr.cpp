@@ -316,11 +316,7 @@ class Agent {
     o.name = name;
     o.periodic_wrapper = periodic_wrapper;
     o.source = path_;
-    try {
-      return tpg::export_c(file_, o);
-    } catch (const std::invalid_argument& e) {
-      throw py::value_error(e.what());
-    }
+    return tpg::export_c(file_, o);  // pybind11 raises std::invalid_argument as ValueError
   }
   std::string env_id() const { return file_.config.env.id; }
   std::vector<std::string> tasks() const {

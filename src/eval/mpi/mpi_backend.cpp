@@ -134,14 +134,14 @@ class MpiBackend final : public EvaluationBackend {
     encoded_.assign(policies.size(), {});
     keys_.assign(policies.size(), {});
     build_groups();
-    std::size_t done = 0, total_units = 0;
+    std::size_t total_units = 0;
     std::map<std::uint64_t, std::vector<std::size_t>> pending;  // unit number -> job indices
     std::map<std::uint64_t, int> pending_chain;
     std::vector<int> in_flight(threads_.size(), 0);
     auto send_next = [&](int w) {
       std::vector<std::size_t> unit;
       int chain = -1;
-      if (!next_unit(w, unit, chain)) return false;
+      if (!next_unit(unit, chain)) return false;
       const std::uint64_t id = ++unit_seq_;
       send_unit(w, id, unit, chain);
       pending[id] = std::move(unit);
@@ -176,14 +176,12 @@ class MpiBackend final : public EvaluationBackend {
       pending.erase(it);
       pending_chain.erase(id);
       --in_flight[static_cast<std::size_t>(w)];
-      ++done;
       finish_sends(false);
       send_next(w);
     }
     finish_sends(true);
     g_traffic.units += total_units;
     g_traffic.jobs += jobs.size();
-    (void)done;
   }
 
  private:
@@ -196,7 +194,7 @@ class MpiBackend final : public EvaluationBackend {
     if (memory_->layout) groups_ = memory_groups(jobs_, *memory_);
   }
 
-  bool next_unit(int w, std::vector<std::size_t>& unit, int& chain) {
+  bool next_unit(std::vector<std::size_t>& unit, int& chain) {
     chain = -1;
     if (memory_->layout) {
       if (next_group_ == groups_.size()) return false;
@@ -205,7 +203,6 @@ class MpiBackend final : public EvaluationBackend {
       chain = c;
       return true;
     }
-    (void)w;
     if (next_job_ == jobs_.size()) return false;
     unit.assign(1, next_job_++);
     return true;
