@@ -114,6 +114,14 @@ bool is_env_id(const std::string& id) {
   return std::any_of(kEntries.begin(), kEntries.end(), [&](const Entry& e) { return id == e.id; });
 }
 
+bool env_reports_progress(const std::string& id) {
+#define TPG_PROGRESS_CASE(T) \
+  if (id == T::kId) return ReportsProgress<T>;
+  TPG_FOR_EACH_ENV(TPG_PROGRESS_CASE)
+#undef TPG_PROGRESS_CASE
+  return false;
+}
+
 std::unique_ptr<Env> make_env(const EnvSpec& spec) {
   if (is_external_env_id(spec.id)) {
     ExternalEnvFactory make;

@@ -120,6 +120,8 @@ void put_job(Writer& w, const EvalJob& j) {
   w.put(j.action_mask);
   w.put(j.memory_chain);
   w.put(j.memory_key);
+  w.put(j.progress_steps);
+  w.put(j.progress_distance);
   w.put<std::uint8_t>(j.record_actions ? 1 : 0);
   w.put<std::uint8_t>(j.record_trace ? 1 : 0);
 }
@@ -143,6 +145,8 @@ EvalJob get_job(Reader& r) {
   j.action_mask = r.get<std::uint64_t>();
   j.memory_chain = r.get<std::int32_t>();
   j.memory_key = r.get<std::uint64_t>();
+  j.progress_steps = r.get<std::uint32_t>();
+  j.progress_distance = r.get<double>();
   j.record_actions = r.get<std::uint8_t>() != 0;
   j.record_trace = r.get<std::uint8_t>() != 0;
   return j;

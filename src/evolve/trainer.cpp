@@ -67,23 +67,23 @@ void return_stats(const Team& t, double& mean, double& sd) {
   sd = std::sqrt(sd / static_cast<double>(t.episodes.size()));
 }
 
-std::string log_header(bool curriculum) {
+std::string log_header(bool curriculum, bool steps) {
   return std::string("generation,wall_s,cpu_s,evaluated,fit_min,fit_mean,fit_max,best_ever,champ_mean,champ_sd,"
          "champ_teams,champ_learners,champ_learners_bidding,champ_learners_winning,champ_inst_reach_all,"
          "champ_inst_reach_eff,champ_inst_exec_all,champ_inst_exec_eff,roots,teams,learners,"
          "hitchhikers_removed,deleted,children,population,phase,phase_generation,stall,sbb_best,sbb_teams,"
          "sbb_learners,external_teams") +
-         (curriculum ? ",task,window,task_best,task_mean" : "");
+         (curriculum ? ",task,window,task_best,task_mean" : "") + (steps ? ",env_steps" : "");
 }
 
-std::string log_preamble(bool curriculum) {
-  return fmt::format("# tpg log.csv schema {}\n{}\n", curriculum ? kCurriculumLogSchemaVersion : kLogSchemaVersion,
-                     log_header(curriculum));
+std::string log_preamble(bool curriculum, bool steps) {
+  const int schema = steps ? kStepsLogSchemaVersion : curriculum ? kCurriculumLogSchemaVersion : kLogSchemaVersion;
+  return fmt::format("# tpg log.csv schema {}\n{}\n", schema, log_header(curriculum, steps));
 }
 
-std::string log_before(const std::filesystem::path& path, std::uint32_t generation, bool curriculum) {
+std::string log_before(const std::filesystem::path& path, std::uint32_t generation, bool curriculum, bool steps) {
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) return log_preamble(curriculum);
+  if (!std::filesystem::exists(path, ec)) return log_preamble(curriculum, steps);
   const std::string text = read_file(path);
   std::string kept;
   std::size_t columns = 0;  // of the file's own header (schema 1 logs have fewer)
@@ -119,7 +119,7 @@ std::string log_before(const std::filesystem::path& path, std::uint32_t generati
     next = gen + 1;
     kept += std::string(line) + "\n";
   }
-  return columns == 0 ? log_preamble(curriculum) : kept;
+  return columns == 0 ? log_preamble(curriculum, steps) : kept;
 }
 
 Trainer::Trainer(RunConfig config, std::filesystem::path out_dir, int threads)
@@ -149,7 +149,7 @@ Trainer::Trainer(RunConfig config, std::filesystem::path out_dir, int threads)
     initial_population(graph_, variation_, config_.seed);
   }
   write_file_atomic(out_dir_ / "config.toml", to_toml(config_));
-  write_file_atomic(out_dir_ / "log.csv", log_preamble(config_.curriculum.on()));
+  write_file_atomic(out_dir_ / "log.csv", log_preamble(config_.curriculum.on(), config_.saving.on()));
 }
 
 Trainer::Trainer(CheckpointData data, std::filesystem::path out_dir, int threads)
@@ -165,7 +165,7 @@ Trainer::Trainer(CheckpointData data, std::filesystem::path out_dir, int threads
       memory_chains_(std::move(data.memory_chains)) {
   init_common(threads);
   const auto log_path = out_dir_ / "log.csv";
-  write_file_atomic(log_path, log_before(log_path, generation_, config_.curriculum.on()));
+  write_file_atomic(log_path, log_before(log_path, generation_, config_.curriculum.on(), config_.saving.on()));
   load_top_agents();
 }
 
@@ -282,38 +282,83 @@ TeamId Trainer::champion() const {
   return ranked.empty() ? kNoId : ranked.front();
 }
 
+// Racing (StepSavingConfig::racing_episodes): the fitness an agent must reach to possibly survive
+// this generation's truncation, known before it plays. truncate_roots keeps the best `keep` of the R
+// evaluated roots (survivors and these agents); if at least `keep` survivors have a fitness, an
+// agent below the keep-th best of them is deleted whatever the other agents score. Otherwise (or with
+// no survivors yet) nothing is known and every agent plays all its episodes.
+static std::optional<double> survival_threshold(const Graph& g, const std::vector<TeamId>& agents, double gap) {
+  std::vector<double> old;
+  for (TeamId r : g.roots())
+    if (g.team(r).fitness && std::find(agents.begin(), agents.end(), r) == agents.end()) old.push_back(*g.team(r).fitness);
+  const std::size_t ranked = old.size() + agents.size();
+  const auto n_del = static_cast<std::size_t>(std::floor(static_cast<double>(ranked) * gap));
+  const std::size_t keep = std::max<std::size_t>(1, ranked - std::min(n_del, ranked));
+  if (old.size() < keep) return std::nullopt;
+  std::nth_element(old.begin(), old.begin() + static_cast<std::ptrdiff_t>(keep - 1), old.end(), std::greater<>());
+  return old[keep - 1];
+}
+
 void Trainer::evaluate(Graph& g, const std::vector<TeamId>& agents, const std::vector<EvalJob>& slots,
                        GenerationStats& st) {
   const auto e = static_cast<std::uint32_t>(slots.size());
   std::vector<Policy> policies;
   policies.reserve(agents.size());
   for (TeamId t : agents) policies.push_back(agent_policy(g, t, config_));
-  std::vector<EvalJob> jobs;
-  jobs.reserve(agents.size() * e);
-  for (std::uint32_t a = 0; a < agents.size(); ++a)
-    for (std::uint32_t k = 0; k < e; ++k) {
-      EvalJob j = slots[k];
-      j.job_id = jobs.size();
-      j.agent.index = a;
-      jobs.push_back(std::move(j));
+  // Racing plays episodes [0, r) of every agent first, then [r, e) of those that can still survive;
+  // without it one batch plays them all. Either way a batch lists its jobs agent by agent.
+  std::optional<double> threshold;
+  if (config_.saving.racing_episodes) threshold = survival_threshold(g, agents, config_.evo.gap);
+  const std::uint32_t first = threshold ? config_.saving.racing_episodes : e;
+  std::vector<EvalResult> results(agents.size() * e);
+  std::vector<std::uint32_t> played(agents.size(), 0);  // episodes each agent has played
+  auto play = [&](const std::vector<std::uint32_t>& who, std::uint32_t k0, std::uint32_t k1) {
+    std::vector<EvalJob> jobs;
+    jobs.reserve(who.size() * (k1 - k0));
+    for (std::uint32_t a : who)
+      for (std::uint32_t k = k0; k < k1; ++k) {
+        EvalJob j = slots[k];
+        j.job_id = jobs.size();
+        j.agent.index = a;
+        jobs.push_back(std::move(j));
+      }
+    std::vector<EvalResult> batch(jobs.size());
+    std::vector<std::vector<double>> scratch;
+    const MemoryBank bank = prepare_memory(jobs, 0, true, scratch);
+    const auto t0 = std::chrono::steady_clock::now();
+    backend_->evaluate(policies, jobs, batch, bank);
+    st.eval_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    for (std::size_t i = 0; i < jobs.size(); ++i) {
+      const std::uint32_t a = jobs[i].agent.index;
+      st.env_steps += batch[i].length;
+      results[std::size_t{a} * e + k0 + (i % (k1 - k0))] = std::move(batch[i]);
     }
-  std::vector<EvalResult> results(jobs.size());
-  std::vector<std::vector<double>> scratch;
-  const MemoryBank bank = prepare_memory(jobs, 0, true, scratch);
-  const auto t0 = std::chrono::steady_clock::now();
-  backend_->evaluate(policies, jobs, results, bank);
-  st.eval_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    for (std::uint32_t a : who) played[a] = k1;
+  };
+  std::vector<std::uint32_t> all(agents.size());
+  for (std::uint32_t a = 0; a < all.size(); ++a) all[a] = a;
+  play(all, 0, first);
+  if (first < e) {
+    std::vector<std::uint32_t> go_on;
+    for (std::uint32_t a : all) {
+      double sum = 0;
+      for (std::uint32_t k = 0; k < first; ++k) sum += results[std::size_t{a} * e + k].episode_return;
+      if (sum / first >= *threshold) go_on.push_back(a);
+    }
+    st.raced_out = static_cast<std::uint32_t>(agents.size() - go_on.size());
+    play(go_on, first, e);
+  }
   st.evaluated = static_cast<std::uint32_t>(agents.size());
   for (std::uint32_t a = 0; a < agents.size(); ++a) {
     Team& T = g.team(agents[a]);
     T.episodes.clear();
     double f = 0;
-    for (std::uint32_t k = 0; k < e; ++k) {
-      const EvalResult& r = results[a * e + k];
-      T.episodes.push_back(EpisodeRecord{jobs[a * e + k].task, jobs[a * e + k].seed, r.episode_return, r.length});
+    for (std::uint32_t k = 0; k < played[a]; ++k) {
+      const EvalResult& r = results[std::size_t{a} * e + k];
+      T.episodes.push_back(EpisodeRecord{slots[k].task, slots[k].seed, r.episode_return, r.length});
       f += r.episode_return;
     }
-    T.fitness = f / e;
+    T.fitness = f / played[a];
   }
   fitness_stats(g, agents, st);
 }
@@ -323,7 +368,7 @@ void Trainer::evaluate(Graph& g, const std::vector<TeamId>& agents, const std::v
 // a learner's bid registers evolve with every run of its bid program, so removing it from one team
 // would change its later bids in another visited team: such learners (members of two or more teams
 // visited in the traces) are kept, which keeps every traced episode bit-identical after removal.
-std::uint32_t Trainer::remove_hitchhikers() {
+std::uint32_t Trainer::remove_hitchhikers(std::uint64_t& env_steps) {
   if (config_.algorithm == Algorithm::kGp) return 0;
   const std::vector<TeamId> roots = graph_.roots();
   std::set<std::pair<TeamId, LearnerId>> won;
@@ -351,6 +396,7 @@ std::uint32_t Trainer::remove_hitchhikers() {
   backend_->evaluate(policies, jobs, traces,
                      MemoryBank{config_.memory.on() ? &memory_layout_ : nullptr, nullptr, start.empty() ? nullptr : &start});
   for (std::size_t k = 0; k < roots.size(); ++k) {
+    env_steps += traces[k].length;
     const Policy& p = policies[k];
     for (const auto& [team, learner] : traces[k].won) won.insert({p.team_ids[team], p.learner_ids[learner]});
     for (std::uint32_t t : traces[k].visited) visited.insert(p.team_ids[t]);
@@ -491,7 +537,7 @@ void Trainer::trace_champion(GenerationStats& st) {
   job.max_steps = config_.frames;
   std::vector<double> cells = trace_memory();
   MemoryView view = trace_view(cells, 0);
-  make_runner(job.env)->run_traced(p, job, tr, cells.empty() ? nullptr : &view);
+  st.env_steps += make_runner(job.env)->run_traced(p, job, tr, cells.empty() ? nullptr : &view).length;
   st.champ = complexity(graph_, p, tr);
   st.trace_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -513,6 +559,8 @@ GenerationStats Trainer::run_tpg_generation() {
     // Common random numbers: every agent of a generation sees the same e seeds.
     slots[k].seed = training_episode_seed(config_.seed, generation_, k);
     slots[k].max_steps = config_.frames;
+    slots[k].progress_steps = config_.saving.no_progress_steps;
+    slots[k].progress_distance = config_.saving.no_progress_distance;
   }
   evaluate(graph_, todo, slots, st);
   std::vector<TeamId> elites;
@@ -523,7 +571,7 @@ GenerationStats Trainer::run_tpg_generation() {
   // Hitchhiker removal every g_hh TPG generations (SBBr generations do not count here).
   if (config_.evo.g_hh > 0 && tpg_generations_ > 0 && tpg_generations_ % config_.evo.g_hh == 0) {
     const auto t0 = std::chrono::steady_clock::now();
-    st.hitchhikers_removed = remove_hitchhikers();
+    st.hitchhikers_removed = remove_hitchhikers(st.env_steps);
     st.trace_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     hitchhikers_removed_ += st.hitchhikers_removed;
   }
@@ -566,6 +614,8 @@ GenerationStats Trainer::run_sbb_generation() {
     slots[k].env = config_.env;
     slots[k].seed = sbb_episode_seed(config_.seed, sbb_.phase, sbb_.generation, k, e);
     slots[k].max_steps = config_.frames;
+    slots[k].progress_steps = config_.saving.no_progress_steps;
+    slots[k].progress_distance = config_.saving.no_progress_distance;
   }
   if (sbb_.champion != kNoId) {
     // Mid-episode starts (section 5): the champion is replayed from reset on each seed and its actions
@@ -576,6 +626,8 @@ GenerationStats Trainer::run_sbb_generation() {
     for (std::uint32_t k = 0; k < e; ++k) {
       replays[k].job_id = k;
       replays[k].record_actions = true;
+      // The champion's whole episode: the hand-over is drawn over its true length.
+      replays[k].progress_steps = 0;
     }
     const std::vector<Policy> champion{policy_for(sbb_.champion)};
     std::vector<EvalResult> recorded(e);
@@ -584,6 +636,7 @@ GenerationStats Trainer::run_sbb_generation() {
     const auto t0 = std::chrono::steady_clock::now();
     backend_->evaluate(champion, replays, recorded, bank);
     st.eval_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    for (const EvalResult& r : recorded) st.env_steps += r.length;
     const std::size_t nv = action_values(env_.action);
     for (std::uint32_t k = 0; k < e; ++k) {
       const std::uint32_t L = recorded[k].length;
@@ -668,6 +721,8 @@ void Trainer::append_log(const GenerationStats& s) const {
                   s.sbb_best, s.sbb_teams, s.sbb_learners, s.external_teams);
   // Curriculum runs (log schema 3): the task in play and its game scores.
   if (config_.curriculum.on()) row += fmt::format(",{},{},{},{}", s.task, s.window, s.task_best, s.task_mean);
+  // Runs with a step-saving option (log schema 4): the steps the generation played.
+  if (config_.saving.on()) row += fmt::format(",{}", s.env_steps);
   // One write and an fsync per row: an interrupted run leaves at most one partial last line, which
   // resuming drops (log_before).
   append_file_synced(out_dir_ / "log.csv", row + "\n");

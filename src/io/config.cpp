@@ -86,6 +86,9 @@ constexpr std::string_view kKeys[] = {"profile",
                                       "memory_alpha",
                                       "memory_beta",
                                       "memory_chains",
+                                      "no_progress_steps",
+                                      "no_progress_distance",
+                                      "racing_episodes",
                                       "tau",
                                       "R",
                                       "curriculum_missing",
@@ -317,6 +320,11 @@ class Reader {
     get_double("memory_alpha", m.alpha, "a number in [0, 1]", [](double v) { return v >= 0 && v <= 1; });
     get_double("memory_beta", m.beta, "a number >= 0", [](double v) { return v >= 0 && v < 1e6; });
     get_u32("memory_chains", m.chains, 1, "an integer in [1, 65536]", 65536);
+    StepSavingConfig& sv = c.saving;
+    get_u32("no_progress_steps", sv.no_progress_steps, 0, "0 (off) or an integer in [1, 1000000]", 1000000);
+    get_double("no_progress_distance", sv.no_progress_distance, "a finite number >= 0",
+               [](double v) { return v >= 0 && v < 1e9; });
+    get_u32("racing_episodes", sv.racing_episodes, 0, "0 (off) or an integer in [1, e - 1]");
     get_u32("top_k", c.top_k, 1, "an integer in [1, 1000] (the top agents written to RUN/top/)", 1000);
 
     check_relations(c);
@@ -651,6 +659,35 @@ class Reader {
           fmt::format("key 'act_atom' = {} is not allowed with algorithm = \"sbb\"; expected 1.0 (SBB has no team "
                       "pointers; leave act_atom out and it is set to 1)",
                       format_double(p.act_atom)));
+    const StepSavingConfig& sv = c.saving;
+    if (sv.no_progress_steps == 0 && find("no_progress_distance"))
+      fail("key 'no_progress_distance' is set but no_progress_steps is 0; expected no_progress_steps >= 1 (the "
+           "k of the no-progress early end) or no no_progress_distance");
+    if (sv.no_progress_steps != 0) {
+      const std::vector<EnvSpec> envs = c.curriculum.on() ? c.curriculum.tasks : std::vector<EnvSpec>{c.env};
+      for (const EnvSpec& e : envs)
+        if (!env_reports_progress(e.id))
+          fail(fmt::format("key 'no_progress_steps' = {} needs an environment that reports progress; \"{}\" does "
+                           "not (those that do: BipedalWalker-v3, BipedalWalkerHardcore-v3)",
+                           sv.no_progress_steps, e.id));
+    }
+    if (sv.racing_episodes != 0) {
+      const std::string v = std::to_string(sv.racing_episodes);
+      if (sv.racing_episodes >= p.e)
+        out_of_range("racing_episodes", v, fmt::format("0 (off) or an integer in [1, e - 1] (e = {})", p.e));
+      if (c.curriculum.on())
+        fail(fmt::format("key 'racing_episodes' = {} is not allowed in a curriculum run; expected 0 (every root "
+                         "replays every generation there, so no survivor's fitness bounds a new agent's)",
+                         v));
+      if (c.memory.on())
+        fail(fmt::format("key 'racing_episodes' = {} is not allowed with the indexed memory on; expected 0 (the "
+                         "memory's order of episodes would depend on who is raced out)",
+                         v));
+      if (p.reevaluate_survivors)
+        fail(fmt::format("key 'racing_episodes' = {} is not allowed with reevaluate_survivors = true; expected 0 "
+                         "(survivors' fitness is then not known before the new agents play)",
+                         v));
+    }
     // Both loops below repeat until something changes (thesis 2.5.2, Algorithm 2): with these
     // probabilities at zero they would never end.
     if (p.prog_mut == 0 && p.act_mut == 0)
@@ -839,6 +876,15 @@ std::string to_toml(const RunConfig& c) {
     line("memory_alpha", d(m.alpha));
     line("memory_beta", d(m.beta));
     line("memory_chains", u(m.chains));
+  }
+
+  // Written only when on (or set away from the defaults), so other runs keep their files.
+  if (!(c.saving == StepSavingConfig{})) {
+    const StepSavingConfig& sv = c.saving;
+    out += "\n# Fewer training steps (opt-in; they change results): no-progress early end, racing\n";
+    line("no_progress_steps", u(sv.no_progress_steps));
+    if (sv.no_progress_steps) line("no_progress_distance", d(sv.no_progress_distance));
+    line("racing_episodes", u(sv.racing_episodes));
   }
 
   if (c.curriculum.on()) {

@@ -438,7 +438,7 @@ std::string read_file(const std::filesystem::path& path, std::size_t max_bytes) 
 std::string eval_job_json(const EvalJob& j) {
   json prefix = json::array();
   for (double v : j.prefix_actions) prefix.push_back(number(v));
-  const json doc = {{"job_id", j.job_id},
+  json doc = {{"job_id", j.job_id},
                     {"agent", j.agent.index},
                     {"env",
                      {{"id", j.env.id},
@@ -453,6 +453,11 @@ std::string eval_job_json(const EvalJob& j) {
                     {"memory_chain", j.memory_chain},
                     {"memory_key", j.memory_key},
                     {"record_actions", j.record_actions}};
+  // Written only when on, so the jobs of runs without it keep their text.
+  if (j.progress_steps) {
+    doc["progress_steps"] = j.progress_steps;
+    doc["progress_distance"] = number(j.progress_distance);
+  }
   return doc.dump();
 }
 
@@ -483,6 +488,10 @@ EvalJob eval_job_from_json(const std::string& text) {
       f.at("memory_chain").i64(std::numeric_limits<std::int32_t>::min(), std::numeric_limits<std::int32_t>::max()));
   j.memory_key = f.has("memory_key") ? f.at("memory_key").u64() : 0;
   j.record_actions = f.at("record_actions").boolean();
+  if (f.has("progress_steps")) {
+    j.progress_steps = f.at("progress_steps").u32();
+    j.progress_distance = f.at("progress_distance").number();
+  }
   return j;
 }
 

@@ -367,6 +367,17 @@ TEST(Config, ToTomlWritesEveryKeyOnce) {
   const std::string text = tpg::to_toml(c);
   // The curriculum's keys replace env and env_params (a curriculum config is checked below).
   const std::vector<std::string> curriculum_keys{"tau", "R", "curriculum_missing", "tasks"};
+  // The step-saving keys need an environment with progress and no memory: checked below.
+  const std::vector<std::string> saving_keys{"no_progress_steps", "no_progress_distance", "racing_episodes"};
+  const std::string saving = tpg::to_toml(
+      parse("env = \"BipedalWalker-v3\"\ne = 3\nno_progress_steps = 50\nno_progress_distance = 0.25\nracing_episodes = 1"));
+  for (const std::string& key : saving_keys) {
+    const std::string pattern = "\n" + key + " = ";
+    const auto first = saving.find(pattern);
+    EXPECT_NE(first, std::string::npos) << key << " missing in:\n" << saving;
+    EXPECT_EQ(saving.find(pattern, first + 1), std::string::npos) << key << " written twice";
+    EXPECT_EQ(text.find(pattern), std::string::npos) << key << " written though off";
+  }
   const std::string curriculum = tpg::to_toml(
       parse("[[tasks]]\nenv = \"Pendulum-v1\"\n[[tasks]]\nenv = \"Pendulum-v1\"\nenv_params = { g = 3.0 }\n"));
   for (const std::string& key : curriculum_keys) {
@@ -380,6 +391,7 @@ TEST(Config, ToTomlWritesEveryKeyOnce) {
   EXPECT_NE(curriculum.find("\n[[tasks]]\nenv = \"Pendulum-v1\"\n[tasks.env_params]\ng = 3.0\n"), std::string::npos);
   for (const std::string& key : tpg::config_keys()) {
     if (std::find(curriculum_keys.begin(), curriculum_keys.end(), key) != curriculum_keys.end()) continue;
+    if (std::find(saving_keys.begin(), saving_keys.end(), key) != saving_keys.end()) continue;
     const std::string pattern = key == "env_params" ? "\n[env_params]\n" : "\n" + key + " = ";
     const auto first = text.find(pattern);
     ASSERT_NE(first, std::string::npos) << key << " missing in:\n" << text;
@@ -415,6 +427,9 @@ reevaluate_survivors = true
   odd.env.params = {{"g", 9.80665}, {"tiny", 5e-324},       {"big", 1.7976931348623157e308},
                     {"neg", -0.0},  {"odd key", 1.0 / 3.0}, {"x.y", 1e16}};
   configs.push_back(odd);
+  configs.push_back(parse("env = \"BipedalWalker-v3\"\nno_progress_steps = 1\nno_progress_distance = 1e-300"));
+  configs.push_back(parse("env = \"CartPole-v1\"\ne = 2\nracing_episodes = 1"));
+  configs.push_back(parse("env = \"BipedalWalkerHardcore-v3\"\nno_progress_steps = 7\nracing_episodes = 4"));
   for (const RunConfig& c : configs) {
     const std::string text = tpg::to_toml(c);
     EXPECT_EQ(parse_config(text, "round-trip.toml"), c) << text;
@@ -611,4 +626,31 @@ TEST(Config, BipedalPhysicsIsANamedEnvParameter) {
   EXPECT_TRUE(parse("env = \"CartPole-v1\"\n").env.params.empty());
   EXPECT_ERROR(walker + "[env_params]\nphysics = \"2.4\"\n", "key 'env_params.physics'", "\"2.3\", \"2.4.1\"");
   EXPECT_ERROR(walker + "[env_params]\nphysics = 2.3\n", "key 'env_params.physics' = 2.3 has the wrong type");
+}
+
+TEST(Config, StepSavingOptions) {
+  const RunConfig c = parse("env = \"BipedalWalker-v3\"\ne = 4\nno_progress_steps = 80\nno_progress_distance = 0.5\nracing_episodes = 2");
+  EXPECT_EQ(c.saving.no_progress_steps, 80u);
+  EXPECT_EQ(c.saving.no_progress_distance, 0.5);
+  EXPECT_EQ(c.saving.racing_episodes, 2u);
+  EXPECT_TRUE(c.saving.on());
+  EXPECT_FALSE(parse("").saving.on());
+  // Off: no key in the resolved file, so runs without the options keep their config.toml.
+  EXPECT_EQ(tpg::to_toml(parse("")).find("no_progress"), std::string::npos);
+  EXPECT_EQ(tpg::to_toml(parse("")).find("racing"), std::string::npos);
+  EXPECT_ERROR("env = \"CartPole-v1\"\nno_progress_steps = 10", "configs/x.toml", "'no_progress_steps' = 10",
+               "\"CartPole-v1\" does not", "BipedalWalker-v3");
+  EXPECT_ERROR("env = \"BipedalWalker-v3\"\nno_progress_distance = 1.0", "'no_progress_distance'", "no_progress_steps is 0");
+  EXPECT_ERROR("env = \"BipedalWalker-v3\"\nno_progress_steps = 10\nno_progress_distance = -1", "'no_progress_distance'",
+               "a finite number >= 0");
+  EXPECT_ERROR("env = \"BipedalWalker-v3\"\nno_progress_steps = -1", "'no_progress_steps'", "0 (off)");
+  EXPECT_ERROR("e = 3\nracing_episodes = 3", "'racing_episodes'", "[1, e - 1] (e = 3)");
+  EXPECT_ERROR("e = 1\nracing_episodes = 1", "'racing_episodes'", "(e = 1)");
+  EXPECT_ERROR("e = 3\nracing_episodes = 1\nops = \"memory\"", "'racing_episodes' = 1", "indexed memory");
+  EXPECT_ERROR("e = 3\nracing_episodes = 1\nreevaluate_survivors = true", "'racing_episodes' = 1",
+               "reevaluate_survivors");
+  EXPECT_ERROR("e = 3\nracing_episodes = 1\n[[tasks]]\nenv = \"Pendulum-v1\"\n[[tasks]]\nenv = \"Pendulum-v1\"\n",
+               "'racing_episodes' = 1", "curriculum");
+  EXPECT_ERROR("no_progress_steps = 5\n[[tasks]]\nenv = \"BipedalWalker-v3\"\n[[tasks]]\nenv = \"Pendulum-v1\"\n",
+               "'no_progress_steps' = 5", "\"Pendulum-v1\" does not");
 }

@@ -284,6 +284,10 @@ TEST(EvalJobSchema, JsonRoundTripIsExact) {
   j.memory_chain = 5;
   j.record_actions = true;
   EXPECT_EQ(eval_job_from_json(eval_job_json(j)), j);
+  EXPECT_EQ(eval_job_json(j).find("progress"), std::string::npos);  // written only when on
+  j.progress_steps = 100;
+  j.progress_distance = 0.5;
+  EXPECT_EQ(eval_job_from_json(eval_job_json(j)), j);
   EvalResult r;
   r.job_id = 42;
   r.episode_return = -std::numeric_limits<double>::infinity();

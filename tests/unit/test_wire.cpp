@@ -72,6 +72,8 @@ TEST(Wire, JobsResultsAndLayoutsRoundTrip) {
   j.action_mask = 0x15;
   j.memory_chain = 1;
   j.memory_key = 0xfeedbeefcafe;
+  j.progress_steps = 60;
+  j.progress_distance = 0.25;
   j.record_actions = true;
   EvalResult res;
   res.job_id = 77;

@@ -31,6 +31,13 @@ concept Environment = requires(E e, const E ce, std::uint64_t seed, const Action
   { e.step(a, obs) } -> std::same_as<StepResult>;
 };
 
+/// An environment that can say how far the agent has come (training's no-progress early end, issue
+/// 19): a number that grows as the task is achieved. BipedalWalker: the hull's x in world units.
+template <class E>
+concept ReportsProgress = requires(const E ce) {
+  { ce.progress() } -> std::convertible_to<double>;
+};
+
 /// Polymorphic environment, for code outside the hot path.
 class Env {
  public:

@@ -104,6 +104,12 @@ class WithPeriodicInputs {
     return r;
   }
 
+  double progress() const
+    requires ReportsProgress<E>
+  {
+    return env_.progress();
+  }
+
   PeriodicInputs form() const { return form_; }
   std::uint64_t steps() const { return step_; }  ///< steps since reset = the i of the last observation
   E& inner() { return env_; }

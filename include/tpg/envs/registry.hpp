@@ -47,6 +47,9 @@ void fill_env_param_defaults(EnvSpec& spec, bool legacy);
 /// Every registered id, sorted.
 std::vector<std::string> env_ids();
 bool is_env_id(const std::string& id);
+/// Whether the built-in environment `id` reports progress (ReportsProgress, tpg/envs/env.hpp), which
+/// training's no-progress early end needs. False for unknown and external ids.
+bool env_reports_progress(const std::string& id);
 /// Builds the environment; throws std::invalid_argument naming the id (with the known ids) or the
 /// parameter (with the ones the environment accepts) when either is wrong.
 std::unique_ptr<Env> make_env(const EnvSpec& spec);

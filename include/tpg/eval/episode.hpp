@@ -92,6 +92,14 @@ EvalResult run_episode(E& env, const Policy& policy, ExecutionContext& ctx, std:
       return res;
     }
   }
+  // No-progress early end (EvalJob::progress_steps): `mark` is the progress at the last step that
+  // moved it d beyond the previous mark. Environments without progress() never get such jobs (the
+  // config refuses them), so the check compiles away for them.
+  bool no_progress = false;
+  double mark = 0.0;
+  std::uint32_t mark_step = res.length;
+  if constexpr (ReportsProgress<E>)
+    if (job.progress_steps) mark = env.progress();
   while (res.length < cap) {
     if (prof) t0 = step_profile::now_ns();
     const Decision d = ctx.decide(policy, obs.data(), tracer);
@@ -120,9 +128,21 @@ EvalResult run_episode(E& env, const Policy& policy, ExecutionContext& ctx, std:
     res.episode_return += s.reward;
     ++res.length;
     if (s.terminated || s.truncated) break;
+    if constexpr (ReportsProgress<E>) {
+      if (job.progress_steps) {
+        const double x = env.progress();
+        if (x >= mark + job.progress_distance) {
+          mark = x;
+          mark_step = res.length;
+        } else if (res.length - mark_step >= job.progress_steps) {
+          no_progress = true;
+          break;
+        }
+      }
+    }
   }
   res.terminated = s.terminated;
-  res.truncated = s.truncated || (!s.terminated && res.length >= cap);
+  res.truncated = no_progress || s.truncated || (!s.terminated && res.length >= cap);
   res.decisions = ctx.decision_count();
   flush_profile();
   return res;

@@ -33,6 +33,12 @@ struct EvalJob {
   /// job's write stream.
   std::int32_t memory_chain = -1;
   std::uint64_t memory_key = 0;
+  /// No-progress early end (training only, opt-in; issue 19): with progress_steps = k > 0 the episode
+  /// ends, counted as truncated, once the environment's progress() has not risen by
+  /// progress_distance = d over k agent steps (counted from the hand-over; the prefix is not the
+  /// agent's). 0 = off, as in every evaluation outside training.
+  std::uint32_t progress_steps = 0;
+  double progress_distance = 0.0;
   bool record_actions = false;                    ///< return the actions taken (for later prefixes)
   /// Trace the episode (hitchhiker removal): return the teams visited and the (team, learner) wins.
   /// Never stored in files (traces are made and used within one generation).

@@ -47,6 +47,10 @@ struct GenerationStats {
   std::uint32_t task = 0;    ///< index into the config's tasks
   std::uint32_t window = 0;  ///< curriculum window (TPG generation / tau)
   double task_best = 0, task_mean = 0;  ///< best and mean game score (mean over e episodes) this generation
+  /// Environment steps played in the generation's evaluation (agents' episodes, SBBr champion
+  /// replays with their prefixes); logged when a step-saving option is on.
+  std::uint64_t env_steps = 0;
+  std::uint32_t raced_out = 0;  ///< agents that racing stopped after racing_episodes (not logged)
 };
 
 class Trainer {
@@ -87,7 +91,11 @@ class Trainer {
 
   /// Hitchhiker removal over every root's trace on the current generation's first training seed
   /// (run automatically every g_hh generations); returns the number of (team, learner) removals.
-  std::uint32_t remove_hitchhikers();
+  std::uint32_t remove_hitchhikers(std::uint64_t& env_steps);  ///< adds its traces' steps
+  std::uint32_t remove_hitchhikers() {
+    std::uint64_t steps = 0;
+    return remove_hitchhikers(steps);
+  }
 
   /// Replaces the evaluation backend (another scheduler, a distributed one, or a test's recorder).
   /// Backends must give each job's result independently of scheduling, so results do not change.
@@ -156,15 +164,17 @@ class Trainer {
   std::vector<AgentFile> top_;  ///< the last ranking's best roots (write_champion), config left empty
 };
 
-/// The log.csv header (schema kLogSchemaVersion; with `curriculum`, kCurriculumLogSchemaVersion).
-std::string log_header(bool curriculum = false);
+/// The log.csv header (schema kLogSchemaVersion; with `curriculum`, kCurriculumLogSchemaVersion; with
+/// `steps`, the column env_steps last and kStepsLogSchemaVersion).
+std::string log_header(bool curriculum = false, bool steps = false);
 /// The first two lines of a log.csv: the schema comment and the header.
-std::string log_preamble(bool curriculum = false);
+std::string log_preamble(bool curriculum = false, bool steps = false);
 /// The log at `path` cut before the row of `generation`: the preamble and the complete rows of
 /// generations 0..generation-1. A partial last line (an interrupted append) and later rows are dropped;
 /// a missing file gives the preamble alone; a row that is not a log row throws a FileError naming the
 /// file and line.
-std::string log_before(const std::filesystem::path& path, std::uint32_t generation, bool curriculum = false);
+std::string log_before(const std::filesystem::path& path, std::uint32_t generation, bool curriculum = false,
+                       bool steps = false);
 
 /// Mean and population SD of a team's episode returns.
 void return_stats(const Team& t, double& mean, double& sd);

@@ -95,6 +95,24 @@ struct MemoryConfig {
   bool operator==(const MemoryConfig&) const = default;
 };
 
+/// Opt-in ways to spend fewer environment steps in training (issue 19). They change what evolution
+/// does, so they are off in every thesis config; the keys are written to config.toml only when on,
+/// and a run with them logs the steps it spent (log.csv column env_steps). Evaluation outside
+/// training (`tpg eval`, analyze, generalize) always plays whole episodes.
+struct StepSavingConfig {
+  /// No-progress early end: a training episode ends, counted as truncated, once the environment's
+  /// progress (BipedalWalker: hull x, world units) has not risen by no_progress_distance over
+  /// no_progress_steps steps. 0 = off.
+  std::uint32_t no_progress_steps = 0;
+  double no_progress_distance = 0.0;
+  /// Racing: new agents first play racing_episodes of the e episodes; only those whose mean so far is
+  /// at least the worst surviving root's fitness play the rest (the others keep that mean, which
+  /// cannot survive). 0 = off; else in [1, e - 1]. Not with a curriculum or the indexed memory.
+  std::uint32_t racing_episodes = 0;
+  bool on() const { return no_progress_steps != 0 || racing_episodes != 0; }
+  bool operator==(const StepSavingConfig&) const = default;
+};
+
 /// How eq. 4.3 counts a window of the last R that an agent did not play (it was born later):
 /// kMean = as the mean of its F over the windows it played (the default; docs/semantics.md), kZero
 /// = as 0 (the literal sum, under which a child can hardly outrank an agent that played all R).
@@ -128,6 +146,7 @@ struct RunConfig {
   EvolutionParams evo{};
   MemoryConfig memory{};
   CurriculumConfig curriculum{};
+  StepSavingConfig saving{};
   static constexpr std::uint32_t kDefaultTopK = 5;
   std::uint32_t top_k = kDefaultTopK;  ///< how many top agents RUN/top/ holds (thesis 6.4.2: 5; chapter 5: 20)
   bool operator==(const RunConfig&) const = default;

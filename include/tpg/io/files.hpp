@@ -26,6 +26,8 @@ inline constexpr int kCheckpointFormatVersion = 2;
 inline constexpr int kLogSchemaVersion = 2;
 /// Curriculum runs' log.csv: schema 2's columns and task, window, task_best, task_mean (docs/files.md).
 inline constexpr int kCurriculumLogSchemaVersion = 3;
+/// Runs with a step-saving option (RunConfig::saving): schema 2's or 3's columns and env_steps.
+inline constexpr int kStepsLogSchemaVersion = 4;
 
 /// One agent with everything needed to replay it: `tpg eval CHAMPION` needs nothing else.
 struct AgentFile {

@@ -834,6 +834,8 @@ BipedalBodyState BipedalWalkerBase::body_state(std::size_t i) const {
           b->GetLinearVelocity().y, b->GetAngularVelocity(), b->IsAwake()};
 }
 
+double BipedalWalkerBase::progress() const { return impl_->body(0)->GetPosition().x; }
+
 std::array<double, 2> BipedalWalkerBase::joint_state(std::size_t j) const {
   const b2RevoluteJoint* joint = impl_->joints.at(j);
   return {joint->GetJointAngle(), joint->GetJointSpeed()};

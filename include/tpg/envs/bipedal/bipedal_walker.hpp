@@ -123,6 +123,10 @@ class BipedalWalkerBase {
   /// lidar, observation, reward or the time limit, so that the port's overhead can be measured.
   void physics_step_only(std::span<const double> action);
 
+  /// The hull's x position (world units): the forward progress that the reward's shaping pays for
+  /// (130 per SCALE of x). Read by training's no-progress early end (EvalJob::progress_steps).
+  double progress() const;
+
   bool hardcore() const { return hardcore_; }
   BipedalPhysics physics() const { return physics_; }
   std::uint32_t elapsed_steps() const { return elapsed_; }

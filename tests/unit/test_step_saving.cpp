@@ -1,0 +1,269 @@
+// The opt-in step-saving options of training (issue 19, RunConfig::saving): the no-progress early end
+// of an episode and racing. Each is checked against an independent reading of its rule, and runs with
+// them stay deterministic across thread counts and resume.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <sstream>
+
+#include "test_util.hpp"
+#include "tpg/envs/bipedal/bipedal_walker.hpp"
+#include "tpg/eval/episode.hpp"
+#include "tpg/eval/summary.hpp"
+#include "tpg/evolve/trainer.hpp"
+#include "tpg/evolve/variation.hpp"
+#include "tpg/io/files.hpp"
+
+namespace fs = std::filesystem;
+using namespace tpg;
+
+namespace {
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("tpg_test_saving_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+// The step at which the rule "the hull has not moved forward by d in k steps" ends an episode whose
+// hull x after reset is x[0] and after step t is x[t], or 0 if it never does within x's steps.
+std::uint32_t expected_stop(const std::vector<double>& x, std::uint32_t k, double d) {
+  double mark = x[0];
+  std::uint32_t mark_step = 0;
+  for (std::uint32_t t = 1; t < x.size(); ++t) {
+    if (x[t] >= mark + d) {
+      mark = x[t];
+      mark_step = t;
+    } else if (t - mark_step >= k) {
+      return t;
+    }
+  }
+  return 0;
+}
+
+std::vector<std::string> log_column(const fs::path& log, const std::string& name) {
+  std::ifstream in(log);
+  std::string line;
+  std::vector<std::string> out;
+  int col = -1;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    if (col < 0) {
+      col = static_cast<int>(std::find(cells.begin(), cells.end(), name) - cells.begin());
+      if (col == static_cast<int>(cells.size())) return {};
+      continue;
+    }
+    out.push_back(cells.at(static_cast<std::size_t>(col)));
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(NoProgress, EndsEpisodesExactlyWhereTheRuleSaysAndKeepsTheirPrefix) {
+  for (const char* periodic : {"none", "harness"}) {
+    SCOPED_TRACE(periodic);
+    const RunConfig cfg = parse_config(std::string("env = \"BipedalWalker-v3\"\naction = \"program\"\nN = 40\n") +
+                                           "prog_maxInit = 24\nactProg_maxInit = 24\nperiodic_inputs = \"" + periodic +
+                                           "\"\n",
+                                       "t.toml");
+    const VariationContext v = make_variation_context(cfg, env_info(cfg.env));
+    Graph g;
+    initial_population(g, v, 11);
+    auto runner = make_runner(cfg.env);
+    const std::uint32_t k = 40;
+    const double d = 0.2;
+    std::uint32_t stopped = 0, terminated = 0, kept = 0;
+    for (TeamId r : g.roots()) {
+      const Policy p = agent_policy(g, r, cfg);
+      EvalJob full;
+      full.env = cfg.env;
+      full.seed = 5;
+      full.max_steps = 400;
+      full.record_actions = true;
+      const EvalResult whole = runner->run(p, full);
+      // The hull's x over the whole episode, replayed from its actions on a bare walker.
+      BipedalWalker env;
+      std::vector<double> obs(BipedalWalker::kObsDim);
+      env.reset(full.seed, obs);
+      std::vector<double> x{env.progress()};
+      for (std::uint32_t t = 0; t < whole.length; ++t) {
+        Action a;
+        a.continuous = std::span<const double>(whole.actions.data() + t * 4, 4);
+        env.step(a, obs);
+        x.push_back(env.progress());
+      }
+      EvalJob cut = full;
+      cut.progress_steps = k;
+      cut.progress_distance = d;
+      const EvalResult short_run = runner->run(p, cut);
+      const std::uint32_t stop = expected_stop(x, k, d);
+      if (stop != 0 && (stop < whole.length || !whole.terminated)) {
+        ++stopped;
+        EXPECT_EQ(short_run.length, stop);
+        EXPECT_TRUE(short_run.truncated);
+        EXPECT_FALSE(short_run.terminated);
+        // The same steps as the whole episode's first `stop`: actions and reward.
+        EXPECT_TRUE(std::equal(short_run.actions.begin(), short_run.actions.end(), whole.actions.begin()));
+        EvalJob capped = full;
+        capped.max_steps = stop;
+        EXPECT_EQ(short_run.episode_return, runner->run(p, capped).episode_return);
+      } else {
+        // The rule never fires before the episode ends by itself: nothing changes.
+        terminated += whole.terminated;
+        ++kept;
+        EXPECT_EQ(short_run, whole);
+      }
+    }
+    // The initial population has agents of both kinds (standing or shuffling, and falling or moving).
+    EXPECT_GT(stopped, 5u);
+    EXPECT_GT(kept, 0u);
+  }
+}
+
+TEST(NoProgress, OffMeansTheWholeEpisodeAndCountsFromTheHandOver) {
+  const RunConfig cfg =
+      parse_config("env = \"BipedalWalker-v3\"\naction = \"program\"\nN = 6\nregisters = \"decision\"\n", "t.toml");
+  const VariationContext v = make_variation_context(cfg, env_info(cfg.env));
+  Graph g;
+  initial_population(g, v, 3);
+  auto runner = make_runner(cfg.env);
+  const Policy p = agent_policy(g, g.roots().front(), cfg);
+  EvalJob full;
+  full.env = cfg.env;
+  full.seed = 9;
+  full.max_steps = 300;
+  full.record_actions = true;
+  const EvalResult whole = runner->run(p, full);
+  ASSERT_GT(whole.length, 120u);
+  // A prefix of 100 steps, then the agent: the k steps are the agent's, counted from the hand-over.
+  EvalJob handed = full;
+  handed.handover_step = 100;
+  handed.prefix_actions.assign(whole.actions.begin(), whole.actions.begin() + 100 * 4);
+  handed.progress_steps = 10;
+  handed.progress_distance = 1e9;  // no step is progress: the end comes exactly k agent steps after it
+  const EvalResult r = runner->run(p, handed);
+  EXPECT_EQ(r.length, 110u);
+  EXPECT_TRUE(r.truncated);
+}
+
+namespace {
+
+const char* kWalkerTpgr = R"(
+algorithm = "tpg"
+action = "program"
+env = "BipedalWalker-v3"
+periodic_inputs = "harness"
+frames = 300
+seed = 4
+N = 16
+G = 4
+e = 2
+rampancy = [2, 1, 2]
+prog_maxInit = 16
+actProg_maxInit = 16
+checkpoint_every = 2
+g_hh = 2
+no_progress_steps = 40
+no_progress_distance = 0.2
+)";
+
+const char* kCartPoleRacing = R"(
+algorithm = "tpg"
+action = "discrete"
+env = "CartPole-v1"
+frames = 200
+seed = 7
+N = 24
+G = 6
+e = 3
+rampancy = [3, 1, 3]
+prog_maxInit = 16
+checkpoint_every = 2
+racing_episodes = 1
+)";
+
+void run_to_end(const RunConfig& cfg, const fs::path& dir, int threads) {
+  Trainer t(cfg, dir, threads);
+  t.run();
+}
+
+}  // namespace
+
+TEST(StepSaving, RunsAreThreadIndependentAndResumeByteIdentically) {
+  for (const char* text : {kWalkerTpgr, kCartPoleRacing}) {
+    RunConfig cfg = parse_config(text, "test.toml");
+    const fs::path a = fresh_dir("thr1"), b = fresh_dir("thr2"), part = fresh_dir("part");
+    run_to_end(cfg, a, 1);
+    run_to_end(cfg, b, 2);
+    EXPECT_EQ(read_file(a / "champion.json"), read_file(b / "champion.json"));
+    EXPECT_EQ(read_file(a / "checkpoint.json"), read_file(b / "checkpoint.json"));
+    EXPECT_EQ(test::log_without_timing(a / "log.csv"), test::log_without_timing(b / "log.csv"));
+    EXPECT_EQ(read_file(a / "config.toml"), read_file(b / "config.toml"));
+    const std::string log = read_file(a / "log.csv");
+    EXPECT_EQ(log.rfind("# tpg log.csv schema 4\n", 0), 0u) << log;
+    EXPECT_EQ(log_column(a / "log.csv", "env_steps").size(), cfg.evo.G);
+    EXPECT_EQ(parse_config(read_file(a / "config.toml"), "config.toml"), cfg);
+    const std::uint32_t G = cfg.evo.G;
+    cfg.evo.G = 2;
+    run_to_end(cfg, part, 2);
+    {
+      auto t = Trainer::resume(part, 1);
+      t->set_total_generations(G);
+      t->run();
+    }
+    EXPECT_EQ(read_file(a / "champion.json"), read_file(part / "champion.json"));
+    EXPECT_EQ(read_file(a / "checkpoint.json"), read_file(part / "checkpoint.json"));
+    EXPECT_EQ(test::log_without_timing(a / "log.csv"), test::log_without_timing(part / "log.csv"));
+    for (const fs::path& d : {a, b, part}) fs::remove_all(d);
+  }
+}
+
+TEST(StepSaving, NoProgressSpendsFewerStepsAndTheLogCountsThem) {
+  RunConfig cfg = parse_config(kWalkerTpgr, "test.toml");
+  cfg.checkpoint_every = 0;
+  cfg.evo.g_hh = 0;
+  const fs::path dir = fresh_dir("steps");
+  Trainer t(cfg, dir, 2);
+  const GenerationStats st = t.run_generation();
+  // Generation 0: every root played e episodes, then the champion's traced episode (whole).
+  std::uint64_t played = 0;
+  for (TeamId r : t.graph().roots())
+    for (const EpisodeRecord& e : t.graph().team(r).episodes) played += e.length;
+  const std::uint64_t deleted_steps = st.env_steps - played;  // deleted roots' episodes and the trace
+  EXPECT_GT(deleted_steps, 0u);
+  EXPECT_LT(st.env_steps, std::uint64_t{cfg.evo.N} * cfg.evo.e * cfg.frames);
+  EXPECT_EQ(log_column(dir / "log.csv", "env_steps"), std::vector<std::string>{std::to_string(st.env_steps)});
+  // Some training episodes were ended early, all counted as truncated at fewer than 300 steps.
+  std::uint32_t short_ones = 0;
+  for (TeamId r : t.graph().roots())
+    for (const EpisodeRecord& e : t.graph().team(r).episodes) short_ones += e.length < cfg.frames;
+  EXPECT_GT(short_ones, 0u);
+  fs::remove_all(dir);
+}
+
+TEST(StepSaving, RacedOutAgentsNeverSurviveAndTheRestPlayEveryEpisode) {
+  RunConfig cfg = parse_config(kCartPoleRacing, "test.toml");
+  cfg.checkpoint_every = 0;
+  const fs::path dir = fresh_dir("racing");
+  Trainer t(cfg, dir, 2);
+  std::uint32_t raced_out = 0;
+  for (std::uint32_t g = 0; g < cfg.evo.G; ++g) {
+    const GenerationStats st = t.run_generation();
+    raced_out += st.raced_out;
+    if (g == 0) {
+      EXPECT_EQ(st.raced_out, 0u);  // no survivors yet: everyone plays everything
+    }
+    // After truncation no surviving root has fewer than e episodes.
+    for (TeamId r : t.graph().roots()) {
+      const Team& T = t.graph().team(r);
+      if (T.fitness) EXPECT_EQ(T.episodes.size(), cfg.evo.e) << "generation " << g;
+    }
+  }
+  EXPECT_GT(raced_out, 0u);
+  fs::remove_all(dir);
+}
