@@ -1,16 +1,27 @@
 #!/usr/bin/env bash
-# The main job: install, build, train TPGr on BipedalWalker-v3 with a short budget (a few minutes on
-# 2 cores; configs/bipedal/main_tpgr.toml), evaluate the champion on 100 held-out seeds, render one
-# of its episodes (frames, strip.png, episode.gif) and draw its graph.
+# The main job: install, build, train TPGr on BipedalWalker-v3 (configs/bipedal/main_tpgr.toml, about
+# 3 minutes on 2 cores), select the champion among the run's top 5 agents on 100 held-out episodes
+# (seeds 1000..1099; thesis 6.4.2), score it on 100 other held-out seeds (0..99), render one of its
+# episodes (frames, strip.png, episode.gif) and draw its graph.
+#   scripts/main_job.sh [OUT] [SEED]     (default runs/main, the config's seed 1)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 scripts/build.sh
 out=${1:-runs/main}
+seed=${2:-}
 rm -rf "$out"
-build/tpg train configs/bipedal/main_tpgr.toml --out "$out"
-build/tpg eval "$out/champion.json" --episodes 100 --seed 0
-build/tpg play BipedalWalker-v3 --policy "$out/champion.json" --episodes 1 --seed 0 --render "$out/render"
-build/tpg inspect "$out/champion.json" --dot "$out/champion.dot"
+start=$(date +%s)
+build/tpg train configs/bipedal/main_tpgr.toml --out "$out" ${seed:+--seed "$seed"}
+echo "training: $(( $(date +%s) - start )) s"
+# Selection (thesis 6.4.2) on seeds 1000..1099, then the test on seeds 0..99 (disjoint; analyze checks).
+build/tpg analyze "$out" --out "$out/selection" --select-seed 1000 --test-seed 0 --episodes 100
+selected=$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["runs"][0]["selected"]["file"])' \
+  "$out/selection/runs.json")
+cp "$selected" "$out/selected.json"
+echo "selected champion: $selected (copied to $out/selected.json)"
+build/tpg eval "$out/selected.json" --episodes 100 --seed 0
+build/tpg play BipedalWalker-v3 --policy "$out/selected.json" --episodes 1 --seed 0 --render "$out/render"
+build/tpg inspect "$out/selected.json" --dot "$out/champion.dot"
 dot -Tpng "$out/champion.dot" -o "$out/champion.png"
-echo "champion: $out/champion.json; render: $out/render/ (strip.png, episode.gif); graph: $out/champion.png"
+echo "champion: $out/selected.json (training champion: $out/champion.json); render: $out/render/ (strip.png, episode.gif); graph: $out/champion.png"
