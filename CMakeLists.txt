@@ -96,6 +96,14 @@ else()
   target_link_libraries(tpg_mpi PUBLIC tpg_lib)
 endif()
 target_link_libraries(tpg PRIVATE tpg_lib tpg_mpi CLI11::CLI11 nlohmann_json::nlohmann_json)
+# Precompiled third-party headers (CLI11 alone is most of each apps/ file's compile time; the unit
+# tests' gtest likewise, tests/CMakeLists.txt): they keep the README's test command, two full builds
+# on 2 cores, within its time.
+option(TPG_PCH "Precompile the heavy third-party headers of the tpg command and the unit tests" ON)
+if(TPG_PCH)
+  target_precompile_headers(tpg PRIVATE <CLI/CLI.hpp> <fmt/format.h> <nlohmann/json.hpp> <filesystem> <map> <string>
+                            <vector>)
+endif()
 
 if(TPG_FUZZ)
   add_subdirectory(fuzz)

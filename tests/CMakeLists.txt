@@ -10,6 +10,10 @@ target_compile_definitions(tpg_unit_tests PRIVATE TPG_TEST_DATA_DIR="${CMAKE_CUR
   TPG_C_COMPILER="${CMAKE_C_COMPILER}"
   TPG_CONFIGS_DIR="${CMAKE_SOURCE_DIR}/configs" TPG_BINARY="$<TARGET_FILE:tpg>")
 add_dependencies(tpg_unit_tests tpg)
+if(TPG_PCH)
+  target_precompile_headers(tpg_unit_tests PRIVATE <gtest/gtest.h> <fmt/format.h> <nlohmann/json.hpp> <filesystem>
+                            <map> <string> <vector>)
+endif()
 gtest_discover_tests(tpg_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # Learning tests: fixed-seed trainings of a minute or less each; left out of the sanitizer build.
