@@ -4,23 +4,28 @@
 # Runs land in results/bipedal/runs/<type>_seed<S>/ (log.csv, config.toml, champion.json, top/);
 # an interrupted run is resumed from its checkpoint, a finished one is skipped.
 #   scripts/run_quick_study.sh [TPG_BINARY] [SEEDS...]
+# Other studies on the same protocol reuse this loop through the environment: CONFIGS (a printf
+# pattern for a run type's config, default configs/bipedal/%s_quick.toml), RUNS (the folder of the
+# runs, default results/bipedal/runs) and THREADS (default all cores; results do not depend on it).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tpg=${1:-build/tpg}
 shift || true
 seeds=("$@")
 [ ${#seeds[@]} -gt 0 ] || seeds=(1 2 3 4 5)
-threads=$(nproc)
+threads=${THREADS:-$(nproc)}
+configs=${CONFIGS:-configs/bipedal/%s_quick.toml}
+runs=${RUNS:-results/bipedal/runs}
 for seed in "${seeds[@]}"; do
   for kind in gp sbbr tpgr tpgr-sbbr; do
-    out=results/bipedal/runs/${kind}_seed${seed}
+    out=$runs/${kind}_seed${seed}
     if [ -f "$out/done" ]; then echo "done: $out"; continue; fi
     start=$(date +%s)
     if [ -f "$out/checkpoint.json" ]; then
       "$tpg" train --resume "$out" --threads "$threads"
     else
       rm -rf "$out"
-      "$tpg" train "configs/bipedal/${kind}_quick.toml" --out "$out" --seed "$seed" --threads "$threads"
+      "$tpg" train "$(printf "$configs" "$kind")" --out "$out" --seed "$seed" --threads "$threads"
     fi
     echo "$(( $(date +%s) - start )) s wall on $threads threads ($(uname -n))" > "$out/done"
     echo "finished $out in $(cat "$out/done")"

@@ -7,7 +7,7 @@
 #   no_progress  no_progress_steps = 100, no_progress_distance = 0.5
 #   racing       racing_episodes = 1 (of e = 3)
 # Runs land in results/step_saving/VARIANT/runs/<type>_seed<S>/; an interrupted run resumes, a
-# finished one is skipped. THREADS defaults to all cores (results do not depend on it).
+# finished one is skipped (the loop is scripts/run_quick_study.sh's). THREADS defaults to all cores (results do not depend on it).
 #   scripts/run_step_saving_study.sh VARIANT [TPG_BINARY] [SEEDS...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -31,18 +31,4 @@ for kind in gp sbbr tpgr tpgr-sbbr; do
   if grep -q '^\[' "configs/bipedal/${kind}_quick.toml"; then echo "configs/bipedal/${kind}_quick.toml has a table" >&2; exit 1; fi
   { cat "configs/bipedal/${kind}_quick.toml"; printf '\n# issue 19, variant %s\n%s' "$variant" "$keys"; } > "$root/configs/${kind}.toml"
 done
-for seed in "${seeds[@]}"; do
-  for kind in gp sbbr tpgr tpgr-sbbr; do
-    out=$root/runs/${kind}_seed${seed}
-    if [ -f "$out/done" ]; then echo "done: $out"; continue; fi
-    start=$(date +%s)
-    if [ -f "$out/checkpoint.json" ]; then
-      "$tpg" train --resume "$out" --threads "$threads"
-    else
-      rm -rf "$out"
-      "$tpg" train "$root/configs/${kind}.toml" --out "$out" --seed "$seed" --threads "$threads"
-    fi
-    echo "$(( $(date +%s) - start )) s wall on $threads threads ($(uname -n))" > "$out/done"
-    echo "finished $out in $(cat "$out/done")"
-  done
-done
+CONFIGS="$root/configs/%s.toml" RUNS="$root/runs" THREADS=$threads scripts/run_quick_study.sh "$tpg" "${seeds[@]}"
