@@ -122,6 +122,7 @@ void put_job(Writer& w, const EvalJob& j) {
   w.put(j.memory_key);
   w.put(j.progress_steps);
   w.put(j.progress_distance);
+  w.put(j.progress_reward);
   w.put<std::uint8_t>(j.record_actions ? 1 : 0);
   w.put<std::uint8_t>(j.record_trace ? 1 : 0);
 }
@@ -147,6 +148,7 @@ EvalJob get_job(Reader& r) {
   j.memory_key = r.get<std::uint64_t>();
   j.progress_steps = r.get<std::uint32_t>();
   j.progress_distance = r.get<double>();
+  j.progress_reward = r.get<double>();
   j.record_actions = r.get<std::uint8_t>() != 0;
   j.record_trace = r.get<std::uint8_t>() != 0;
   return j;

@@ -561,6 +561,7 @@ GenerationStats Trainer::run_tpg_generation() {
     slots[k].max_steps = config_.frames;
     slots[k].progress_steps = config_.saving.no_progress_steps;
     slots[k].progress_distance = config_.saving.no_progress_distance;
+    slots[k].progress_reward = config_.saving.no_progress_reward;
   }
   evaluate(graph_, todo, slots, st);
   std::vector<TeamId> elites;
@@ -616,6 +617,7 @@ GenerationStats Trainer::run_sbb_generation() {
     slots[k].max_steps = config_.frames;
     slots[k].progress_steps = config_.saving.no_progress_steps;
     slots[k].progress_distance = config_.saving.no_progress_distance;
+    slots[k].progress_reward = config_.saving.no_progress_reward;
   }
   if (sbb_.champion != kNoId) {
     // Mid-episode starts (section 5): the champion is replayed from reset on each seed and its actions

@@ -88,6 +88,7 @@ constexpr std::string_view kKeys[] = {"profile",
                                       "memory_chains",
                                       "no_progress_steps",
                                       "no_progress_distance",
+                                      "no_progress_reward",
                                       "racing_episodes",
                                       "tau",
                                       "R",
@@ -324,6 +325,8 @@ class Reader {
     get_u32("no_progress_steps", sv.no_progress_steps, 0, "0 (off) or an integer in [1, 1000000]", 1000000);
     get_double("no_progress_distance", sv.no_progress_distance, "a finite number >= 0",
                [](double v) { return v >= 0 && v < 1e9; });
+    get_double("no_progress_reward", sv.no_progress_reward, "a finite number in [-1e6, 1e6]",
+               [](double v) { return v >= -1e6 && v <= 1e6; });
     get_u32("racing_episodes", sv.racing_episodes, 0, "0 (off) or an integer in [1, e - 1]");
     get_u32("top_k", c.top_k, 1, "an integer in [1, 1000] (the top agents written to RUN/top/)", 1000);
 
@@ -663,6 +666,9 @@ class Reader {
     if (sv.no_progress_steps == 0 && find("no_progress_distance"))
       fail("key 'no_progress_distance' is set but no_progress_steps is 0; expected no_progress_steps >= 1 (the "
            "k of the no-progress early end) or no no_progress_distance");
+    if (sv.no_progress_steps == 0 && find("no_progress_reward"))
+      fail("key 'no_progress_reward' is set but no_progress_steps is 0; expected no_progress_steps >= 1 (the "
+           "k of the no-progress early end) or no no_progress_reward");
     if (sv.no_progress_steps != 0) {
       const std::vector<EnvSpec> envs = c.curriculum.on() ? c.curriculum.tasks : std::vector<EnvSpec>{c.env};
       for (const EnvSpec& e : envs)
@@ -884,6 +890,7 @@ std::string to_toml(const RunConfig& c) {
     out += "\n# Fewer training steps (opt-in; they change results): no-progress early end, racing\n";
     line("no_progress_steps", u(sv.no_progress_steps));
     if (sv.no_progress_steps) line("no_progress_distance", d(sv.no_progress_distance));
+    if (sv.no_progress_reward != 0) line("no_progress_reward", d(sv.no_progress_reward));
     line("racing_episodes", u(sv.racing_episodes));
   }
 

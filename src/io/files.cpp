@@ -457,6 +457,7 @@ std::string eval_job_json(const EvalJob& j) {
   if (j.progress_steps) {
     doc["progress_steps"] = j.progress_steps;
     doc["progress_distance"] = number(j.progress_distance);
+    if (j.progress_reward != 0) doc["progress_reward"] = number(j.progress_reward);
   }
   return doc.dump();
 }
@@ -491,6 +492,7 @@ EvalJob eval_job_from_json(const std::string& text) {
   if (f.has("progress_steps")) {
     j.progress_steps = f.at("progress_steps").u32();
     j.progress_distance = f.at("progress_distance").number();
+    if (f.has("progress_reward")) j.progress_reward = f.at("progress_reward").number();
   }
   return j;
 }

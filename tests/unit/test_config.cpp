@@ -368,9 +368,11 @@ TEST(Config, ToTomlWritesEveryKeyOnce) {
   // The curriculum's keys replace env and env_params (a curriculum config is checked below).
   const std::vector<std::string> curriculum_keys{"tau", "R", "curriculum_missing", "tasks"};
   // The step-saving keys need an environment with progress and no memory: checked below.
-  const std::vector<std::string> saving_keys{"no_progress_steps", "no_progress_distance", "racing_episodes"};
+  const std::vector<std::string> saving_keys{"no_progress_steps", "no_progress_distance", "no_progress_reward",
+                                             "racing_episodes"};
   const std::string saving = tpg::to_toml(
-      parse("env = \"BipedalWalker-v3\"\ne = 3\nno_progress_steps = 50\nno_progress_distance = 0.25\nracing_episodes = 1"));
+      parse("env = \"BipedalWalker-v3\"\ne = 3\nno_progress_steps = 50\nno_progress_distance = 0.25\n"
+            "no_progress_reward = -100\nracing_episodes = 1"));
   for (const std::string& key : saving_keys) {
     const std::string pattern = "\n" + key + " = ";
     const auto first = saving.find(pattern);
@@ -430,6 +432,7 @@ reevaluate_survivors = true
   configs.push_back(parse("env = \"BipedalWalker-v3\"\nno_progress_steps = 1\nno_progress_distance = 1e-300"));
   configs.push_back(parse("env = \"CartPole-v1\"\ne = 2\nracing_episodes = 1"));
   configs.push_back(parse("env = \"BipedalWalkerHardcore-v3\"\nno_progress_steps = 7\nracing_episodes = 4"));
+  configs.push_back(parse("env = \"BipedalWalker-v3\"\nno_progress_steps = 9\nno_progress_reward = -0.1"));
   for (const RunConfig& c : configs) {
     const std::string text = tpg::to_toml(c);
     EXPECT_EQ(parse_config(text, "round-trip.toml"), c) << text;
@@ -633,6 +636,11 @@ TEST(Config, StepSavingOptions) {
   EXPECT_EQ(c.saving.no_progress_steps, 80u);
   EXPECT_EQ(c.saving.no_progress_distance, 0.5);
   EXPECT_EQ(c.saving.racing_episodes, 2u);
+  EXPECT_EQ(c.saving.no_progress_reward, 0.0);
+  // The reward is written only when set, so no-progress runs without it keep their config.toml.
+  EXPECT_EQ(tpg::to_toml(c).find("no_progress_reward"), std::string::npos);
+  EXPECT_EQ(parse("env = \"BipedalWalker-v3\"\nno_progress_steps = 8\nno_progress_reward = -100").saving.no_progress_reward,
+            -100.0);
   EXPECT_TRUE(c.saving.on());
   EXPECT_FALSE(parse("").saving.on());
   // Off: no key in the resolved file, so runs without the options keep their config.toml.
@@ -644,6 +652,11 @@ TEST(Config, StepSavingOptions) {
   EXPECT_ERROR("env = \"BipedalWalker-v3\"\nno_progress_steps = 10\nno_progress_distance = -1", "'no_progress_distance'",
                "a finite number >= 0");
   EXPECT_ERROR("env = \"BipedalWalker-v3\"\nno_progress_steps = -1", "'no_progress_steps'", "0 (off)");
+  EXPECT_ERROR("env = \"BipedalWalker-v3\"\nno_progress_reward = -100", "'no_progress_reward'", "no_progress_steps is 0");
+  EXPECT_ERROR("env = \"BipedalWalker-v3\"\nno_progress_steps = 10\nno_progress_reward = -1e7", "'no_progress_reward'",
+               "[-1e6, 1e6]");
+  EXPECT_ERROR("env = \"BipedalWalker-v3\"\nno_progress_steps = 10\nno_progress_reward = nan", "'no_progress_reward'",
+               "a finite number");
   EXPECT_ERROR("e = 3\nracing_episodes = 3", "'racing_episodes'", "[1, e - 1] (e = 3)");
   EXPECT_ERROR("e = 1\nracing_episodes = 1", "'racing_episodes'", "(e = 1)");
   EXPECT_ERROR("e = 3\nracing_episodes = 1\nops = \"memory\"", "'racing_episodes' = 1", "indexed memory");

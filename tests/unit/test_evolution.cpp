@@ -288,6 +288,9 @@ TEST(EvalJobSchema, JsonRoundTripIsExact) {
   j.progress_steps = 100;
   j.progress_distance = 0.5;
   EXPECT_EQ(eval_job_from_json(eval_job_json(j)), j);
+  EXPECT_EQ(eval_job_json(j).find("progress_reward"), std::string::npos);  // written only when set
+  j.progress_reward = -100.0;
+  EXPECT_EQ(eval_job_from_json(eval_job_json(j)), j);
   EvalResult r;
   r.job_id = 42;
   r.episode_return = -std::numeric_limits<double>::infinity();

@@ -101,6 +101,10 @@ TEST(NoProgress, EndsEpisodesExactlyWhereTheRuleSaysAndKeepsTheirPrefix) {
       cut.progress_steps = k;
       cut.progress_distance = d;
       const EvalResult short_run = runner->run(p, cut);
+      // no_progress_reward: the same episode, with the reward added only where the rule ended it.
+      EvalJob charged = cut;
+      charged.progress_reward = -100.0;
+      EvalResult charged_run = runner->run(p, charged);
       const std::uint32_t stop = expected_stop(x, k, d);
       if (stop != 0 && (stop < whole.length || !whole.terminated)) {
         ++stopped;
@@ -112,11 +116,15 @@ TEST(NoProgress, EndsEpisodesExactlyWhereTheRuleSaysAndKeepsTheirPrefix) {
         EvalJob capped = full;
         capped.max_steps = stop;
         EXPECT_EQ(short_run.episode_return, runner->run(p, capped).episode_return);
+        EXPECT_EQ(charged_run.episode_return, short_run.episode_return - 100.0);
+        charged_run.episode_return = short_run.episode_return;
+        EXPECT_EQ(charged_run, short_run);
       } else {
         // The rule never fires before the episode ends by itself: nothing changes.
         terminated += whole.terminated;
         ++kept;
         EXPECT_EQ(short_run, whole);
+        EXPECT_EQ(charged_run, whole);
       }
     }
     // The initial population has agents of both kinds (standing or shuffling, and falling or moving).
@@ -261,7 +269,9 @@ TEST(StepSaving, RacedOutAgentsNeverSurviveAndTheRestPlayEveryEpisode) {
     // After truncation no surviving root has fewer than e episodes.
     for (TeamId r : t.graph().roots()) {
       const Team& T = t.graph().team(r);
-      if (T.fitness) EXPECT_EQ(T.episodes.size(), cfg.evo.e) << "generation " << g;
+      if (T.fitness) {
+        EXPECT_EQ(T.episodes.size(), cfg.evo.e) << "generation " << g;
+      }
     }
   }
   EXPECT_GT(raced_out, 0u);

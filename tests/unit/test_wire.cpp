@@ -74,6 +74,7 @@ TEST(Wire, JobsResultsAndLayoutsRoundTrip) {
   j.memory_key = 0xfeedbeefcafe;
   j.progress_steps = 60;
   j.progress_distance = 0.25;
+  j.progress_reward = -100.0;
   j.record_actions = true;
   EvalResult res;
   res.job_id = 77;

@@ -136,6 +136,7 @@ EvalResult run_episode(E& env, const Policy& policy, ExecutionContext& ctx, std:
           mark_step = res.length;
         } else if (res.length - mark_step >= job.progress_steps) {
           no_progress = true;
+          res.episode_return += job.progress_reward;
           break;
         }
       }

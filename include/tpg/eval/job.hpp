@@ -39,6 +39,7 @@ struct EvalJob {
   /// agent's). 0 = off, as in every evaluation outside training.
   std::uint32_t progress_steps = 0;
   double progress_distance = 0.0;
+  double progress_reward = 0.0;  ///< added to the return when the no-progress rule ends the episode
   bool record_actions = false;                    ///< return the actions taken (for later prefixes)
   /// Trace the episode (hitchhiker removal): return the teams visited and the (team, learner) wins.
   /// Never stored in files (traces are made and used within one generation).

@@ -105,6 +105,10 @@ struct StepSavingConfig {
   /// no_progress_steps steps. 0 = off.
   std::uint32_t no_progress_steps = 0;
   double no_progress_distance = 0.0;
+  /// Added to the return of a training episode that the no-progress rule ends (0 = nothing). A value
+  /// such as BipedalWalker's -100 makes stopping cost what falling costs, so standing still is no
+  /// longer a safe place for a population to settle (it changes the fitness; opt-in).
+  double no_progress_reward = 0.0;
   /// Racing: new agents first play racing_episodes of the e episodes; only those whose mean so far is
   /// at least the worst surviving root's fitness play the rest (the others keep that mean, which
   /// cannot survive). 0 = off; else in [1, e - 1]. Not with a curriculum or the indexed memory.
