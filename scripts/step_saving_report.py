@@ -77,7 +77,8 @@ def main():
             m = statistics.mean(g[0] for _, g in got) if got else None
             # The ratio compares the seeds that both have (off may have fewer finished runs).
             both = [(g[0], base[s - 1][0]) for s, g in got if base[s - 1]]
-            ratio = (f"{sum(a for a, _ in both) / sum(b for _, b in both):.3f} (seeds {len(both)})"
+            ratio = (f"{sum(a for a, _ in both) / sum(b for _, b in both):.3f} (seeds "
+                     f"{', '.join(str(s) for s, g in got if base[s - 1])})"
                      if both and v != "off" else "-")
             seeds_shown = [s for s, _ in got] if v != "off" else SEEDS
             sc = [scores.get(v, {}).get(f"{kind}_seed{s}") for s in seeds_shown]
