@@ -7,7 +7,8 @@
 #   no_progress  no_progress_steps = 100, no_progress_distance = 0.5
 #   racing       racing_episodes = 1 (of e = 3)
 # Runs land in results/step_saving/VARIANT/runs/<type>_seed<S>/; an interrupted run resumes, a
-# finished one is skipped (the loop is scripts/run_quick_study.sh's). THREADS defaults to all cores (results do not depend on it).
+# finished one is skipped (the loop is scripts/run_quick_study.sh's). THREADS defaults to all cores
+# (results do not depend on it).
 #   scripts/run_step_saving_study.sh VARIANT [TPG_BINARY] [SEEDS...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
