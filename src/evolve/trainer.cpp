@@ -29,6 +29,13 @@ double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC
 
 std::filesystem::path checkpoint_path(const std::filesystem::path& dir) { return dir / "checkpoint.json"; }
 
+// The no-progress early end (StepSavingConfig), on training jobs only: TPG and SBBr slots alike.
+void set_no_progress_rule(EvalJob& job, const StepSavingConfig& sv) {
+  job.progress_steps = sv.no_progress_steps;
+  job.progress_distance = sv.no_progress_distance;
+  job.progress_reward = sv.no_progress_reward;
+}
+
 // Algorithms 8 and 9, lines 10-14: an improvement is a generation best above the best so far; any
 // other generation (none evaluated included) adds one to the stall count.
 void track_best(const GenerationStats& st, double& best, std::uint32_t& stall) {
@@ -559,9 +566,7 @@ GenerationStats Trainer::run_tpg_generation() {
     // Common random numbers: every agent of a generation sees the same e seeds.
     slots[k].seed = training_episode_seed(config_.seed, generation_, k);
     slots[k].max_steps = config_.frames;
-    slots[k].progress_steps = config_.saving.no_progress_steps;
-    slots[k].progress_distance = config_.saving.no_progress_distance;
-    slots[k].progress_reward = config_.saving.no_progress_reward;
+    set_no_progress_rule(slots[k], config_.saving);
   }
   evaluate(graph_, todo, slots, st);
   std::vector<TeamId> elites;
@@ -615,9 +620,7 @@ GenerationStats Trainer::run_sbb_generation() {
     slots[k].env = config_.env;
     slots[k].seed = sbb_episode_seed(config_.seed, sbb_.phase, sbb_.generation, k, e);
     slots[k].max_steps = config_.frames;
-    slots[k].progress_steps = config_.saving.no_progress_steps;
-    slots[k].progress_distance = config_.saving.no_progress_distance;
-    slots[k].progress_reward = config_.saving.no_progress_reward;
+    set_no_progress_rule(slots[k], config_.saving);
   }
   if (sbb_.champion != kNoId) {
     // Mid-episode starts (section 5): the champion is replayed from reset on each seed and its actions
@@ -629,7 +632,7 @@ GenerationStats Trainer::run_sbb_generation() {
       replays[k].job_id = k;
       replays[k].record_actions = true;
       // The champion's whole episode: the hand-over is drawn over its true length.
-      replays[k].progress_steps = 0;
+      set_no_progress_rule(replays[k], StepSavingConfig{});
     }
     const std::vector<Policy> champion{policy_for(sbb_.champion)};
     std::vector<EvalResult> recorded(e);
