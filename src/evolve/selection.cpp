@@ -39,6 +39,22 @@ std::uint32_t truncate_roots(Graph& g, double gap, const std::vector<TeamId>& el
   return static_cast<std::uint32_t>(doomed.size());
 }
 
+std::vector<TeamId> progress_elites(const Graph& g, std::uint32_t k) {
+  std::vector<TeamId> ranked;
+  for (TeamId r : g.roots())
+    if (g.team(r).fitness && g.team(r).progress) ranked.push_back(r);
+  const std::size_t n = std::min<std::size_t>(k, ranked.size());
+  std::partial_sort(ranked.begin(), ranked.begin() + static_cast<std::ptrdiff_t>(n), ranked.end(),
+                    [&](TeamId a, TeamId b) {
+                      const Team& A = g.team(a);
+                      const Team& B = g.team(b);
+                      if (*A.progress != *B.progress) return *A.progress > *B.progress;
+                      return A.meta.uid < B.meta.uid;
+                    });
+  ranked.resize(n);
+  return ranked;
+}
+
 std::vector<TeamId> inject_phase_champions(Graph& g, const Graph& pop, std::uint32_t n) {
   // Inside the phase a child shares its unmutated learners with its parent, and both are often among
   // the best: each phase learner is copied once (phase id -> TPG id), so the sharing survives

@@ -360,12 +360,15 @@ void Trainer::evaluate(Graph& g, const std::vector<TeamId>& agents, const std::v
     Team& T = g.team(agents[a]);
     T.episodes.clear();
     double f = 0;
+    double x = 0;
     for (std::uint32_t k = 0; k < played[a]; ++k) {
       const EvalResult& r = results[std::size_t{a} * e + k];
       T.episodes.push_back(EpisodeRecord{slots[k].task, slots[k].seed, r.episode_return, r.length});
       f += r.episode_return;
+      x += r.progress;
     }
     T.fitness = f / played[a];
+    if (config_.niche.on()) T.progress = x / played[a];
   }
   fitness_stats(g, agents, st);
 }
@@ -571,6 +574,10 @@ GenerationStats Trainer::run_tpg_generation() {
   evaluate(graph_, todo, slots, st);
   std::vector<TeamId> elites;
   if (cur.on()) curriculum_step(todo, task, st, elites);
+  // Progress elites (NicheConfig): the furthest-moving roots join those truncation passes over.
+  if (config_.niche.on())
+    for (TeamId r : progress_elites(graph_, config_.niche.progress_elites))
+      if (std::find(elites.begin(), elites.end(), r) == elites.end()) elites.push_back(r);
   track_best(st, best_ever_, stall_);
   st.best_ever = best_ever_;
 

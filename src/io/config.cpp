@@ -90,6 +90,7 @@ constexpr std::string_view kKeys[] = {"profile",
                                       "no_progress_distance",
                                       "no_progress_reward",
                                       "racing_episodes",
+                                      "progress_elites",
                                       "tau",
                                       "R",
                                       "curriculum_missing",
@@ -328,6 +329,7 @@ class Reader {
     get_double("no_progress_reward", sv.no_progress_reward, "a finite number in [-1e6, 1e6]",
                [](double v) { return v >= -1e6 && v <= 1e6; });
     get_u32("racing_episodes", sv.racing_episodes, 0, "0 (off) or an integer in [1, e - 1]");
+    get_u32("progress_elites", c.niche.progress_elites, 0, "0 (off) or an integer in [1, N - floor(N * gap)]");
     get_u32("top_k", c.top_k, 1, "an integer in [1, 1000] (the top agents written to RUN/top/)", 1000);
 
     check_relations(c);
@@ -677,6 +679,20 @@ class Reader {
                            "not (those that do: BipedalWalker-v3, BipedalWalkerHardcore-v3)",
                            sv.no_progress_steps, e.id));
     }
+    if (c.niche.progress_elites != 0) {
+      const std::uint32_t kept = p.N - static_cast<std::uint32_t>(std::floor(p.N * p.gap));
+      if (c.niche.progress_elites > kept)
+        out_of_range("progress_elites", std::to_string(c.niche.progress_elites),
+                     fmt::format("0 (off) or an integer in [1, N - floor(N * gap)] (= {}: the roots that survive "
+                                 "a truncation)",
+                                 kept));
+      const std::vector<EnvSpec> envs = c.curriculum.on() ? c.curriculum.tasks : std::vector<EnvSpec>{c.env};
+      for (const EnvSpec& e : envs)
+        if (!env_reports_progress(e.id))
+          fail(fmt::format("key 'progress_elites' = {} needs an environment that reports progress; \"{}\" does "
+                           "not (those that do: BipedalWalker-v3, BipedalWalkerHardcore-v3)",
+                           c.niche.progress_elites, e.id));
+    }
     if (sv.racing_episodes != 0) {
       const std::string v = std::to_string(sv.racing_episodes);
       if (sv.racing_episodes >= p.e)
@@ -892,6 +908,11 @@ std::string to_toml(const RunConfig& c) {
     if (sv.no_progress_steps) line("no_progress_distance", d(sv.no_progress_distance));
     if (sv.no_progress_reward != 0) line("no_progress_reward", d(sv.no_progress_reward));
     line("racing_episodes", u(sv.racing_episodes));
+  }
+
+  if (c.niche.on()) {
+    out += "\n# Progress elites (opt-in; they change results): the furthest-moving roots survive truncation\n";
+    line("progress_elites", u(c.niche.progress_elites));
   }
 
   if (c.curriculum.on()) {

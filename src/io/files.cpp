@@ -173,6 +173,8 @@ json teams_json(const Graph& g) {
                      {"fitness", T.fitness ? number(*T.fitness) : json(nullptr)},
                      {"episodes", eps},
                      {"external", T.external}});
+    // Runs with progress elites only, so other runs' files stay as they were.
+    if (T.progress) teams.back()["progress"] = number(*T.progress);
     // Curriculum runs only, so other runs' files stay as they were.
     if (!T.task_scores.empty()) {
       json scores = json::array();
@@ -266,6 +268,7 @@ void graph_from(const Field& doc, Graph& g, bool gp, bool sbb) {
       T.episodes.push_back(EpisodeRecord{e[0].u32(), e[1].u64(), e[2].number(), e[3].u32()});
     }
     T.external = j.at("external").boolean();
+    if (j.has("progress")) T.progress = j.at("progress").number();
     if (j.has("task_scores")) {
       const Field ts = j.at("task_scores");
       const std::size_t n_ts = ts.array("an array of [window, task, sum, count]");
@@ -500,9 +503,11 @@ EvalJob eval_job_from_json(const std::string& text) {
 std::string eval_result_json(const EvalResult& r) {
   json actions = json::array();
   for (double v : r.actions) actions.push_back(number(v));
-  const json doc = {{"job_id", r.job_id},         {"return", number(r.episode_return)}, {"length", r.length},
-                    {"terminated", r.terminated}, {"truncated", r.truncated},           {"decisions", r.decisions},
-                    {"actions", actions}};
+  json doc = {{"job_id", r.job_id},         {"return", number(r.episode_return)}, {"length", r.length},
+              {"terminated", r.terminated}, {"truncated", r.truncated},           {"decisions", r.decisions},
+              {"actions", actions}};
+  // Only environments that report progress have it, so other results stay as they were.
+  if (r.progress != 0) doc["progress"] = number(r.progress);
   return doc.dump();
 }
 
@@ -517,6 +522,7 @@ EvalResult eval_result_from_json(const std::string& text) {
   r.terminated = f.at("terminated").boolean();
   r.truncated = f.at("truncated").boolean();
   r.decisions = f.at("decisions").u64();
+  if (f.has("progress")) r.progress = f.at("progress").number();
   const Field actions = f.at("actions");
   const std::size_t n = actions.array("an array of numbers");
   for (std::size_t i = 0; i < n; ++i) r.actions.push_back(actions[i].number());

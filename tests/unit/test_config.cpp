@@ -368,11 +368,12 @@ TEST(Config, ToTomlWritesEveryKeyOnce) {
   // The curriculum's keys replace env and env_params (a curriculum config is checked below).
   const std::vector<std::string> curriculum_keys{"tau", "R", "curriculum_missing", "tasks"};
   // The step-saving keys need an environment with progress and no memory: checked below.
+  // So do the progress elites.
   const std::vector<std::string> saving_keys{"no_progress_steps", "no_progress_distance", "no_progress_reward",
-                                             "racing_episodes"};
+                                             "racing_episodes", "progress_elites"};
   const std::string saving = tpg::to_toml(
       parse("env = \"BipedalWalker-v3\"\ne = 3\nno_progress_steps = 50\nno_progress_distance = 0.25\n"
-            "no_progress_reward = -100\nracing_episodes = 1"));
+            "no_progress_reward = -100\nracing_episodes = 1\nprogress_elites = 2"));
   for (const std::string& key : saving_keys) {
     const std::string pattern = "\n" + key + " = ";
     const auto first = saving.find(pattern);
@@ -433,6 +434,7 @@ reevaluate_survivors = true
   configs.push_back(parse("env = \"CartPole-v1\"\ne = 2\nracing_episodes = 1"));
   configs.push_back(parse("env = \"BipedalWalkerHardcore-v3\"\nno_progress_steps = 7\nracing_episodes = 4"));
   configs.push_back(parse("env = \"BipedalWalker-v3\"\nno_progress_steps = 9\nno_progress_reward = -0.1"));
+  configs.push_back(parse("env = \"BipedalWalker-v3\"\nN = 10\nprogress_elites = 5"));
   for (const RunConfig& c : configs) {
     const std::string text = tpg::to_toml(c);
     EXPECT_EQ(parse_config(text, "round-trip.toml"), c) << text;
@@ -629,6 +631,23 @@ TEST(Config, BipedalPhysicsIsANamedEnvParameter) {
   EXPECT_TRUE(parse("env = \"CartPole-v1\"\n").env.params.empty());
   EXPECT_ERROR(walker + "[env_params]\nphysics = \"2.4\"\n", "key 'env_params.physics'", "\"2.3\", \"2.4.1\"");
   EXPECT_ERROR(walker + "[env_params]\nphysics = 2.3\n", "key 'env_params.physics' = 2.3 has the wrong type");
+}
+
+TEST(Config, ProgressElites) {
+  const RunConfig c = parse("env = \"BipedalWalker-v3\"\nN = 360\ngap = 0.5\nprogress_elites = 90");
+  EXPECT_EQ(c.niche.progress_elites, 90u);
+  EXPECT_TRUE(c.niche.on());
+  EXPECT_NE(tpg::to_toml(c).find("\nprogress_elites = 90\n"), std::string::npos);
+  // Off: no key in the resolved file, so other runs keep their config.toml.
+  EXPECT_FALSE(parse("").niche.on());
+  EXPECT_EQ(tpg::to_toml(parse("env = \"BipedalWalker-v3\"")).find("progress_elites"), std::string::npos);
+  // At most the roots a truncation keeps: N - floor(N gap) = 7 - 3 = 4 here.
+  EXPECT_EQ(parse("env = \"BipedalWalker-v3\"\nN = 7\ngap = 0.5\nprogress_elites = 4").niche.progress_elites, 4u);
+  EXPECT_ERROR("env = \"BipedalWalker-v3\"\nN = 7\ngap = 0.5\nprogress_elites = 5", "configs/x.toml",
+               "'progress_elites'", "(= 4: the roots that survive");
+  EXPECT_ERROR("env = \"CartPole-v1\"\nprogress_elites = 3", "'progress_elites' = 3", "\"CartPole-v1\" does not",
+               "BipedalWalker-v3");
+  EXPECT_ERROR("env = \"BipedalWalker-v3\"\nprogress_elites = -1", "'progress_elites'", "0 (off)");
 }
 
 TEST(Config, StepSavingOptions) {

@@ -82,6 +82,7 @@ TEST(Wire, JobsResultsAndLayoutsRoundTrip) {
   res.length = 901;
   res.truncated = true;
   res.decisions = 900;
+  res.progress = -1.0 / 3.0;
   res.actions = {1, 2, 3};
   const MemoryLayout m = make_memory_layout(10, 8, MemoryWrite::kCell, MemoryProfile::kCauchy, 0.25, 0.01);
   wire::Writer w;

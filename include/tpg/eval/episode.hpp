@@ -98,8 +98,11 @@ EvalResult run_episode(E& env, const Policy& policy, ExecutionContext& ctx, std:
   bool no_progress = false;
   double mark = 0.0;
   std::uint32_t mark_step = res.length;
-  if constexpr (ReportsProgress<E>)
-    if (job.progress_steps) mark = env.progress();
+  double start = 0.0;  // progress at the hand-over: EvalResult::progress counts from here
+  if constexpr (ReportsProgress<E>) {
+    start = env.progress();
+    if (job.progress_steps) mark = start;
+  }
   while (res.length < cap) {
     if (prof) t0 = step_profile::now_ns();
     const Decision d = ctx.decide(policy, obs.data(), tracer);
@@ -142,6 +145,7 @@ EvalResult run_episode(E& env, const Policy& policy, ExecutionContext& ctx, std:
       }
     }
   }
+  if constexpr (ReportsProgress<E>) res.progress = env.progress() - start;
   res.terminated = s.terminated;
   res.truncated = no_progress || s.truncated || (!s.terminated && res.length >= cap);
   res.decisions = ctx.decision_count();

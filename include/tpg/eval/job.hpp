@@ -55,6 +55,10 @@ struct EvalResult {
   bool terminated = false;
   bool truncated = false;
   std::uint64_t decisions = 0;
+  /// Forward progress over the agent's part of the episode: the environment's progress() at the end
+  /// minus at the hand-over (BipedalWalker: hull x, world units); 0 for environments without it.
+  /// Read by the progress elites (NicheConfig).
+  double progress = 0.0;
   std::vector<double> actions;  ///< when record_actions: every action from the true start
   /// When record_trace: the policy's local team indices visited, and its (team, learner) local
   /// index pairs that won, each set once, ascending.

@@ -20,6 +20,11 @@ std::vector<TeamId> rank_roots(const Graph& g);
 /// deleted: the next worse roots are, so the count stays the same.
 std::uint32_t truncate_roots(Graph& g, double gap, const std::vector<TeamId>& elites = {});
 
+/// Progress elites (NicheConfig, not the thesis's): the k evaluated roots with the greatest mean
+/// forward progress (Team::progress), ties to the lower uid, best first; fewer when fewer roots have
+/// a fitness and a progress. Passed to truncate_roots as elites.
+std::vector<TeamId> progress_elites(const Graph& g, std::uint32_t k);
+
 /// Algorithm 9's GetFittest and the injection of tpg-semantics.md section 5: copies the n best
 /// evaluated roots of an SBBr phase's population `pop` (rank_roots order) into `g` as external teams,
 /// with their learners, uids and provenance; a learner shared by several of them is copied once and

@@ -77,6 +77,9 @@ struct Team {
   GenomeMeta meta;
   std::optional<double> fitness;  ///< mean return over `episodes`; empty = not evaluated
   std::vector<EpisodeRecord> episodes;
+  /// Mean forward progress over `episodes` (EvalResult::progress); only runs with progress elites
+  /// (NicheConfig) keep it, set with the fitness.
+  std::optional<double> progress;
   std::vector<TaskScore> task_scores;  ///< curriculum runs: the last R windows, oldest first
   bool external = false;      ///< an injected SBBr team: not a root, exempt from selection
   std::uint32_t in_refs = 0;  ///< derived: number of live learners pointing at this team

@@ -117,6 +117,20 @@ struct StepSavingConfig {
   bool operator==(const StepSavingConfig&) const = default;
 };
 
+/// Progress elites (opt-in, not the thesis's; issue 19; docs/semantics.md, "Progress elites"): at each
+/// truncation of the root population, the progress_elites evaluated roots whose episodes moved
+/// furthest forward on average (EvalResult::progress; ties to the lower uid) survive whatever their
+/// fitness, as a curriculum's per-task elites do: the next worse root goes instead, so floor(R gap)
+/// are still deleted. On BipedalWalker an agent that steps and falls (-100) scores below one that
+/// kneels and stays (+11), so a population that has learnt to kneel deletes every agent that tries to
+/// walk; the elites keep those that went furthest, to breed. SBBr phases' populations do not have
+/// them. 0 = off; needs an environment that reports progress.
+struct NicheConfig {
+  std::uint32_t progress_elites = 0;
+  bool on() const { return progress_elites != 0; }
+  bool operator==(const NicheConfig&) const = default;
+};
+
 /// How eq. 4.3 counts a window of the last R that an agent did not play (it was born later):
 /// kMean = as the mean of its F over the windows it played (the default; docs/semantics.md), kZero
 /// = as 0 (the literal sum, under which a child can hardly outrank an agent that played all R).
@@ -151,6 +165,7 @@ struct RunConfig {
   MemoryConfig memory{};
   CurriculumConfig curriculum{};
   StepSavingConfig saving{};
+  NicheConfig niche{};
   static constexpr std::uint32_t kDefaultTopK = 5;
   std::uint32_t top_k = kDefaultTopK;  ///< how many top agents RUN/top/ holds (thesis 6.4.2: 5; chapter 5: 20)
   bool operator==(const RunConfig&) const = default;

@@ -1,0 +1,236 @@
+// Progress elites (RunConfig::niche, issue 19): an episode's forward progress as the walker's own hull
+// x says, the ranking and the truncation that passes over the elites, checked against independent
+// readings of the rule; runs with them stay deterministic across thread counts and resume.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "test_util.hpp"
+#include "tpg/envs/bipedal/bipedal_walker.hpp"
+#include "tpg/eval/episode.hpp"
+#include "tpg/eval/summary.hpp"
+#include "tpg/evolve/selection.hpp"
+#include "tpg/evolve/trainer.hpp"
+#include "tpg/evolve/variation.hpp"
+#include "tpg/io/files.hpp"
+
+namespace fs = std::filesystem;
+using namespace tpg;
+
+namespace {
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("tpg_test_elites_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+// The hull's x after reset and after each of `n` recorded actions, on a bare walker.
+std::vector<double> hull_x(std::uint64_t seed, const std::vector<double>& actions, std::uint32_t n) {
+  BipedalWalker env;
+  std::vector<double> obs(BipedalWalker::kObsDim);
+  env.reset(seed, obs);
+  std::vector<double> x{env.progress()};
+  for (std::uint32_t t = 0; t < n; ++t) {
+    Action a;
+    a.continuous = std::span<const double>(actions.data() + t * 4, 4);
+    env.step(a, obs);
+    x.push_back(env.progress());
+  }
+  return x;
+}
+
+const char* kWalkerElites = R"(
+algorithm = "tpg"
+action = "program"
+env = "BipedalWalker-v3"
+periodic_inputs = "harness"
+frames = 200
+seed = 6
+N = 16
+G = 4
+e = 2
+rampancy = [2, 1, 2]
+prog_maxInit = 16
+actProg_maxInit = 16
+checkpoint_every = 2
+g_hh = 2
+no_progress_steps = 40
+no_progress_distance = 0.2
+progress_elites = 4
+)";
+
+}  // namespace
+
+TEST(ProgressElites, EpisodeProgressIsTheHullsMoveFromTheHandOver) {
+  const RunConfig cfg = parse_config(
+      "env = \"BipedalWalker-v3\"\naction = \"program\"\nN = 12\nperiodic_inputs = \"harness\"\n", "t.toml");
+  const VariationContext v = make_variation_context(cfg, env_info(cfg.env));
+  Graph g;
+  initial_population(g, v, 5);
+  auto runner = make_runner(cfg.env);
+  std::uint32_t moved = 0;
+  for (TeamId r : g.roots()) {
+    const Policy p = agent_policy(g, r, cfg);
+    EvalJob full;
+    full.env = cfg.env;
+    full.seed = 3;
+    full.max_steps = 250;
+    full.record_actions = true;
+    const EvalResult whole = runner->run(p, full);
+    const std::vector<double> x = hull_x(full.seed, whole.actions, whole.length);
+    EXPECT_EQ(whole.progress, x.back() - x.front());
+    moved += std::fabs(whole.progress) > 0.1;
+    if (whole.length <= 60) continue;
+    // Handed over after 50 recorded steps: only the agent's part counts.
+    EvalJob handed = full;
+    handed.handover_step = 50;
+    handed.prefix_actions.assign(whole.actions.begin(), whole.actions.begin() + 50 * 4);
+    const EvalResult part = runner->run(p, handed);
+    ASSERT_GT(part.length, 50u);
+    const std::vector<double> xh = hull_x(full.seed, part.actions, part.length);
+    EXPECT_EQ(xh[50], x[50]);  // the same prefix
+    EXPECT_EQ(part.progress, xh.back() - xh[50]);
+  }
+  EXPECT_GT(moved, 0u);  // the check saw hulls that moved
+  // Environments without progress() report none.
+  const RunConfig cart = parse_config("env = \"CartPole-v1\"\naction = \"discrete\"\nN = 4\n", "c.toml");
+  Graph gc;
+  initial_population(gc, make_variation_context(cart, env_info(cart.env)), 5);
+  EvalJob j;
+  j.env = cart.env;
+  j.seed = 1;
+  EXPECT_EQ(make_runner(cart.env)->run(agent_policy(gc, gc.roots().front(), cart), j).progress, 0.0);
+}
+
+TEST(ProgressElites, RankByProgressThenUidAndTruncationPassesOverThem) {
+  const RunConfig cfg = parse_config("env = \"BipedalWalker-v3\"\naction = \"program\"\nN = 20\n", "t.toml");
+  const VariationContext v = make_variation_context(cfg, env_info(cfg.env));
+  Graph g;
+  initial_population(g, v, 8);
+  std::vector<TeamId> roots = g.roots();
+  ASSERT_EQ(roots.size(), 20u);
+  // Fitness rises with the index, progress falls (with a tie): the elites are the least fit roots.
+  for (std::size_t i = 0; i < roots.size(); ++i) {
+    Team& T = g.team(roots[i]);
+    T.fitness = static_cast<double>(i);
+    T.progress = i == 1 ? 100.0 : 100.0 - static_cast<double>(i);
+  }
+  g.team(roots[19]).progress.reset();  // no progress: never an elite
+  const std::vector<TeamId> elites = progress_elites(g, 3);
+  // Independent reading: sort by (progress desc, uid asc) over the roots that have both.
+  std::vector<TeamId> expected;
+  for (TeamId r : roots)
+    if (g.team(r).progress) expected.push_back(r);
+  std::stable_sort(expected.begin(), expected.end(), [&](TeamId a, TeamId b) {
+    if (*g.team(a).progress != *g.team(b).progress) return *g.team(a).progress > *g.team(b).progress;
+    return g.team(a).meta.uid < g.team(b).meta.uid;
+  });
+  expected.resize(3);
+  EXPECT_EQ(elites, expected);
+  EXPECT_EQ(progress_elites(g, 50).size(), 19u);
+  EXPECT_TRUE(progress_elites(g, 0).empty());
+  const std::set<std::uint64_t> elite_uids{g.team(elites[0]).meta.uid, g.team(elites[1]).meta.uid,
+                                           g.team(elites[2]).meta.uid};
+  std::map<std::uint64_t, double> fitness_of;
+  for (TeamId r : roots) fitness_of[g.team(r).meta.uid] = *g.team(r).fitness;
+  EXPECT_EQ(truncate_roots(g, 0.5, elites), 10u);  // floor(20 * 0.5), as without elites
+  std::set<std::uint64_t> alive;
+  for (TeamId r : g.roots()) alive.insert(g.team(r).meta.uid);
+  ASSERT_EQ(alive.size(), 10u);
+  for (std::uint64_t u : elite_uids) EXPECT_TRUE(alive.count(u)) << "elite " << u << " deleted";
+  // The other survivors are the 7 fittest non-elites: fitness 13..19.
+  for (const auto& [uid, f] : fitness_of)
+    if (!elite_uids.count(uid)) {
+      EXPECT_EQ(alive.count(uid) == 1, f >= 13.0) << "uid " << uid << " fitness " << f;
+    }
+}
+
+TEST(ProgressElites, RunsAreThreadIndependentResumeAndKeepTheFurthest) {
+  RunConfig cfg = parse_config(kWalkerElites, "test.toml");
+  const fs::path a = fresh_dir("thr1"), b = fresh_dir("thr2"), part = fresh_dir("part");
+  {
+    Trainer t(cfg, a, 1);
+    t.run();
+  }
+  {
+    Trainer t(cfg, b, 2);
+    t.run();
+  }
+  EXPECT_EQ(read_file(a / "champion.json"), read_file(b / "champion.json"));
+  EXPECT_EQ(read_file(a / "checkpoint.json"), read_file(b / "checkpoint.json"));
+  EXPECT_EQ(test::log_without_timing(a / "log.csv"), test::log_without_timing(b / "log.csv"));
+  EXPECT_NE(read_file(a / "checkpoint.json").find("\"progress\""), std::string::npos);
+  EXPECT_NE(read_file(a / "config.toml").find("\nprogress_elites = 4\n"), std::string::npos);
+  const std::uint32_t G = cfg.evo.G;
+  cfg.evo.G = 2;
+  {
+    Trainer t(cfg, part, 2);
+    t.run();
+  }
+  {
+    auto t = Trainer::resume(part, 1);
+    t->set_total_generations(G);
+    t->run();
+  }
+  EXPECT_EQ(read_file(a / "champion.json"), read_file(part / "champion.json"));
+  EXPECT_EQ(read_file(a / "checkpoint.json"), read_file(part / "checkpoint.json"));
+  EXPECT_EQ(test::log_without_timing(a / "log.csv"), test::log_without_timing(part / "log.csv"));
+  for (const fs::path& d : {a, b, part}) fs::remove_all(d);
+
+  // Generation 0 with and without the elites: the same roots play the same episodes (uids and
+  // fitness agree), and as many survive; those that survive only with the elites are among the 4
+  // furthest survivors (the generation's 4 furthest all survive), and those they displaced
+  // were the least fit of the survivors without them.
+  RunConfig on = parse_config(kWalkerElites, "test.toml");
+  on.checkpoint_every = 0;
+  on.evo.g_hh = 0;
+  RunConfig off = on;
+  off.niche.progress_elites = 0;
+  const fs::path don = fresh_dir("on"), doff = fresh_dir("off");
+  Trainer ton(on, don, 2), toff(off, doff, 2);
+  ton.run_generation();
+  toff.run_generation();
+  // Survivors: the teams with a fitness (a child's learner may point at one, so it is not a root now).
+  auto survivors = [](const Graph& g) {
+    std::map<std::uint64_t, const Team*> s;
+    for (TeamId r : g.team_ids())
+      if (g.team(r).fitness) s[g.team(r).meta.uid] = &g.team(r);
+    return s;
+  };
+  const auto s_on = survivors(ton.graph()), s_off = survivors(toff.graph());
+  EXPECT_EQ(s_on.size(), s_off.size());
+  // The 4 furthest survivors (the generation's 4 furthest all survived).
+  std::vector<const Team*> by_progress;
+  for (const auto& [uid, T] : s_on) by_progress.push_back(T);
+  std::sort(by_progress.begin(), by_progress.end(), [](const Team* x, const Team* y) {
+    if (*x->progress != *y->progress) return *x->progress > *y->progress;
+    return x->meta.uid < y->meta.uid;
+  });
+  std::set<std::uint64_t> elite_uids;
+  for (std::size_t i = 0; i < 4 && i < by_progress.size(); ++i) elite_uids.insert(by_progress[i]->meta.uid);
+  double max_lost_fitness = -INFINITY, min_kept_fitness = INFINITY;
+  std::uint32_t gained = 0;
+  for (const auto& [uid, T] : s_on) {
+    ASSERT_TRUE(T->progress.has_value());
+    if (s_off.count(uid)) {
+      EXPECT_EQ(*T->fitness, *s_off.at(uid)->fitness);
+      min_kept_fitness = std::min(min_kept_fitness, *T->fitness);
+    } else {
+      ++gained;
+      EXPECT_TRUE(elite_uids.count(uid)) << "uid " << uid << " survived only with the elites but is not one";
+    }
+  }
+  for (const auto& [uid, T] : s_off) {
+    EXPECT_FALSE(T->progress.has_value());  // kept only with the elites on
+    if (!s_on.count(uid)) max_lost_fitness = std::max(max_lost_fitness, *T->fitness);
+  }
+  EXPECT_GT(gained, 0u) << "the elites changed nothing on this config";
+  EXPECT_LE(max_lost_fitness, min_kept_fitness);
+  fs::remove_all(don);
+  fs::remove_all(doff);
+}
