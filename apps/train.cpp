@@ -111,6 +111,10 @@ int train_on(const TrainArgs& args, std::unique_ptr<tpg::EvaluationBackend> back
     }
   });
   if (tty) fmt::print(stderr, "\n");
+  const std::uint64_t budget = trainer->config().saving.max_env_steps;
+  if (!g_stop && budget != 0 && trainer->generation() < total)
+    fmt::print(stderr, "step budget spent: {} of max_env_steps = {} environment steps after generation {} of {}\n",
+               trainer->env_steps(), budget, trainer->generation(), total);
   if (g_stop)
     fmt::print(stderr, "stopped by signal; checkpoint written, resume with: tpg train --resume {}\n",
                trainer->out_dir().string());

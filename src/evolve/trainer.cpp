@@ -167,6 +167,7 @@ Trainer::Trainer(CheckpointData data, std::filesystem::path out_dir, int threads
       best_ever_(data.best_ever),
       stall_(data.stall),
       hitchhikers_removed_(data.hitchhikers_removed),
+      env_steps_(data.env_steps),
       tpg_generations_(data.tpg_generations),
       sbb_(std::move(data.sbb)),
       memory_chains_(std::move(data.memory_chains)) {
@@ -505,6 +506,7 @@ GenerationStats Trainer::run_generation() {
   st.teams = static_cast<std::uint32_t>(graph_.num_teams());
   st.learners = static_cast<std::uint32_t>(graph_.num_learners());
   count_sbb_material(st);
+  env_steps_ += st.env_steps;
   ++generation_;
   st.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   st.cpu_s = cpu_seconds() - cpu0;
@@ -714,7 +716,8 @@ void Trainer::count_sbb_material(GenerationStats& st) const {
 }
 
 void Trainer::run(const std::atomic<bool>* stop, const std::function<void(const GenerationStats&)>& progress) {
-  while (generation_ < config_.evo.G) {
+  const std::uint64_t budget = config_.saving.max_env_steps;
+  while (generation_ < config_.evo.G && !(budget != 0 && env_steps_ >= budget)) {
     if (stop && stop->load()) break;
     const GenerationStats st = run_generation();
     if (progress) progress(st);
@@ -748,6 +751,7 @@ CheckpointData Trainer::checkpoint_data() const {
   c.best_ever = best_ever_;
   c.stall = stall_;
   c.hitchhikers_removed = hitchhikers_removed_;
+  c.env_steps = env_steps_;
   c.tpg_generations = tpg_generations_;
   c.sbb = sbb_;
   c.memory_chains = memory_chains_;

@@ -91,6 +91,7 @@ constexpr std::string_view kKeys[] = {"profile",
                                       "no_progress_reward",
                                       "racing_episodes",
                                       "progress_elites",
+                                      "max_env_steps",
                                       "tau",
                                       "R",
                                       "curriculum_missing",
@@ -329,6 +330,7 @@ class Reader {
     get_double("no_progress_reward", sv.no_progress_reward, "a finite number in [-1e6, 1e6]",
                [](double v) { return v >= -1e6 && v <= 1e6; });
     get_u32("racing_episodes", sv.racing_episodes, 0, "0 (off) or an integer in [1, e - 1]");
+    read_step_budget(sv.max_env_steps);
     get_u32("progress_elites", c.niche.progress_elites, 0, "0 (off) or an integer in [1, N - floor(N * gap)]");
     get_u32("top_k", c.top_k, 1, "an integer in [1, 1000] (the top agents written to RUN/top/)", 1000);
 
@@ -447,6 +449,16 @@ class Reader {
     if (!n) return;
     if (!n->is_boolean()) wrong_type(key, *n, "a boolean (true or false)");
     out = n->as_boolean()->get();
+  }
+
+  void read_step_budget(std::uint64_t& out) const {
+    const std::string expect = "0 (off) or an integer in [1, 1e15] (environment steps)";
+    const toml::node* n = find("max_env_steps");
+    if (!n) return;
+    if (!n->is_integer()) wrong_type("max_env_steps", *n, expect);
+    const std::int64_t v = n->as_integer()->get();
+    if (v < 0 || v > 1'000'000'000'000'000) out_of_range("max_env_steps", render(*n), expect);
+    out = static_cast<std::uint64_t>(v);
   }
 
   void read_seed(std::uint64_t& out) const {
@@ -908,6 +920,7 @@ std::string to_toml(const RunConfig& c) {
     if (sv.no_progress_steps) line("no_progress_distance", d(sv.no_progress_distance));
     if (sv.no_progress_reward != 0) line("no_progress_reward", d(sv.no_progress_reward));
     line("racing_episodes", u(sv.racing_episodes));
+    if (sv.max_env_steps != 0) line("max_env_steps", u(sv.max_env_steps));
   }
 
   if (c.niche.on()) {

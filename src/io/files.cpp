@@ -779,6 +779,8 @@ std::string checkpoint_json(const CheckpointData& c) {
   // RNG state a run carries between generations is its seed; recorded here for the reader.
   doc["rng"] = {{"scheme", "numpy-pcg64-seedsequence-keyed-v1"}, {"run_seed", c.config.seed}};
   doc["tpg_generations"] = c.tpg_generations;
+  // Runs with a step budget only (what the budget counts), so other runs' files stay as they were.
+  if (c.config.saving.max_env_steps != 0) doc["env_steps"] = c.env_steps;
   doc["sbb"] = {{"phase", c.sbb.phase},
                 {"active", c.sbb.active},
                 {"generation", c.sbb.generation},
@@ -809,6 +811,7 @@ CheckpointData parse_checkpoint(const std::string& text, const std::string& file
   graph_from(d, c.graph, c.config.algorithm == Algorithm::kGp, false);
   c.graph.set_uid_counter(d.at("uid_counter").u64());
   c.tpg_generations = d.at("tpg_generations").u32(0, c.generation);
+  if (c.config.saving.max_env_steps != 0) c.env_steps = d.at("env_steps").u64();
   const Field sbb = d.at("sbb");
   c.sbb.phase = sbb.at("phase").u32(0, c.generation);
   c.sbb.active = sbb.at("active").boolean();

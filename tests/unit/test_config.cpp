@@ -370,10 +370,10 @@ TEST(Config, ToTomlWritesEveryKeyOnce) {
   // The step-saving keys need an environment with progress and no memory: checked below.
   // So do the progress elites.
   const std::vector<std::string> saving_keys{"no_progress_steps", "no_progress_distance", "no_progress_reward",
-                                             "racing_episodes", "progress_elites"};
+                                             "racing_episodes", "progress_elites", "max_env_steps"};
   const std::string saving = tpg::to_toml(
       parse("env = \"BipedalWalker-v3\"\ne = 3\nno_progress_steps = 50\nno_progress_distance = 0.25\n"
-            "no_progress_reward = -100\nracing_episodes = 1\nprogress_elites = 2"));
+            "no_progress_reward = -100\nracing_episodes = 1\nprogress_elites = 2\nmax_env_steps = 1000"));
   for (const std::string& key : saving_keys) {
     const std::string pattern = "\n" + key + " = ";
     const auto first = saving.find(pattern);
@@ -435,6 +435,7 @@ reevaluate_survivors = true
   configs.push_back(parse("env = \"BipedalWalkerHardcore-v3\"\nno_progress_steps = 7\nracing_episodes = 4"));
   configs.push_back(parse("env = \"BipedalWalker-v3\"\nno_progress_steps = 9\nno_progress_reward = -0.1"));
   configs.push_back(parse("env = \"BipedalWalker-v3\"\nN = 10\nprogress_elites = 5"));
+  configs.push_back(parse("max_env_steps = 1000000000000000"));
   for (const RunConfig& c : configs) {
     const std::string text = tpg::to_toml(c);
     EXPECT_EQ(parse_config(text, "round-trip.toml"), c) << text;
@@ -676,6 +677,12 @@ TEST(Config, StepSavingOptions) {
                "[-1e6, 1e6]");
   EXPECT_ERROR("env = \"BipedalWalker-v3\"\nno_progress_steps = 10\nno_progress_reward = nan", "'no_progress_reward'",
                "a finite number");
+  EXPECT_EQ(parse("max_env_steps = 16000000").saving.max_env_steps, 16'000'000u);
+  EXPECT_TRUE(parse("max_env_steps = 5").saving.on());  // its runs log env_steps
+  EXPECT_EQ(tpg::to_toml(parse("")).find("max_env_steps"), std::string::npos);
+  EXPECT_ERROR("max_env_steps = -1", "configs/x.toml", "'max_env_steps'", "[1, 1e15]");
+  EXPECT_ERROR("max_env_steps = 1000000000000001", "'max_env_steps'", "[1, 1e15]");
+  EXPECT_ERROR("max_env_steps = 1.5", "'max_env_steps'", "wrong type");
   EXPECT_ERROR("e = 3\nracing_episodes = 3", "'racing_episodes'", "[1, e - 1] (e = 3)");
   EXPECT_ERROR("e = 1\nracing_episodes = 1", "'racing_episodes'", "(e = 1)");
   EXPECT_ERROR("e = 3\nracing_episodes = 1\nops = \"memory\"", "'racing_episodes' = 1", "indexed memory");

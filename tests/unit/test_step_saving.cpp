@@ -277,3 +277,60 @@ TEST(StepSaving, RacedOutAgentsNeverSurviveAndTheRestPlayEveryEpisode) {
   EXPECT_GT(raced_out, 0u);
   fs::remove_all(dir);
 }
+
+TEST(StepSaving, StepBudgetStopsAfterTheGenerationThatSpendsItAndResumes) {
+  RunConfig cfg = parse_config(kWalkerTpgr, "test.toml");
+  cfg.evo.G = 6;
+  const fs::path free_run = fresh_dir("free");
+  run_to_end(cfg, free_run, 2);
+  std::vector<std::uint64_t> steps;
+  for (const std::string& s : log_column(free_run / "log.csv", "env_steps")) steps.push_back(std::stoull(s));
+  ASSERT_EQ(steps.size(), 6u);
+  const std::uint64_t three = steps[0] + steps[1] + steps[2];
+  const std::vector<std::string> free_rows = [&] {
+    std::vector<std::string> rows;
+    std::stringstream ss(test::log_without_timing(free_run / "log.csv"));
+    for (std::string line; std::getline(ss, line);) rows.push_back(line);
+    return rows;
+  }();
+  // A budget of exactly three generations' steps stops after the third; one step more, after the fourth.
+  for (const auto& [budget, rows] : {std::pair{three, 3u}, std::pair{three + 1, 4u}}) {
+    RunConfig b = cfg;
+    b.evo.G = 50;
+    b.saving.max_env_steps = budget;
+    const fs::path dir = fresh_dir("budget");
+    run_to_end(b, dir, 1);
+    const std::vector<std::string> col = log_column(dir / "log.csv", "env_steps");
+    ASSERT_EQ(col.size(), rows) << "budget " << budget;
+    // The generations it ran are the free run's (the budget changes only where training stops).
+    std::stringstream ss(test::log_without_timing(dir / "log.csv"));
+    std::vector<std::string> got;
+    for (std::string line; std::getline(ss, line);) got.push_back(line);
+    ASSERT_EQ(got.size(), free_rows.size() - (6 - rows));
+    for (std::size_t i = 0; i < got.size(); ++i) EXPECT_EQ(got[i], free_rows[i]) << "line " << i;
+    const std::string ck = read_file(dir / "checkpoint.json");
+    EXPECT_NE(ck.find("\"env_steps\": " + std::to_string(three + (rows == 4 ? steps[3] : 0))), std::string::npos);
+    EXPECT_NE(read_file(dir / "config.toml").find("\nmax_env_steps = " + std::to_string(budget) + "\n"),
+              std::string::npos);
+    // Stopped after two generations and resumed: the same run.
+    if (rows == 4) {
+      RunConfig part = b;
+      part.evo.G = 2;
+      const fs::path p = fresh_dir("budget_part");
+      run_to_end(part, p, 2);
+      {
+        auto t = Trainer::resume(p, 1);
+        t->set_total_generations(50);
+        t->run();
+      }
+      EXPECT_EQ(read_file(dir / "champion.json"), read_file(p / "champion.json"));
+      EXPECT_EQ(read_file(dir / "checkpoint.json"), read_file(p / "checkpoint.json"));
+      EXPECT_EQ(test::log_without_timing(dir / "log.csv"), test::log_without_timing(p / "log.csv"));
+      fs::remove_all(p);
+    }
+    fs::remove_all(dir);
+  }
+  // Without a budget the checkpoint has no env_steps (other runs keep their files).
+  EXPECT_EQ(read_file(free_run / "checkpoint.json").find("\"env_steps\""), std::string::npos);
+  fs::remove_all(free_run);
+}

@@ -60,7 +60,8 @@ class Trainer {
   /// Resumes the run in `out_dir` from its checkpoint.
   static std::unique_ptr<Trainer> resume(const std::filesystem::path& out_dir, int threads);
 
-  /// Runs generations until `config.evo.G` have run or `stop` becomes true (then checkpoints).
+  /// Runs generations until `config.evo.G` have run, the step budget (StepSavingConfig::max_env_steps)
+  /// is spent, or `stop` becomes true (then checkpoints).
   void run(const std::atomic<bool>* stop = nullptr, const std::function<void(const GenerationStats&)>& progress = {});
   /// One generation; returns its statistics (also appended to log.csv).
   GenerationStats run_generation();
@@ -71,6 +72,7 @@ class Trainer {
   const Graph& graph() const { return graph_; }
   Graph& graph() { return graph_; }
   std::uint32_t generation() const { return generation_; }
+  std::uint64_t env_steps() const { return env_steps_; }  ///< steps played so far (with a step budget)
   /// Best root by training fitness (ties: older first).
   TeamId champion() const;
   const EnvInfo& env() const { return env_; }
@@ -143,6 +145,7 @@ class Trainer {
   double best_ever_;
   std::uint32_t stall_ = 0;
   std::uint64_t hitchhikers_removed_ = 0;
+  std::uint64_t env_steps_ = 0;  ///< steps played so far (for StepSavingConfig::max_env_steps)
   std::uint32_t tpg_generations_ = 0;
   VariationContext sbb_variation_;  ///< the TPGr parameters with act_atom = 1 (section 5)
   SbbPhase sbb_;

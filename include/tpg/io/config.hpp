@@ -113,7 +113,12 @@ struct StepSavingConfig {
   /// at least the worst surviving root's fitness play the rest (the others keep that mean, which
   /// cannot survive). 0 = off; else in [1, e - 1]. Not with a curriculum or the indexed memory.
   std::uint32_t racing_episodes = 0;
-  bool on() const { return no_progress_steps != 0 || racing_episodes != 0; }
+  /// A step budget: training stops after the first generation whose end brings the run's environment
+  /// steps (log.csv env_steps, summed) to at least max_env_steps, or at G, whichever comes first, so a
+  /// run that has found walkers (long episodes) does fewer generations than one whose agents stand.
+  /// The steps are the run's own, so where it stops is the same for every thread count. 0 = off.
+  std::uint64_t max_env_steps = 0;
+  bool on() const { return no_progress_steps != 0 || racing_episodes != 0 || max_env_steps != 0; }
   bool operator==(const StepSavingConfig&) const = default;
 };
 

@@ -58,6 +58,7 @@ struct CheckpointData {
   std::uint32_t stall = 0;       ///< generations without improvement of best_ever
   std::uint64_t hitchhikers_removed = 0;
   std::uint32_t tpg_generations = 0;  ///< generations that evolved the TPG population (not SBBr phases)
+  std::uint64_t env_steps = 0;        ///< steps played so far; kept only with a step budget (max_env_steps)
   SbbPhase sbb;
   /// memory_scope = "population": the cells of each chain's memory (tpg-semantics.md section 7).
   std::vector<std::vector<double>> memory_chains;
