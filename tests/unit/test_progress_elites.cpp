@@ -9,6 +9,7 @@
 #include <map>
 #include <set>
 
+#include "run_checks.hpp"
 #include "test_util.hpp"
 #include "tpg/envs/bipedal/bipedal_walker.hpp"
 #include "tpg/eval/episode.hpp"
@@ -22,27 +23,6 @@ namespace fs = std::filesystem;
 using namespace tpg;
 
 namespace {
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("tpg_test_elites_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  return d;
-}
-
-// The hull's x after reset and after each of `n` recorded actions, on a bare walker.
-std::vector<double> hull_x(std::uint64_t seed, const std::vector<double>& actions, std::uint32_t n) {
-  BipedalWalker env;
-  std::vector<double> obs(BipedalWalker::kObsDim);
-  env.reset(seed, obs);
-  std::vector<double> x{env.progress()};
-  for (std::uint32_t t = 0; t < n; ++t) {
-    Action a;
-    a.continuous = std::span<const double>(actions.data() + t * 4, 4);
-    env.step(a, obs);
-    x.push_back(env.progress());
-  }
-  return x;
-}
 
 const char* kWalkerElites = R"(
 algorithm = "tpg"
@@ -82,7 +62,7 @@ TEST(ProgressElites, EpisodeProgressIsTheHullsMoveFromTheHandOver) {
     full.max_steps = 250;
     full.record_actions = true;
     const EvalResult whole = runner->run(p, full);
-    const std::vector<double> x = hull_x(full.seed, whole.actions, whole.length);
+    const std::vector<double> x = test::walker_hull_x(full.seed, whole.actions, whole.length);
     EXPECT_EQ(whole.progress, x.back() - x.front());
     moved += std::fabs(whole.progress) > 0.1;
     if (whole.length <= 60) continue;
@@ -92,7 +72,7 @@ TEST(ProgressElites, EpisodeProgressIsTheHullsMoveFromTheHandOver) {
     handed.prefix_actions.assign(whole.actions.begin(), whole.actions.begin() + 50 * 4);
     const EvalResult part = runner->run(p, handed);
     ASSERT_GT(part.length, 50u);
-    const std::vector<double> xh = hull_x(full.seed, part.actions, part.length);
+    const std::vector<double> xh = test::walker_hull_x(full.seed, part.actions, part.length);
     EXPECT_EQ(xh[50], x[50]);  // the same prefix
     EXPECT_EQ(part.progress, xh.back() - xh[50]);
   }
@@ -151,36 +131,10 @@ TEST(ProgressElites, RankByProgressThenUidAndTruncationPassesOverThem) {
 }
 
 TEST(ProgressElites, RunsAreThreadIndependentResumeAndKeepTheFurthest) {
-  RunConfig cfg = parse_config(kWalkerElites, "test.toml");
-  const fs::path a = fresh_dir("thr1"), b = fresh_dir("thr2"), part = fresh_dir("part");
-  {
-    Trainer t(cfg, a, 1);
-    t.run();
-  }
-  {
-    Trainer t(cfg, b, 2);
-    t.run();
-  }
-  EXPECT_EQ(read_file(a / "champion.json"), read_file(b / "champion.json"));
-  EXPECT_EQ(read_file(a / "checkpoint.json"), read_file(b / "checkpoint.json"));
-  EXPECT_EQ(test::log_without_timing(a / "log.csv"), test::log_without_timing(b / "log.csv"));
-  EXPECT_NE(read_file(a / "checkpoint.json").find("\"progress\""), std::string::npos);
-  EXPECT_NE(read_file(a / "config.toml").find("\nprogress_elites = 4\n"), std::string::npos);
-  const std::uint32_t G = cfg.evo.G;
-  cfg.evo.G = 2;
-  {
-    Trainer t(cfg, part, 2);
-    t.run();
-  }
-  {
-    auto t = Trainer::resume(part, 1);
-    t->set_total_generations(G);
-    t->run();
-  }
-  EXPECT_EQ(read_file(a / "champion.json"), read_file(part / "champion.json"));
-  EXPECT_EQ(read_file(a / "checkpoint.json"), read_file(part / "checkpoint.json"));
-  EXPECT_EQ(test::log_without_timing(a / "log.csv"), test::log_without_timing(part / "log.csv"));
-  for (const fs::path& d : {a, b, part}) fs::remove_all(d);
+  test::expect_thread_and_resume_identical(parse_config(kWalkerElites, "test.toml"), "elites", [](const fs::path& a) {
+    EXPECT_NE(read_file(a / "checkpoint.json").find("\"progress\""), std::string::npos);
+    EXPECT_NE(read_file(a / "config.toml").find("\nprogress_elites = 4\n"), std::string::npos);
+  });
 
   // Generation 0 with and without the elites: the same roots play the same episodes (uids and
   // fitness agree), and as many survive; those that survive only with the elites are among the 4
@@ -191,7 +145,7 @@ TEST(ProgressElites, RunsAreThreadIndependentResumeAndKeepTheFurthest) {
   on.evo.g_hh = 0;
   RunConfig off = on;
   off.niche.progress_elites = 0;
-  const fs::path don = fresh_dir("on"), doff = fresh_dir("off");
+  const fs::path don = test::fresh_dir("elites", "on"), doff = test::fresh_dir("elites", "off");
   Trainer ton(on, don, 2), toff(off, doff, 2);
   ton.run_generation();
   toff.run_generation();

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "run_checks.hpp"
 #include "test_util.hpp"
 #include "tpg/envs/bipedal/bipedal_walker.hpp"
 #include "tpg/eval/episode.hpp"
@@ -18,12 +19,6 @@ namespace fs = std::filesystem;
 using namespace tpg;
 
 namespace {
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("tpg_test_saving_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  return d;
-}
 
 // The step at which the rule "the hull has not moved forward by d in k steps" ends an episode whose
 // hull x after reset is x[0] and after step t is x[t], or 0 if it never does within x's steps.
@@ -87,16 +82,7 @@ TEST(NoProgress, EndsEpisodesExactlyWhereTheRuleSaysAndKeepsTheirPrefix) {
       full.record_actions = true;
       const EvalResult whole = runner->run(p, full);
       // The hull's x over the whole episode, replayed from its actions on a bare walker.
-      BipedalWalker env;
-      std::vector<double> obs(BipedalWalker::kObsDim);
-      env.reset(full.seed, obs);
-      std::vector<double> x{env.progress()};
-      for (std::uint32_t t = 0; t < whole.length; ++t) {
-        Action a;
-        a.continuous = std::span<const double>(whole.actions.data() + t * 4, 4);
-        env.step(a, obs);
-        x.push_back(env.progress());
-      }
+      const std::vector<double> x = test::walker_hull_x(full.seed, whole.actions, whole.length);
       EvalJob cut = full;
       cut.progress_steps = k;
       cut.progress_distance = d;
@@ -204,30 +190,13 @@ void run_to_end(const RunConfig& cfg, const fs::path& dir, int threads) {
 
 TEST(StepSaving, RunsAreThreadIndependentAndResumeByteIdentically) {
   for (const char* text : {kWalkerTpgr, kCartPoleRacing}) {
-    RunConfig cfg = parse_config(text, "test.toml");
-    const fs::path a = fresh_dir("thr1"), b = fresh_dir("thr2"), part = fresh_dir("part");
-    run_to_end(cfg, a, 1);
-    run_to_end(cfg, b, 2);
-    EXPECT_EQ(read_file(a / "champion.json"), read_file(b / "champion.json"));
-    EXPECT_EQ(read_file(a / "checkpoint.json"), read_file(b / "checkpoint.json"));
-    EXPECT_EQ(test::log_without_timing(a / "log.csv"), test::log_without_timing(b / "log.csv"));
-    EXPECT_EQ(read_file(a / "config.toml"), read_file(b / "config.toml"));
-    const std::string log = read_file(a / "log.csv");
-    EXPECT_EQ(log.rfind("# tpg log.csv schema 4\n", 0), 0u) << log;
-    EXPECT_EQ(log_column(a / "log.csv", "env_steps").size(), cfg.evo.G);
-    EXPECT_EQ(parse_config(read_file(a / "config.toml"), "config.toml"), cfg);
-    const std::uint32_t G = cfg.evo.G;
-    cfg.evo.G = 2;
-    run_to_end(cfg, part, 2);
-    {
-      auto t = Trainer::resume(part, 1);
-      t->set_total_generations(G);
-      t->run();
-    }
-    EXPECT_EQ(read_file(a / "champion.json"), read_file(part / "champion.json"));
-    EXPECT_EQ(read_file(a / "checkpoint.json"), read_file(part / "checkpoint.json"));
-    EXPECT_EQ(test::log_without_timing(a / "log.csv"), test::log_without_timing(part / "log.csv"));
-    for (const fs::path& d : {a, b, part}) fs::remove_all(d);
+    const RunConfig cfg = parse_config(text, "test.toml");
+    test::expect_thread_and_resume_identical(cfg, "saving", [&](const fs::path& a) {
+      const std::string log = read_file(a / "log.csv");
+      EXPECT_EQ(log.rfind("# tpg log.csv schema 4\n", 0), 0u) << log;
+      EXPECT_EQ(log_column(a / "log.csv", "env_steps").size(), cfg.evo.G);
+      EXPECT_EQ(parse_config(read_file(a / "config.toml"), "config.toml"), cfg);
+    });
   }
 }
 
@@ -235,7 +204,7 @@ TEST(StepSaving, NoProgressSpendsFewerStepsAndTheLogCountsThem) {
   RunConfig cfg = parse_config(kWalkerTpgr, "test.toml");
   cfg.checkpoint_every = 0;
   cfg.evo.g_hh = 0;
-  const fs::path dir = fresh_dir("steps");
+  const fs::path dir = test::fresh_dir("saving", "steps");
   Trainer t(cfg, dir, 2);
   const GenerationStats st = t.run_generation();
   // Generation 0: every root played e episodes, then the champion's traced episode (whole).
@@ -257,7 +226,7 @@ TEST(StepSaving, NoProgressSpendsFewerStepsAndTheLogCountsThem) {
 TEST(StepSaving, RacedOutAgentsNeverSurviveAndTheRestPlayEveryEpisode) {
   RunConfig cfg = parse_config(kCartPoleRacing, "test.toml");
   cfg.checkpoint_every = 0;
-  const fs::path dir = fresh_dir("racing");
+  const fs::path dir = test::fresh_dir("saving", "racing");
   Trainer t(cfg, dir, 2);
   std::uint32_t raced_out = 0;
   for (std::uint32_t g = 0; g < cfg.evo.G; ++g) {
@@ -281,7 +250,7 @@ TEST(StepSaving, RacedOutAgentsNeverSurviveAndTheRestPlayEveryEpisode) {
 TEST(StepSaving, StepBudgetStopsAfterTheGenerationThatSpendsItAndResumes) {
   RunConfig cfg = parse_config(kWalkerTpgr, "test.toml");
   cfg.evo.G = 6;
-  const fs::path free_run = fresh_dir("free");
+  const fs::path free_run = test::fresh_dir("saving", "free");
   run_to_end(cfg, free_run, 2);
   std::vector<std::uint64_t> steps;
   for (const std::string& s : log_column(free_run / "log.csv", "env_steps")) steps.push_back(std::stoull(s));
@@ -298,7 +267,7 @@ TEST(StepSaving, StepBudgetStopsAfterTheGenerationThatSpendsItAndResumes) {
     RunConfig b = cfg;
     b.evo.G = 50;
     b.saving.max_env_steps = budget;
-    const fs::path dir = fresh_dir("budget");
+    const fs::path dir = test::fresh_dir("saving", "budget");
     run_to_end(b, dir, 1);
     const std::vector<std::string> col = log_column(dir / "log.csv", "env_steps");
     ASSERT_EQ(col.size(), rows) << "budget " << budget;
@@ -316,7 +285,7 @@ TEST(StepSaving, StepBudgetStopsAfterTheGenerationThatSpendsItAndResumes) {
     if (rows == 4) {
       RunConfig part = b;
       part.evo.G = 2;
-      const fs::path p = fresh_dir("budget_part");
+      const fs::path p = test::fresh_dir("saving", "budget_part");
       run_to_end(part, p, 2);
       {
         auto t = Trainer::resume(p, 1);
