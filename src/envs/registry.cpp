@@ -122,6 +122,14 @@ bool env_reports_progress(const std::string& id) {
   return false;
 }
 
+bool env_reports_falls(const std::string& id) {
+#define TPG_FALLS_CASE(T) \
+  if (id == T::kId) return ReportsFalls<T>;
+  TPG_FOR_EACH_ENV(TPG_FALLS_CASE)
+#undef TPG_FALLS_CASE
+  return false;
+}
+
 std::unique_ptr<Env> make_env(const EnvSpec& spec) {
   if (is_external_env_id(spec.id)) {
     ExternalEnvFactory make;

@@ -162,6 +162,7 @@ void put_result(Writer& w, const EvalResult& res) {
   w.put<std::uint8_t>(res.truncated ? 1 : 0);
   w.put(res.decisions);
   w.put(res.progress);
+  w.put<std::uint8_t>(res.fell ? 1 : 0);
   w.put_vector(res.actions);
   w.put_vector(res.visited);
   w.put<std::uint64_t>(res.won.size());
@@ -180,6 +181,7 @@ EvalResult get_result(Reader& r) {
   res.truncated = r.get<std::uint8_t>() != 0;
   res.decisions = r.get<std::uint64_t>();
   res.progress = r.get<double>();
+  res.fell = r.get<std::uint8_t>() != 0;
   res.actions = r.get_vector<double>();
   res.visited = r.get_vector<std::uint32_t>();
   const std::uint64_t n = r.get<std::uint64_t>();

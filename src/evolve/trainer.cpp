@@ -366,7 +366,8 @@ void Trainer::evaluate(Graph& g, const std::vector<TeamId>& agents, const std::v
       const EvalResult& r = results[std::size_t{a} * e + k];
       T.episodes.push_back(EpisodeRecord{slots[k].task, slots[k].seed, r.episode_return, r.length});
       f += r.episode_return;
-      x += r.progress;
+      // With no_falls, an episode that ended in a fall moved the agent nowhere worth keeping.
+      x += config_.niche.progress_elites_no_falls && r.fell ? 0.0 : r.progress;
     }
     T.fitness = f / played[a];
     if (config_.niche.on()) T.progress = x / played[a];

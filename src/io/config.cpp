@@ -91,6 +91,7 @@ constexpr std::string_view kKeys[] = {"profile",
                                       "no_progress_reward",
                                       "racing_episodes",
                                       "progress_elites",
+                                      "progress_elites_no_falls",
                                       "max_env_steps",
                                       "tau",
                                       "R",
@@ -332,6 +333,7 @@ class Reader {
     get_u32("racing_episodes", sv.racing_episodes, 0, "0 (off) or an integer in [1, e - 1]");
     read_step_budget(sv.max_env_steps);
     get_u32("progress_elites", c.niche.progress_elites, 0, "0 (off) or an integer in [1, N - floor(N * gap)]");
+    get_bool("progress_elites_no_falls", c.niche.progress_elites_no_falls);
     get_u32("top_k", c.top_k, 1, "an integer in [1, 1000] (the top agents written to RUN/top/)", 1000);
 
     check_relations(c);
@@ -705,6 +707,17 @@ class Reader {
                            "not (those that do: BipedalWalker-v3, BipedalWalkerHardcore-v3)",
                            c.niche.progress_elites, e.id));
     }
+    if (c.niche.progress_elites_no_falls) {
+      if (c.niche.progress_elites == 0)
+        fail("key 'progress_elites_no_falls' = true needs progress_elites >= 1 (it changes what the progress "
+             "elites count)");
+      const std::vector<EnvSpec> envs = c.curriculum.on() ? c.curriculum.tasks : std::vector<EnvSpec>{c.env};
+      for (const EnvSpec& e : envs)
+        if (!env_reports_falls(e.id))
+          fail(fmt::format("key 'progress_elites_no_falls' = true needs an environment that reports falls; \"{}\" "
+                           "does not (those that do: BipedalWalker-v3, BipedalWalkerHardcore-v3)",
+                           e.id));
+    }
     if (sv.racing_episodes != 0) {
       const std::string v = std::to_string(sv.racing_episodes);
       if (sv.racing_episodes >= p.e)
@@ -926,6 +939,7 @@ std::string to_toml(const RunConfig& c) {
   if (c.niche.on()) {
     out += "\n# Progress elites (opt-in; they change results): the furthest-moving roots survive truncation\n";
     line("progress_elites", u(c.niche.progress_elites));
+    if (c.niche.progress_elites_no_falls) line("progress_elites_no_falls", "true");
   }
 
   if (c.curriculum.on()) {

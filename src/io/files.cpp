@@ -508,6 +508,7 @@ std::string eval_result_json(const EvalResult& r) {
               {"actions", actions}};
   // Only environments that report progress have it, so other results stay as they were.
   if (r.progress != 0) doc["progress"] = number(r.progress);
+  if (r.fell) doc["fell"] = true;
   return doc.dump();
 }
 
@@ -523,6 +524,7 @@ EvalResult eval_result_from_json(const std::string& text) {
   r.truncated = f.at("truncated").boolean();
   r.decisions = f.at("decisions").u64();
   if (f.has("progress")) r.progress = f.at("progress").number();
+  if (f.has("fell")) r.fell = f.at("fell").boolean();
   const Field actions = f.at("actions");
   const std::size_t n = actions.array("an array of numbers");
   for (std::size_t i = 0; i < n; ++i) r.actions.push_back(actions[i].number());

@@ -18,8 +18,10 @@
 namespace tpg::test {
 
 /// The hull's x after reset and after each of the first `n` recorded actions, on a bare walker: an
-/// independent reading of the progress the engine reports.
-inline std::vector<double> walker_hull_x(std::uint64_t seed, const std::vector<double>& actions, std::uint32_t n) {
+/// independent reading of the progress the engine reports. `last` (if given) receives the last step's
+/// result.
+inline std::vector<double> walker_hull_x(std::uint64_t seed, const std::vector<double>& actions, std::uint32_t n,
+                                         StepResult* last = nullptr) {
   BipedalWalker env;
   std::vector<double> obs(BipedalWalker::kObsDim);
   env.reset(seed, obs);
@@ -27,7 +29,8 @@ inline std::vector<double> walker_hull_x(std::uint64_t seed, const std::vector<d
   for (std::uint32_t t = 0; t < n; ++t) {
     Action a;
     a.continuous = std::span<const double>(actions.data() + t * 4, 4);
-    env.step(a, obs);
+    const StepResult s = env.step(a, obs);
+    if (last) *last = s;
     x.push_back(env.progress());
   }
   return x;

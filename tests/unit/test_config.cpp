@@ -370,10 +370,12 @@ TEST(Config, ToTomlWritesEveryKeyOnce) {
   // The step-saving keys need an environment with progress and no memory: checked below.
   // So do the progress elites.
   const std::vector<std::string> saving_keys{"no_progress_steps", "no_progress_distance", "no_progress_reward",
-                                             "racing_episodes", "progress_elites", "max_env_steps"};
+                                             "racing_episodes", "progress_elites", "progress_elites_no_falls",
+                                             "max_env_steps"};
   const std::string saving = tpg::to_toml(
       parse("env = \"BipedalWalker-v3\"\ne = 3\nno_progress_steps = 50\nno_progress_distance = 0.25\n"
-            "no_progress_reward = -100\nracing_episodes = 1\nprogress_elites = 2\nmax_env_steps = 1000"));
+            "no_progress_reward = -100\nracing_episodes = 1\nprogress_elites = 2\nprogress_elites_no_falls = true\n"
+            "max_env_steps = 1000"));
   for (const std::string& key : saving_keys) {
     const std::string pattern = "\n" + key + " = ";
     const auto first = saving.find(pattern);
@@ -435,6 +437,7 @@ reevaluate_survivors = true
   configs.push_back(parse("env = \"BipedalWalkerHardcore-v3\"\nno_progress_steps = 7\nracing_episodes = 4"));
   configs.push_back(parse("env = \"BipedalWalker-v3\"\nno_progress_steps = 9\nno_progress_reward = -0.1"));
   configs.push_back(parse("env = \"BipedalWalker-v3\"\nN = 10\nprogress_elites = 5"));
+  configs.push_back(parse("env = \"BipedalWalkerHardcore-v3\"\nN = 10\nprogress_elites = 1\nprogress_elites_no_falls = true"));
   configs.push_back(parse("max_env_steps = 1000000000000000"));
   for (const RunConfig& c : configs) {
     const std::string text = tpg::to_toml(c);
@@ -649,6 +652,19 @@ TEST(Config, ProgressElites) {
   EXPECT_ERROR("env = \"CartPole-v1\"\nprogress_elites = 3", "'progress_elites' = 3", "\"CartPole-v1\" does not",
                "BipedalWalker-v3");
   EXPECT_ERROR("env = \"BipedalWalker-v3\"\nprogress_elites = -1", "'progress_elites'", "0 (off)");
+  // no_falls: written only when true; needs the elites, and an environment that says what a fall is.
+  EXPECT_FALSE(c.niche.progress_elites_no_falls);
+  EXPECT_EQ(tpg::to_toml(c).find("progress_elites_no_falls"), std::string::npos);
+  const RunConfig nf = parse("env = \"BipedalWalker-v3\"\nprogress_elites = 3\nprogress_elites_no_falls = true");
+  EXPECT_TRUE(nf.niche.progress_elites_no_falls);
+  EXPECT_NE(tpg::to_toml(nf).find("\nprogress_elites_no_falls = true\n"), std::string::npos);
+  EXPECT_EQ(parse(tpg::to_toml(nf)), nf);
+  EXPECT_FALSE(parse("env = \"BipedalWalker-v3\"\nprogress_elites = 3\nprogress_elites_no_falls = false")
+                   .niche.progress_elites_no_falls);
+  EXPECT_ERROR("env = \"BipedalWalker-v3\"\nprogress_elites_no_falls = true", "'progress_elites_no_falls'",
+               "needs progress_elites >= 1");
+  EXPECT_ERROR("env = \"BipedalWalker-v3\"\nprogress_elites = 3\nprogress_elites_no_falls = 1",
+               "'progress_elites_no_falls'", "a boolean");
 }
 
 TEST(Config, StepSavingOptions) {

@@ -302,6 +302,9 @@ TEST(EvalJobSchema, JsonRoundTripIsExact) {
   EXPECT_EQ(eval_result_json(r).find("progress"), std::string::npos);  // written only when non-zero
   r.progress = 2.0 / 3.0;
   EXPECT_EQ(eval_result_from_json(eval_result_json(r)), r);
+  EXPECT_EQ(eval_result_json(r).find("fell"), std::string::npos);  // written only when true
+  r.fell = true;
+  EXPECT_EQ(eval_result_from_json(eval_result_json(r)), r);
   EXPECT_THROW(eval_job_from_json("{\"job_id\": 1}"), FileError);
 }
 

@@ -53,7 +53,7 @@ TEST(ProgressElites, EpisodeProgressIsTheHullsMoveFromTheHandOver) {
   Graph g;
   initial_population(g, v, 5);
   auto runner = make_runner(cfg.env);
-  std::uint32_t moved = 0;
+  std::uint32_t moved = 0, fell = 0;
   for (TeamId r : g.roots()) {
     const Policy p = agent_policy(g, r, cfg);
     EvalJob full;
@@ -62,8 +62,13 @@ TEST(ProgressElites, EpisodeProgressIsTheHullsMoveFromTheHandOver) {
     full.max_steps = 250;
     full.record_actions = true;
     const EvalResult whole = runner->run(p, full);
-    const std::vector<double> x = test::walker_hull_x(full.seed, whole.actions, whole.length);
+    StepResult last;
+    const std::vector<double> x = test::walker_hull_x(full.seed, whole.actions, whole.length, &last);
     EXPECT_EQ(whole.progress, x.back() - x.front());
+    // A fall is the -100 step that terminates the episode (hull down, or behind the start).
+    EXPECT_EQ(whole.fell, last.terminated && last.reward == -100.0);
+    EXPECT_EQ(whole.terminated, last.terminated);
+    fell += whole.fell;
     moved += std::fabs(whole.progress) > 0.1;
     if (whole.length <= 60) continue;
     // Handed over after 50 recorded steps: only the agent's part counts.
@@ -77,6 +82,7 @@ TEST(ProgressElites, EpisodeProgressIsTheHullsMoveFromTheHandOver) {
     EXPECT_EQ(part.progress, xh.back() - xh[50]);
   }
   EXPECT_GT(moved, 0u);  // the check saw hulls that moved
+  EXPECT_GT(fell, 0u);   // and falls
   // Environments without progress() report none.
   const RunConfig cart = parse_config("env = \"CartPole-v1\"\naction = \"discrete\"\nN = 4\n", "c.toml");
   Graph gc;
@@ -84,7 +90,10 @@ TEST(ProgressElites, EpisodeProgressIsTheHullsMoveFromTheHandOver) {
   EvalJob j;
   j.env = cart.env;
   j.seed = 1;
-  EXPECT_EQ(make_runner(cart.env)->run(agent_policy(gc, gc.roots().front(), cart), j).progress, 0.0);
+  const EvalResult cr = make_runner(cart.env)->run(agent_policy(gc, gc.roots().front(), cart), j);
+  EXPECT_EQ(cr.progress, 0.0);
+  EXPECT_TRUE(cr.terminated);  // the pole fell, but CartPole does not say what a fall is
+  EXPECT_FALSE(cr.fell);
 }
 
 TEST(ProgressElites, RankByProgressThenUidAndTruncationPassesOverThem) {
@@ -187,4 +196,56 @@ TEST(ProgressElites, RunsAreThreadIndependentResumeAndKeepTheFurthest) {
   EXPECT_LE(max_lost_fitness, min_kept_fitness);
   fs::remove_all(don);
   fs::remove_all(doff);
+}
+
+TEST(ProgressElites, NoFallsCountsAFallenEpisodeAsNoProgress) {
+  // Generation 0 with progress_elites_no_falls: every survivor's progress is the mean over its
+  // training episodes, replayed here, of the hull's move, with 0 for the episodes that ended in a fall.
+  // Every survivor is an elite here (12 = N - floor(N gap)), and the initial agents' programs are
+  // long enough for many of them to fall within 250 steps.
+  RunConfig cfg = parse_config(R"(
+algorithm = "tpg"
+action = "program"
+env = "BipedalWalker-v3"
+periodic_inputs = "harness"
+frames = 250
+seed = 3
+N = 24
+e = 2
+progress_elites = 12
+progress_elites_no_falls = true
+checkpoint_every = 0
+g_hh = 0
+)",
+                               "test.toml");
+  const fs::path dir = test::fresh_dir("elites", "nofalls");
+  Trainer t(cfg, dir, 2);
+  t.run_generation();
+  auto runner = make_runner(cfg.env);
+  std::uint32_t checked = 0, with_falls = 0;
+  for (TeamId r : t.graph().team_ids()) {
+    const Team& T = t.graph().team(r);
+    if (!T.fitness) continue;
+    ASSERT_TRUE(T.progress.has_value());
+    const Policy p = agent_policy(t.graph(), r, cfg);
+    double x = 0, all = 0;
+    for (const EpisodeRecord& ep : T.episodes) {
+      EvalJob job;
+      job.env = cfg.env;
+      job.seed = ep.seed;
+      job.max_steps = cfg.frames;
+      job.progress_steps = cfg.saving.no_progress_steps;
+      job.progress_distance = cfg.saving.no_progress_distance;
+      const EvalResult res = runner->run(p, job);
+      ASSERT_EQ(res.episode_return, ep.episode_return);  // the training episode, replayed
+      x += res.fell ? 0.0 : res.progress;
+      all += res.progress;
+    }
+    EXPECT_EQ(*T.progress, x / static_cast<double>(T.episodes.size()));
+    with_falls += x != all;
+    ++checked;
+  }
+  EXPECT_GT(checked, 0u);
+  EXPECT_GT(with_falls, 0u) << "no survivor fell: the rule was not exercised";
+  fs::remove_all(dir);
 }

@@ -83,6 +83,7 @@ TEST(Wire, JobsResultsAndLayoutsRoundTrip) {
   res.truncated = true;
   res.decisions = 900;
   res.progress = -1.0 / 3.0;
+  res.fell = true;
   res.actions = {1, 2, 3};
   const MemoryLayout m = make_memory_layout(10, 8, MemoryWrite::kCell, MemoryProfile::kCauchy, 0.25, 0.01);
   wire::Writer w;

@@ -38,6 +38,14 @@ concept ReportsProgress = requires(const E ce) {
   { ce.progress() } -> std::convertible_to<double>;
 };
 
+/// An environment that can say whether the episode it just terminated ended in a failure of the
+/// agent's own making (BipedalWalker: the hull touched the ground or left the terrain's start, the
+/// -100 step), as opposed to success. Read at termination only (EvalResult::fell).
+template <class E>
+concept ReportsFalls = requires(const E ce) {
+  { ce.fallen() } -> std::convertible_to<bool>;
+};
+
 /// Polymorphic environment, for code outside the hot path.
 class Env {
  public:

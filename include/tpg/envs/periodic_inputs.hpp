@@ -109,6 +109,11 @@ class WithPeriodicInputs {
   {
     return env_.progress();
   }
+  bool fallen() const
+    requires ReportsFalls<E>
+  {
+    return env_.fallen();
+  }
 
   PeriodicInputs form() const { return form_; }
   std::uint64_t steps() const { return step_; }  ///< steps since reset = the i of the last observation

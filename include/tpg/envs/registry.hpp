@@ -50,6 +50,9 @@ bool is_env_id(const std::string& id);
 /// Whether the built-in environment `id` reports progress (ReportsProgress, tpg/envs/env.hpp), which
 /// training's no-progress early end needs. False for unknown and external ids.
 bool env_reports_progress(const std::string& id);
+/// Whether the built-in environment `id` says which terminations are falls (ReportsFalls,
+/// tpg/envs/env.hpp), which the progress elites' no_falls rule needs. False for unknown and external ids.
+bool env_reports_falls(const std::string& id);
 /// Builds the environment; throws std::invalid_argument naming the id (with the known ids) or the
 /// parameter (with the ones the environment accepts) when either is wrong.
 std::unique_ptr<Env> make_env(const EnvSpec& spec);

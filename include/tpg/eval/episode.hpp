@@ -88,6 +88,7 @@ EvalResult run_episode(E& env, const Policy& policy, ExecutionContext& ctx, std:
     if (s.terminated || s.truncated) {
       res.terminated = s.terminated;
       res.truncated = s.truncated;
+      if constexpr (ReportsFalls<E>) res.fell = s.terminated && env.fallen();
       flush_profile();
       return res;
     }
@@ -147,6 +148,7 @@ EvalResult run_episode(E& env, const Policy& policy, ExecutionContext& ctx, std:
   }
   if constexpr (ReportsProgress<E>) res.progress = env.progress() - start;
   res.terminated = s.terminated;
+  if constexpr (ReportsFalls<E>) res.fell = s.terminated && env.fallen();
   res.truncated = no_progress || s.truncated || (!s.terminated && res.length >= cap);
   res.decisions = ctx.decision_count();
   flush_profile();

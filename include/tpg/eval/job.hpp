@@ -59,6 +59,9 @@ struct EvalResult {
   /// minus at the hand-over (BipedalWalker: hull x, world units); 0 for environments without it.
   /// Read by the progress elites (NicheConfig).
   double progress = 0.0;
+  /// The episode terminated in a fall (ReportsFalls: BipedalWalker's -100), not by success or a limit;
+  /// false for environments that do not say. Read by the progress elites' no_falls rule.
+  bool fell = false;
   std::vector<double> actions;  ///< when record_actions: every action from the true start
   /// When record_trace: the policy's local team indices visited, and its (team, learner) local
   /// index pairs that won, each set once, ascending.

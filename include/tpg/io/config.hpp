@@ -130,8 +130,13 @@ struct StepSavingConfig {
 /// kneels and stays (+11), so a population that has learnt to kneel deletes every agent that tries to
 /// walk; the elites keep those that went furthest, to breed. SBBr phases' populations do not have
 /// them. 0 = off; needs an environment that reports progress.
+/// progress_elites_no_falls: a training episode that ended in a fall (EvalResult::fell) counts no
+/// progress in that mean, so the elites are the roots that moved furthest without falling, not those
+/// that lunged forward and fell (session 11's pilots, docs/benchmarks.md section 15). Needs the
+/// elites on and an environment that reports falls.
 struct NicheConfig {
   std::uint32_t progress_elites = 0;
+  bool progress_elites_no_falls = false;
   bool on() const { return progress_elites != 0; }
   bool operator==(const NicheConfig&) const = default;
 };

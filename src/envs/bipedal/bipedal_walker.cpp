@@ -835,6 +835,7 @@ BipedalBodyState BipedalWalkerBase::body_state(std::size_t i) const {
 }
 
 double BipedalWalkerBase::progress() const { return impl_->body(0)->GetPosition().x; }
+bool BipedalWalkerBase::fallen() const { return impl_->contacts.game_over || progress() < 0; }
 
 std::array<double, 2> BipedalWalkerBase::joint_state(std::size_t j) const {
   const b2RevoluteJoint* joint = impl_->joints.at(j);

@@ -126,6 +126,9 @@ class BipedalWalkerBase {
   /// The hull's x position (world units): the forward progress that the reward's shaping pays for
   /// (130 per SCALE of x). Read by training's no-progress early end (EvalJob::progress_steps).
   double progress() const;
+  /// The fall of step()'s -100: the hull touched the ground (game over) or its x is below 0. Reaching
+  /// the terrain's end also terminates the episode, but is no fall.
+  bool fallen() const;
 
   bool hardcore() const { return hardcore_; }
   BipedalPhysics physics() const { return physics_; }
