@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -87,10 +88,21 @@ int train_on(const TrainArgs& args, std::unique_ptr<tpg::EvaluationBackend> back
   fmt::print(stderr, "tpg {}: training {} ({} {}) on {} into {}, generations {}..{}\n", tpg::code_version(),
              tpg::to_string(trainer->config().algorithm), tpg::to_string(trainer->config().action),
              tpg::to_string(trainer->config().profile), on, trainer->out_dir().string(), first, total);
+  const std::uint64_t budget = trainer->config().saving.max_env_steps, steps0 = trainer->env_steps();
   trainer->run(&g_stop, [&](const tpg::GenerationStats& s) {
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double done = s.generation + 1 - first;
-    const double eta = el / done * (total - s.generation - 1);
+    double eta = el / done * (total - s.generation - 1);
+    double fraction = (s.generation + 1) / static_cast<double>(total);
+    // With a step budget the run usually ends there, long before G: estimate from the steps.
+    std::string steps;
+    if (budget != 0) {
+      const std::uint64_t now = trainer->env_steps();
+      steps = fmt::format("  steps {:.2f}/{:.2f}M", now / 1e6, budget / 1e6);
+      if (now > steps0) eta = std::min(eta, el / static_cast<double>(now - steps0) *
+                                                static_cast<double>(budget > now ? budget - now : 0));
+      fraction = std::max(fraction, std::min(1.0, now / static_cast<double>(budget)));
+    }
     // SBBr rows (TPGr+SBBr) show the phase and its sub-population's best instead of the TPG mean.
     const std::string what =
         s.sbb_row ? fmt::format("SBBr phase {} gen {:>3}  phase best {:>9.3f}", s.phase, s.phase_generation, s.sbb_best)
@@ -100,18 +112,17 @@ int train_on(const TrainArgs& args, std::unique_ptr<tpg::EvaluationBackend> back
                           s.task_mean)
             : fmt::format("mean {:>10.3f}  champ {:>9.3f}", s.fit_mean, s.champ_mean);
     const std::string line =
-        fmt::format("gen {:>5}/{}  best {:>10.3f}  {}  roots {:>4}  teams {:>5}  {:.2f}s/gen  ETA {}", s.generation + 1,
-                    total, s.best_ever, what, s.roots, s.teams, s.wall_s, hms(eta));
+        fmt::format("gen {:>5}/{}  best {:>10.3f}  {}  roots {:>4}  teams {:>5}{}  {:.2f}s/gen  ETA {}", s.generation + 1,
+                    total, s.best_ever, what, s.roots, s.teams, steps, s.wall_s, hms(eta));
     if (tty) {
       const int width = 30;
-      const int filled = static_cast<int>(width * (s.generation + 1) / static_cast<double>(total));
+      const int filled = static_cast<int>(width * fraction);
       fmt::print(stderr, "\r[{}{}] {}", std::string(filled, '#'), std::string(width - filled, '.'), line);
     } else {
       fmt::print(stderr, "{}\n", line);
     }
   });
   if (tty) fmt::print(stderr, "\n");
-  const std::uint64_t budget = trainer->config().saving.max_env_steps;
   if (!g_stop && budget != 0 && trainer->generation() < total)
     fmt::print(stderr, "step budget spent: {} of max_env_steps = {} environment steps after generation {} of {}\n",
                trainer->env_steps(), budget, trainer->generation(), total);
