@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "run_checks.hpp"
 #include "test_util.hpp"
 #include "tpg/evolve/selection.hpp"
 #include "tpg/evolve/trainer.hpp"
@@ -108,18 +109,9 @@ TEST(Trainer, InvariantsHoldOver200GenerationsTpgrTeamsMode) {
 }
 
 TEST(Trainer, SameResultsWithOneAndTwoThreads) {
-  for (const char* text : {kCartPoleTpgd, kPendulumTpgr}) {
-    const RunConfig cfg = small_config(text);
-    const fs::path a = fresh_dir("thr1"), b = fresh_dir("thr2");
-    run_to_end(cfg, a, 1);
-    run_to_end(cfg, b, 2);
-    EXPECT_EQ(read_file(a / "champion.json"), read_file(b / "champion.json"));
-    EXPECT_EQ(read_file(a / "checkpoint.json"), read_file(b / "checkpoint.json"));
-    EXPECT_EQ(log_without_timing(a / "log.csv"), log_without_timing(b / "log.csv"));
-    EXPECT_EQ(read_file(a / "config.toml"), read_file(b / "config.toml"));
-    fs::remove_all(a);
-    fs::remove_all(b);
-  }
+  // 1 and 2 threads, and a resume from generation 2 (run_checks.hpp); the next test resumes later.
+  for (const char* text : {kCartPoleTpgd, kPendulumTpgr})
+    test::expect_thread_and_resume_identical(small_config(text), "trainer");
 }
 
 TEST(Trainer, ResumeContinuesByteIdentically) {

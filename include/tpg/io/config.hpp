@@ -132,7 +132,7 @@ struct StepSavingConfig {
 /// them. 0 = off; needs an environment that reports progress.
 /// progress_elites_no_falls: a training episode that ended in a fall (EvalResult::fell) counts no
 /// progress in that mean, so the elites are the roots that moved furthest without falling, not those
-/// that lunged forward and fell (session 11's pilots, docs/benchmarks.md section 15). Needs the
+/// that lunged forward and fell (session 11's pilots, docs/benchmarks.md section 16). Needs the
 /// elites on and an environment that reports falls.
 struct NicheConfig {
   std::uint32_t progress_elites = 0;
