@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The main job: install, build, train TPGr on BipedalWalker-v3 (configs/bipedal/main_tpgr.toml: 12 M
+# The main job: install, build, train TPGr on BipedalWalker-v3 (configs/bipedal/main_tpgr.toml: 15 M
 # environment steps, about 4.5 minutes on 2 cores), select the champion among the run's top 5 agents
 # on 100 held-out episodes (seeds 1000..1099; thesis 6.4.2), score it on 100 other held-out seeds
 # (0..99), render one of its episodes (frames, strip.png, episode.gif) and draw its graph.
