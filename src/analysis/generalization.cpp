@@ -184,7 +184,10 @@ std::string generalization_table_csv(const std::vector<CombinationRow>& rows) {
   std::string s = "group,tasks,type,agents,mean,best\n";
   for (const CombinationRow& r : rows) {
     std::string ids;
-    for (std::size_t k = 0; k < r.combination.size(); ++k) ids += (k ? "-" : "") + std::to_string(r.combination[k]);
+    for (std::size_t k = 0; k < r.combination.size(); ++k) {
+      if (k) ids += '-';
+      ids += std::to_string(r.combination[k]);
+    }
     s += fmt::format("{},{},{},{},{},{}\n", r.group, ids, r.type, r.agents, r.mean, r.best);
   }
   return s;
