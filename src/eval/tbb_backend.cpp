@@ -2,7 +2,11 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <tbb/task_group.h>
 
+#include <atomic>
+#include <functional>
+#include <memory>
 #include <algorithm>
 #include <stdexcept>
 #include <string>
@@ -33,6 +37,30 @@ class TbbBackend final : public EvaluationBackend {
   }
   int threads() const override { return threads_; }
 
+  // Each group is a task; a group that splits hands its new groups to the task group, so the groups
+  // of every episode of the batch run in parallel. A task never waits, so the runner it takes from
+  // its thread is its own until it ends.
+  std::uint64_t evaluate_shared(std::span<const Policy> policies, std::span<const EvalJob> jobs,
+                                std::span<EvalResult> out) override {
+    std::vector<SharedGroup> roots = shared_episode_groups(jobs);
+    std::atomic<std::uint64_t> steps{0};
+    arena_.execute([&] {
+      tbb::task_group tasks;
+      std::function<void(SharedGroup&&)> spawn = [&](SharedGroup&& g) {
+        // oneTBB calls a task as const: the group it plays lives behind a pointer.
+        tasks.run([&, p = std::make_shared<SharedGroup>(std::move(g))] {
+          std::unique_ptr<EpisodeRunner>& runner = runners_.local();
+          const EnvSpec& env = jobs[p->members.front()].env;
+          if (!runner || !(runner->spec() == env)) runner = make_runner(env);
+          steps += runner->play_shared_group(*p, policies, jobs, out, spawn);
+        });
+      };
+      for (SharedGroup& g : roots) spawn(std::move(g));
+      tasks.wait();
+    });
+    return steps.load();
+  }
+
  private:
   void evaluate_with_memory(std::span<const Policy> policies, std::span<const EvalJob> jobs, std::span<EvalResult> out,
                             const MemoryBank& memory) {
@@ -57,6 +85,43 @@ class TbbBackend final : public EvaluationBackend {
 };
 
 }  // namespace
+
+std::vector<SharedGroup> shared_episode_groups(std::span<const EvalJob> jobs) {
+  std::vector<SharedGroup> groups;
+  for (std::uint32_t i = 0; i < jobs.size(); ++i) {
+    if (jobs[i].record_actions || jobs[i].record_trace)
+      throw std::invalid_argument("evaluation job " + std::to_string(jobs[i].job_id) +
+                                  " records its actions or a trace, which shared episodes do not return");
+    std::size_t k = 0;
+    for (; k < groups.size(); ++k) {
+      EvalJob same = jobs[i];
+      const EvalJob& first = jobs[groups[k].members.front()];
+      same.job_id = first.job_id;
+      same.agent = first.agent;
+      if (same == first) break;
+    }
+    if (k == groups.size()) groups.emplace_back();
+    groups[k].members.push_back(i);
+  }
+  return groups;
+}
+
+std::uint64_t EvaluationBackend::evaluate_shared(std::span<const Policy> policies, std::span<const EvalJob> jobs,
+                                                 std::span<EvalResult> out) {
+  std::vector<SharedGroup> todo = shared_episode_groups(jobs);
+  std::reverse(todo.begin(), todo.end());
+  std::function<void(SharedGroup&&)> spawn = [&](SharedGroup&& g) { todo.push_back(std::move(g)); };
+  std::unique_ptr<EpisodeRunner> runner;
+  std::uint64_t steps = 0;
+  while (!todo.empty()) {
+    SharedGroup g = std::move(todo.back());
+    todo.pop_back();
+    const EnvSpec& env = jobs[g.members.front()].env;
+    if (!runner || !(runner->spec() == env)) runner = make_runner(env);
+    steps += runner->play_shared_group(g, policies, jobs, out, spawn);
+  }
+  return steps;
+}
 
 std::vector<std::vector<std::size_t>> memory_groups(std::span<const EvalJob> jobs, const MemoryBank& memory) {
   std::vector<std::vector<std::size_t>> groups;

@@ -218,6 +218,14 @@ void Trainer::init_common(int threads) {
   }
 }
 
+void Trainer::set_backend(std::unique_ptr<EvaluationBackend> backend) {
+  if (config_.saving.share_episodes && backend->distributed())
+    throw ConfigError(
+        "key 'share_episodes' = true is not supported on the MPI backend; expected false, or run without MPI "
+        "(shared episodes are played on this process only)");
+  backend_ = std::move(backend);
+}
+
 MemoryBank Trainer::prepare_memory(std::vector<EvalJob>& jobs, std::uint32_t batch, bool agent_chains,
                                    std::vector<std::vector<double>>& scratch) {
   const MemoryConfig& m = config_.memory;
@@ -334,11 +342,16 @@ void Trainer::evaluate(Graph& g, const std::vector<TeamId>& agents, const std::v
     std::vector<std::vector<double>> scratch;
     const MemoryBank bank = prepare_memory(jobs, 0, true, scratch);
     const auto t0 = std::chrono::steady_clock::now();
-    backend_->evaluate(policies, jobs, batch, bank);
+    // Shared episodes (share_episodes): the same results, each distinct course of an episode
+    // simulated once; env_steps counts what was simulated.
+    if (config_.saving.share_episodes)
+      st.env_steps += backend_->evaluate_shared(policies, jobs, batch);
+    else
+      backend_->evaluate(policies, jobs, batch, bank);
     st.eval_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     for (std::size_t i = 0; i < jobs.size(); ++i) {
       const std::uint32_t a = jobs[i].agent.index;
-      st.env_steps += batch[i].length;
+      if (!config_.saving.share_episodes) st.env_steps += batch[i].length;
       results[std::size_t{a} * e + k0 + (i % (k1 - k0))] = std::move(batch[i]);
     }
     for (std::uint32_t a : who) played[a] = k1;

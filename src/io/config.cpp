@@ -93,6 +93,7 @@ constexpr std::string_view kKeys[] = {"profile",
                                       "progress_elites",
                                       "progress_elites_no_falls",
                                       "max_env_steps",
+                                      "share_episodes",
                                       "tau",
                                       "R",
                                       "curriculum_missing",
@@ -332,6 +333,7 @@ class Reader {
                [](double v) { return v >= -1e6 && v <= 1e6; });
     get_u32("racing_episodes", sv.racing_episodes, 0, "0 (off) or an integer in [1, e - 1]");
     read_step_budget(sv.max_env_steps);
+    get_bool("share_episodes", sv.share_episodes);
     get_u32("progress_elites", c.niche.progress_elites, 0, "0 (off) or an integer in [1, N - floor(N * gap)]");
     get_bool("progress_elites_no_falls", c.niche.progress_elites_no_falls);
     get_u32("top_k", c.top_k, 1, "an integer in [1, 1000] (the top agents written to RUN/top/)", 1000);
@@ -718,6 +720,10 @@ class Reader {
                            "does not (those that do: BipedalWalker-v3, BipedalWalkerHardcore-v3)",
                            e.id));
     }
+    if (sv.share_episodes && c.memory.on())
+      fail("key 'share_episodes' = true is not allowed with the indexed memory on; expected false (an "
+           "agent's episodes then depend on the memory the agents before it wrote, so agents that choose the same "
+           "actions need not see the same observations)");
     if (sv.racing_episodes != 0) {
       const std::string v = std::to_string(sv.racing_episodes);
       if (sv.racing_episodes >= p.e)
@@ -926,7 +932,9 @@ std::string to_toml(const RunConfig& c) {
   }
 
   // Written only when on (or set away from the defaults), so other runs keep their files.
-  if (!(c.saving == StepSavingConfig{})) {
+  StepSavingConfig by_choice = c.saving;
+  by_choice.share_episodes = false;
+  if (!(by_choice == StepSavingConfig{})) {
     const StepSavingConfig& sv = c.saving;
     out += "\n# Fewer training steps (opt-in; they change results): no-progress early end, racing\n";
     line("no_progress_steps", u(sv.no_progress_steps));
@@ -934,6 +942,10 @@ std::string to_toml(const RunConfig& c) {
     if (sv.no_progress_reward != 0) line("no_progress_reward", d(sv.no_progress_reward));
     line("racing_episodes", u(sv.racing_episodes));
     if (sv.max_env_steps != 0) line("max_env_steps", u(sv.max_env_steps));
+  }
+  if (c.saving.share_episodes) {
+    out += "\n# Shared episodes (exact: every result as if each agent played alone; fewer env steps)\n";
+    line("share_episodes", "true");
   }
 
   if (c.niche.on()) {

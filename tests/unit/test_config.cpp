@@ -371,11 +371,11 @@ TEST(Config, ToTomlWritesEveryKeyOnce) {
   // So do the progress elites.
   const std::vector<std::string> saving_keys{"no_progress_steps", "no_progress_distance", "no_progress_reward",
                                              "racing_episodes", "progress_elites", "progress_elites_no_falls",
-                                             "max_env_steps"};
+                                             "max_env_steps", "share_episodes"};
   const std::string saving = tpg::to_toml(
       parse("env = \"BipedalWalker-v3\"\ne = 3\nno_progress_steps = 50\nno_progress_distance = 0.25\n"
             "no_progress_reward = -100\nracing_episodes = 1\nprogress_elites = 2\nprogress_elites_no_falls = true\n"
-            "max_env_steps = 1000"));
+            "max_env_steps = 1000\nshare_episodes = true"));
   for (const std::string& key : saving_keys) {
     const std::string pattern = "\n" + key + " = ";
     const auto first = saving.find(pattern);
@@ -439,6 +439,8 @@ reevaluate_survivors = true
   configs.push_back(parse("env = \"BipedalWalker-v3\"\nN = 10\nprogress_elites = 5"));
   configs.push_back(parse("env = \"BipedalWalkerHardcore-v3\"\nN = 10\nprogress_elites = 1\nprogress_elites_no_falls = true"));
   configs.push_back(parse("max_env_steps = 1000000000000000"));
+  configs.push_back(parse("share_episodes = true"));
+  configs.push_back(parse("env = \"CartPole-v1\"\ne = 2\nracing_episodes = 1\nshare_episodes = true"));
   for (const RunConfig& c : configs) {
     const std::string text = tpg::to_toml(c);
     EXPECT_EQ(parse_config(text, "round-trip.toml"), c) << text;
@@ -708,4 +710,10 @@ TEST(Config, StepSavingOptions) {
                "'racing_episodes' = 1", "curriculum");
   EXPECT_ERROR("no_progress_steps = 5\n[[tasks]]\nenv = \"BipedalWalker-v3\"\n[[tasks]]\nenv = \"Pendulum-v1\"\n",
                "'no_progress_steps' = 5", "\"Pendulum-v1\" does not");
+  EXPECT_ERROR("share_episodes = true\nops = \"memory\"", "'share_episodes' = true", "indexed memory");
+  EXPECT_ERROR("share_episodes = 1", "'share_episodes'", "wrong type");
+  // Sharing alone writes its own block, not the one of the options that change results.
+  const std::string shared = tpg::to_toml(parse("share_episodes = true"));
+  EXPECT_EQ(shared.find("racing"), std::string::npos) << shared;
+  EXPECT_NE(shared.find("\nshare_episodes = true\n"), std::string::npos) << shared;
 }

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "run_checks.hpp"
@@ -189,8 +190,11 @@ void run_to_end(const RunConfig& cfg, const fs::path& dir, int threads) {
 }  // namespace
 
 TEST(StepSaving, RunsAreThreadIndependentAndResumeByteIdentically) {
-  for (const char* text : {kWalkerTpgr, kCartPoleRacing}) {
-    const RunConfig cfg = parse_config(text, "test.toml");
+  std::vector<RunConfig> configs;
+  for (const char* text : {kWalkerTpgr, kCartPoleRacing}) configs.push_back(parse_config(text, "test.toml"));
+  configs.push_back(configs[0]);
+  configs.back().saving.share_episodes = true;
+  for (const RunConfig& cfg : configs) {
     test::expect_thread_and_resume_identical(cfg, "saving", [&](const fs::path& a) {
       const std::string log = read_file(a / "log.csv");
       EXPECT_EQ(log.rfind("# tpg log.csv schema 4\n", 0), 0u) << log;
@@ -302,4 +306,121 @@ TEST(StepSaving, StepBudgetStopsAfterTheGenerationThatSpendsItAndResumes) {
   // Without a budget the checkpoint has no env_steps (other runs keep their files).
   EXPECT_EQ(read_file(free_run / "checkpoint.json").find("\"env_steps\""), std::string::npos);
   fs::remove_all(free_run);
+}
+
+// Shared episodes are exact: the run that plays every agent alone and the run that steps agents
+// together while their actions agree write the same champion, checkpoint and log, but for
+// config_toml (the key itself) and the steps spent, which are fewer overall and never more in a
+// generation. The cases: no-progress with hitchhiker traces (Box actions), racing (discrete actions),
+// and SBBr phases, whose agents take over from a champion's recorded prefix.
+TEST(StepSaving, SharedEpisodesChangeNothingButTheSteps) {
+  const std::string sbb = std::string(kWalkerTpgr) + "G_sbb = 3\ng_fail = 1\nn_sbb = 2\n";
+  for (const std::string& text : {std::string(kWalkerTpgr), std::string(kCartPoleRacing), sbb}) {
+    RunConfig all = parse_config(text, "test.toml");
+    all.evo.G = 10;
+    RunConfig shared = all;
+    shared.saving.share_episodes = true;
+    const fs::path a = test::fresh_dir("saving", "share_off"), b = test::fresh_dir("saving", "share_on");
+    run_to_end(all, a, 2);
+    run_to_end(shared, b, 2);
+    auto without = [](const fs::path& file, std::initializer_list<const char*> keys) {
+      nlohmann::json j = nlohmann::json::parse(read_file(file));
+      for (const char* k : keys) j.erase(k);
+      return j;
+    };
+    EXPECT_EQ(without(a / "champion.json", {"config_toml"}), without(b / "champion.json", {"config_toml"})) << text;
+    EXPECT_EQ(without(a / "checkpoint.json", {"config_toml", "env_steps"}),
+              without(b / "checkpoint.json", {"config_toml", "env_steps"}))
+        << text;
+    auto rows_without_steps = [](const fs::path& log) {
+      std::vector<std::string> rows;
+      std::stringstream ss(test::log_without_timing(log));
+      for (std::string line; std::getline(ss, line);) rows.push_back(line.substr(0, line.rfind(',', line.size() - 2)));
+      return rows;
+    };
+    EXPECT_EQ(rows_without_steps(a / "log.csv"), rows_without_steps(b / "log.csv")) << text;
+    const std::vector<std::string> sa = log_column(a / "log.csv", "env_steps"), sb = log_column(b / "log.csv", "env_steps");
+    ASSERT_EQ(sa.size(), sb.size());
+    ASSERT_GE(sa.size(), all.evo.G);
+    std::uint64_t ta = 0, tb = 0;
+    for (std::size_t g = 0; g < sa.size(); ++g) {
+      EXPECT_LE(std::stoull(sb[g]), std::stoull(sa[g])) << text << " row " << g;
+      ta += std::stoull(sa[g]);
+      tb += std::stoull(sb[g]);
+    }
+    EXPECT_LT(tb, ta) << text;
+    if (text == sbb) {
+      const std::vector<std::string> phase = log_column(a / "log.csv", "population");
+      EXPECT_NE(std::find(phase.begin(), phase.end(), "sbbr"), phase.end()) << "no SBBr phase ran";
+    }
+    EXPECT_NE(read_file(b / "config.toml").find("\nshare_episodes = true\n"), std::string::npos);
+    EXPECT_EQ(parse_config(read_file(b / "config.toml"), "config.toml"), shared);
+    fs::remove_all(a);
+    fs::remove_all(b);
+  }
+}
+
+namespace {
+
+// A backend that keeps EvaluationBackend's own evaluate_shared (groups one after another here).
+class SequentialShared final : public EvaluationBackend {
+ public:
+  void evaluate(std::span<const Policy> p, std::span<const EvalJob> j, std::span<EvalResult> o,
+                const MemoryBank& m) override {
+    inner_->evaluate(p, j, o, m);
+  }
+  int threads() const override { return 1; }
+
+ private:
+  std::unique_ptr<EvaluationBackend> inner_ = make_tbb_backend(1);
+};
+
+}  // namespace
+
+// One batch, three ways: each job alone, shared on the thread pool, shared one group after another.
+// The results are equal field for field; both shared ways simulate the same number of steps, fewer
+// than the jobs' lengths summed (every agent is in the table twice, so half the jobs at least are
+// another's course), and that number does not depend on the thread count.
+TEST(StepSaving, SharedEpisodesMatchPlayingAloneOnEveryBackend) {
+  RunConfig cfg = parse_config(kWalkerTpgr, "test.toml");
+  cfg.checkpoint_every = 0;
+  const fs::path dir = test::fresh_dir("saving", "shared_batch");
+  Trainer t(cfg, dir, 2);
+  for (int g = 0; g < 3; ++g) t.run_generation();
+  std::vector<Policy> policies;
+  for (TeamId r : t.graph().roots()) policies.push_back(agent_policy(t.graph(), r, cfg));
+  const std::size_t n = policies.size();
+  for (std::size_t i = 0; i < n; ++i) policies.push_back(policies[i]);
+  std::vector<EvalJob> jobs;
+  for (std::uint64_t seed : {5u, 6u})
+    for (std::uint32_t a = 0; a < policies.size(); ++a) {
+      EvalJob j;
+      j.job_id = jobs.size();
+      j.agent.index = a;
+      j.env = cfg.env;
+      j.seed = seed;
+      j.max_steps = cfg.frames;
+      j.progress_steps = 40;
+      j.progress_distance = 0.2;
+      jobs.push_back(j);
+    }
+  std::vector<EvalResult> alone(jobs.size()), pooled(jobs.size()), sequential(jobs.size()), one(jobs.size());
+  make_tbb_backend(2)->evaluate(policies, jobs, alone);
+  const std::uint64_t pooled_steps = make_tbb_backend(2)->evaluate_shared(policies, jobs, pooled);
+  const std::uint64_t one_steps = make_tbb_backend(1)->evaluate_shared(policies, jobs, one);
+  const std::uint64_t sequential_steps = SequentialShared().evaluate_shared(policies, jobs, sequential);
+  std::uint64_t lengths = 0;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    EXPECT_EQ(pooled[i], alone[i]) << "job " << i;
+    EXPECT_EQ(sequential[i], alone[i]) << "job " << i;
+    EXPECT_EQ(one[i], alone[i]) << "job " << i;
+    lengths += alone[i].length;
+  }
+  EXPECT_EQ(pooled_steps, sequential_steps);
+  EXPECT_EQ(one_steps, sequential_steps);
+  EXPECT_LE(2 * pooled_steps, lengths);
+  // A recording job cannot be shared: refused, not silently played without its recording.
+  jobs[0].record_actions = true;
+  EXPECT_THROW(make_tbb_backend(1)->evaluate_shared(policies, jobs, one), std::invalid_argument);
+  fs::remove_all(dir);
 }

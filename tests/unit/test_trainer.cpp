@@ -19,11 +19,7 @@ using namespace tpg;
 
 namespace {
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("tpg_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  return d;
-}
+fs::path fresh_dir(const std::string& name) { return test::fresh_dir("trainer", name); }
 
 RunConfig small_config(const std::string& text) { return parse_config(text, "test.toml"); }
 

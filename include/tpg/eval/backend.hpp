@@ -32,7 +32,23 @@ class EvaluationBackend {
     evaluate(policies, jobs, out, MemoryBank{});
   }
   virtual int threads() const = 0;
+  /// Shared episodes (RunConfig share_episodes; no memory, no recording): the same results as
+  /// evaluate(), but agents that play the same episode (jobs equal but for job_id and agent) are
+  /// stepped together while they choose the same actions, so each distinct course of the episode is
+  /// simulated once (SharedGroup). Returns the environment steps simulated, replays included: a
+  /// number fixed by the jobs and the agents, whatever the backend or the thread count. This default
+  /// plays the groups one after another on the calling thread.
+  virtual std::uint64_t evaluate_shared(std::span<const Policy> policies, std::span<const EvalJob> jobs,
+                                        std::span<EvalResult> out);
+  /// Whether evaluate runs jobs on other processes (the MPI backend), where evaluate_shared's default
+  /// would play everything on this one.
+  virtual bool distributed() const { return false; }
 };
+
+/// The first groups of a shared evaluation: jobs equal but for job_id and agent, in order of first
+/// appearance, each group's members in job order. Throws std::invalid_argument for a job that
+/// records actions or a trace (shared episodes return neither).
+std::vector<SharedGroup> shared_episode_groups(std::span<const EvalJob> jobs);
 
 /// The units a batch with a memory runs as, each on one thread from start to end: each chain's jobs
 /// in job order, and every chain -1 job alone (with a cold memory). So a chain's memory passes from

@@ -2,6 +2,7 @@
 // Playing one episode: the loop is a template over the environment type, so neither the env step nor
 // the agent's decision goes through a virtual call; only the per-episode entry point is virtual.
 
+#include <functional>
 #include <memory>
 #include <span>
 #include <utility>
@@ -41,6 +42,59 @@ struct NoStepHook {
   void operator()(const E&) const {}
 };
 
+/// What an episode counts once the agent has taken over (after any prefix): the return, the length,
+/// the no-progress early end (EvalJob::progress_steps) and, at the end, the progress and how it
+/// ended. run_episode and shared episodes (play_shared_group) both count with it, so they agree.
+template <Environment E>
+struct AgentCount {
+  bool no_progress = false;
+  double mark = 0.0;  ///< the progress at the last step that moved it d beyond the previous mark
+  std::uint32_t mark_step = 0;
+  double start = 0.0;  ///< progress at the hand-over: EvalResult::progress counts from here
+
+  void begin(const E& env, const EvalJob& job, const EvalResult& res) {
+    mark_step = res.length;
+    if constexpr (ReportsProgress<E>) {
+      start = env.progress();
+      if (job.progress_steps) mark = start;
+    }
+  }
+  /// Counts one agent step whose outcome is `s`; true when the episode ends with it (the time limit
+  /// aside, which the caller's loop checks).
+  bool after_step(const E& env, const EvalJob& job, const StepResult& s, EvalResult& res) {
+    res.episode_return += s.reward;
+    ++res.length;
+    if (s.terminated || s.truncated) return true;
+    // Environments without progress() never get no-progress jobs (the config refuses them), so the
+    // check compiles away for them.
+    if constexpr (ReportsProgress<E>) {
+      if (job.progress_steps) {
+        const double x = env.progress();
+        if (x >= mark + job.progress_distance) {
+          mark = x;
+          mark_step = res.length;
+        } else if (res.length - mark_step >= job.progress_steps) {
+          no_progress = true;
+          res.episode_return += job.progress_reward;
+          return true;
+        }
+      }
+    }
+    return false;
+  }
+  void finish(const E& env, const StepResult& s, std::uint32_t cap, EvalResult& res) const {
+    if constexpr (ReportsProgress<E>) res.progress = env.progress() - start;
+    res.terminated = s.terminated;
+    if constexpr (ReportsFalls<E>) res.fell = s.terminated && env.fallen();
+    res.truncated = no_progress || s.truncated || (!s.terminated && res.length >= cap);
+  }
+};
+
+/// The step cap of a job: its max_steps, else the environment's time limit.
+inline std::uint32_t step_cap(const EnvInfo& info, const EvalJob& job) {
+  return job.max_steps ? job.max_steps : info.max_episode_steps;
+}
+
 /// Plays `job` with `policy` on `env`. `on_step(env)` is called after the reset and after every step,
 /// prefix steps included (the renderer draws each frame from it); the default does nothing and costs
 /// nothing.
@@ -72,7 +126,7 @@ EvalResult run_episode(E& env, const Policy& policy, ExecutionContext& ctx, std:
   if (prof) env_ns += step_profile::now_ns() - t0;
   on_step(std::as_const(env));
   ctx.bind(policy);
-  const std::uint32_t cap = job.max_steps ? job.max_steps : info.max_episode_steps;
+  const std::uint32_t cap = step_cap(info, job);
   StepResult s;
   // Replay the recorded prefix (tpg-semantics.md section 5: a state is reached only by replay).
   for (std::uint32_t t = 0; t < job.handover_step && res.length < cap; ++t) {
@@ -93,17 +147,8 @@ EvalResult run_episode(E& env, const Policy& policy, ExecutionContext& ctx, std:
       return res;
     }
   }
-  // No-progress early end (EvalJob::progress_steps): `mark` is the progress at the last step that
-  // moved it d beyond the previous mark. Environments without progress() never get such jobs (the
-  // config refuses them), so the check compiles away for them.
-  bool no_progress = false;
-  double mark = 0.0;
-  std::uint32_t mark_step = res.length;
-  double start = 0.0;  // progress at the hand-over: EvalResult::progress counts from here
-  if constexpr (ReportsProgress<E>) {
-    start = env.progress();
-    if (job.progress_steps) mark = start;
-  }
+  AgentCount<E> count;
+  count.begin(env, job, res);
   while (res.length < cap) {
     if (prof) t0 = step_profile::now_ns();
     const Decision d = ctx.decide(policy, obs.data(), tracer);
@@ -129,31 +174,23 @@ EvalResult run_episode(E& env, const Policy& policy, ExecutionContext& ctx, std:
       env_ns += t2 - t1;
     }
     on_step(std::as_const(env));
-    res.episode_return += s.reward;
-    ++res.length;
-    if (s.terminated || s.truncated) break;
-    if constexpr (ReportsProgress<E>) {
-      if (job.progress_steps) {
-        const double x = env.progress();
-        if (x >= mark + job.progress_distance) {
-          mark = x;
-          mark_step = res.length;
-        } else if (res.length - mark_step >= job.progress_steps) {
-          no_progress = true;
-          res.episode_return += job.progress_reward;
-          break;
-        }
-      }
-    }
+    if (count.after_step(env, job, s, res)) break;
   }
-  if constexpr (ReportsProgress<E>) res.progress = env.progress() - start;
-  res.terminated = s.terminated;
-  if constexpr (ReportsFalls<E>) res.fell = s.terminated && env.fallen();
-  res.truncated = no_progress || s.truncated || (!s.terminated && res.length >= cap);
+  count.finish(env, s, cap, res);
   res.decisions = ctx.decision_count();
   flush_profile();
   return res;
 }
+
+/// Agents that have taken the same actions so far in one episode (shared episodes, issue 19): the
+/// jobs they play (indices into the batch; all the same episode), each one's execution state after
+/// those decisions, and the actions themselves, as bit patterns (action_values(space) per step), from
+/// which a group that splits off replays the episode up to where its actions differ.
+struct SharedGroup {
+  std::vector<std::uint32_t> members;
+  std::vector<ExecutionContext> contexts;  ///< empty until the group's first decision
+  std::vector<std::uint64_t> actions;      ///< the agents' steps so far, after the prefix
+};
 
 /// Plays episodes on one environment instance it owns. Not thread-safe: one per thread.
 class EpisodeRunner {
@@ -165,6 +202,15 @@ class EpisodeRunner {
   virtual EvalResult run(const Policy& policy, const EvalJob& job, MemoryView* memory = nullptr) = 0;
   virtual EvalResult run_traced(const Policy& policy, const EvalJob& job, RecordingTracer& tracer,
                                 MemoryView* memory = nullptr) = 0;
+  /// Plays group `g` of a shared episode (no memory, no recording): replays its actions, then steps
+  /// the environment once for all its members for as long as they choose the same action. Where they
+  /// part, the first member's action goes on here and each other distinct action becomes a new group
+  /// handed to `spawn`. Writes the result of every member that stays to the end into out[member]
+  /// (jobs[member].job_id, its own decision count); returns the environment steps it simulated,
+  /// replayed steps included.
+  virtual std::uint64_t play_shared_group(SharedGroup& g, std::span<const Policy> policies,
+                                          std::span<const EvalJob> jobs, std::span<EvalResult> out,
+                                          const std::function<void(SharedGroup&&)>& spawn) = 0;
 };
 
 /// A runner for the environment named by `spec` (throws std::invalid_argument for an unknown id).

@@ -101,7 +101,9 @@ class Trainer {
 
   /// Replaces the evaluation backend (another scheduler, a distributed one, or a test's recorder).
   /// Backends must give each job's result independently of scheduling, so results do not change.
-  void set_backend(std::unique_ptr<EvaluationBackend> backend) { backend_ = std::move(backend); }
+  /// Replaces the evaluation backend; throws ConfigError for a distributed one in a run with
+  /// share_episodes (shared episodes run on this process only).
+  void set_backend(std::unique_ptr<EvaluationBackend> backend);
   EvaluationBackend& backend() { return *backend_; }
 
   void save_checkpoint() const;

@@ -118,7 +118,17 @@ struct StepSavingConfig {
   /// run that has found walkers (long episodes) does fewer generations than one whose agents stand.
   /// The steps are the run's own, so where it stops is the same for every thread count. 0 = off.
   std::uint64_t max_env_steps = 0;
-  bool on() const { return no_progress_steps != 0 || racing_episodes != 0 || max_env_steps != 0; }
+  /// Shared episodes (exact): the agents of a batch that play the same episode are stepped together
+  /// while they choose the same actions (bit for bit), so each distinct course of the episode is
+  /// simulated once; where an agent's action differs, its course is replayed from the reset and goes
+  /// on alone. Every result, fitness, selection and file is what playing each agent alone gives;
+  /// only env_steps (the steps simulated, replays included) and the time are smaller. Under a step
+  /// budget a run therefore gets further before it stops. Not with the indexed memory, nor on the MPI
+  /// backend. Off by default, so committed step counts reproduce.
+  bool share_episodes = false;
+  bool on() const {
+    return no_progress_steps != 0 || racing_episodes != 0 || max_env_steps != 0 || share_episodes;
+  }
   bool operator==(const StepSavingConfig&) const = default;
 };
 

@@ -118,6 +118,7 @@ class MpiBackend final : public EvaluationBackend {
     return t;
   }
 
+  bool distributed() const override { return workers_ > 0; }
   int threads() const override {
     int t = 0;
     for (int w = 1; w <= workers_; ++w) t += threads_[static_cast<std::size_t>(w)];
