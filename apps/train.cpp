@@ -121,6 +121,10 @@ int train_on(const TrainArgs& args, std::unique_ptr<tpg::EvaluationBackend> back
     } else {
       fmt::print(stderr, "{}\n", line);
     }
+    if (s.restarted)
+      fmt::print(stderr, "{}population restarted after generation {}: best {:.3f} below restart_below = {} after "
+                 "restart_steps = {} steps\n", tty ? "\n" : "", s.generation, s.best_ever,
+                 trainer->config().restart.restart_below, trainer->config().restart.restart_steps);
   });
   if (tty) fmt::print(stderr, "\n");
   if (!g_stop && budget != 0 && trainer->generation() < total)

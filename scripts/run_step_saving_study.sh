@@ -6,13 +6,15 @@
 #                within 1600 frames: the committed runs exactly, with the env_steps column logged
 #   no_progress  no_progress_steps = 100, no_progress_distance = 0.5
 #   racing       racing_episodes = 1 (of e = 3)
+#   shared       share_episodes = true: exact, so the committed runs again but for env_steps (the
+#                steps simulated; docs/benchmarks.md section 17)
 # Runs land in results/step_saving/VARIANT/runs/<type>_seed<S>/; an interrupted run resumes, a
 # finished one is skipped (the loop is scripts/run_quick_study.sh's). THREADS defaults to all cores
 # (results do not depend on it).
 #   scripts/run_step_saving_study.sh VARIANT [TPG_BINARY] [SEEDS...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-variant=${1:?usage: run_step_saving_study.sh off|no_progress|racing [TPG_BINARY] [SEEDS...]}
+variant=${1:?usage: run_step_saving_study.sh off|no_progress|racing|shared [TPG_BINARY] [SEEDS...]}
 shift
 tpg=${1:-build/tpg}
 shift || true
@@ -23,7 +25,8 @@ case "$variant" in
   off) keys=$'no_progress_steps = 1000000\n' ;;
   no_progress) keys=$'no_progress_steps = 100\nno_progress_distance = 0.5\n' ;;
   racing) keys=$'racing_episodes = 1\n' ;;
-  *) echo "unknown variant '$variant'; expected off, no_progress or racing" >&2; exit 2 ;;
+  shared) keys=$'share_episodes = true\n' ;;
+  *) echo "unknown variant '$variant'; expected off, no_progress, racing or shared" >&2; exit 2 ;;
 esac
 root=results/step_saving/$variant
 mkdir -p "$root/configs"

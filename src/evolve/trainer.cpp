@@ -138,25 +138,50 @@ Trainer::Trainer(RunConfig config, std::filesystem::path out_dir, int threads)
         "{} already holds a run (checkpoint.json); resume it with `tpg train --resume {}` or choose another --out",
         out_dir_.string(), out_dir_.string()));
   std::filesystem::create_directories(out_dir_);
+  seed_population(0);
+  write_file_atomic(out_dir_ / "config.toml", to_toml(config_));
+  write_file_atomic(out_dir_ / "log.csv", log_preamble(config_.curriculum.on(), logs_steps(config_)));
+}
+
+// The initial population into the (empty) graph, from the streams of `stream_generation`: 0 for the
+// run's first, the restart count for a restart's (RestartConfig).
+void Trainer::seed_population(std::uint32_t stream_generation) {
   if (config_.algorithm == Algorithm::kGp) {
     // GP (thesis 2.4): each agent is one action program; stored as a one-learner team.
     for (std::uint32_t i = 0; i < config_.evo.N; ++i) {
-      Rng rng = make_stream(config_.seed, Purpose::kInitialPopulation, 0, i);
+      Rng rng = make_stream(config_.seed, Purpose::kInitialPopulation, stream_generation, i);
       Learner L;
       L.action_type = ActionType::kProgram;
       L.action_program.instructions = random_program(variation_.act_variation, rng);
       compile(L.action_program, variation_.act_shape);
-      L.meta = GenomeMeta{graph_.next_uid(), 0, 0, {}};
+      L.meta = GenomeMeta{graph_.next_uid(), generation_, 0, {}};
       Team t;
       t.learners.push_back(graph_.add_learner(std::move(L)));
-      t.meta = GenomeMeta{graph_.next_uid(), 0, 0, {}};
+      t.meta = GenomeMeta{graph_.next_uid(), generation_, 0, {}};
       graph_.add_team(std::move(t));
     }
   } else {
-    initial_population(graph_, variation_, config_.seed);
+    initial_population(graph_, variation_, config_.seed, Purpose::kInitialPopulation, stream_generation, {},
+                       generation_);
   }
-  write_file_atomic(out_dir_ / "config.toml", to_toml(config_));
-  write_file_atomic(out_dir_ / "log.csv", log_preamble(config_.curriculum.on(), config_.saving.on()));
+}
+
+// Restarts (RestartConfig): after a generation, a population that has spent restart_steps since it
+// started while the run's best stays below restart_below (the run's best: every earlier population
+// stayed below it too, so this is the population's own best) gives way to a fresh one. Its uids go
+// on from the run's counter, so ages stay ordered.
+void Trainer::maybe_restart(GenerationStats& st) {
+  const RestartConfig& r = config_.restart;
+  if (!r.on() || env_steps_ - restart_from_ < r.restart_steps || best_ever_ >= r.restart_below) return;
+  Graph fresh;
+  fresh.set_gp(graph_.gp());
+  fresh.set_uid_counter(graph_.uid_counter());
+  graph_ = std::move(fresh);
+  top_.clear();
+  ++restarts_;
+  restart_from_ = env_steps_;
+  seed_population(restarts_);
+  st.restarted = true;
 }
 
 Trainer::Trainer(CheckpointData data, std::filesystem::path out_dir, int threads)
@@ -168,12 +193,14 @@ Trainer::Trainer(CheckpointData data, std::filesystem::path out_dir, int threads
       stall_(data.stall),
       hitchhikers_removed_(data.hitchhikers_removed),
       env_steps_(data.env_steps),
+      restarts_(data.restarts),
+      restart_from_(data.restart_from),
       tpg_generations_(data.tpg_generations),
       sbb_(std::move(data.sbb)),
       memory_chains_(std::move(data.memory_chains)) {
   init_common(threads);
   const auto log_path = out_dir_ / "log.csv";
-  write_file_atomic(log_path, log_before(log_path, generation_, config_.curriculum.on(), config_.saving.on()));
+  write_file_atomic(log_path, log_before(log_path, generation_, config_.curriculum.on(), logs_steps(config_)));
   load_top_agents();
 }
 
@@ -522,6 +549,7 @@ GenerationStats Trainer::run_generation() {
   count_sbb_material(st);
   env_steps_ += st.env_steps;
   ++generation_;
+  maybe_restart(st);
   st.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   st.cpu_s = cpu_seconds() - cpu0;
   append_log(st);
@@ -751,7 +779,7 @@ void Trainer::append_log(const GenerationStats& s) const {
   // Curriculum runs (log schema 3): the task in play and its game scores.
   if (config_.curriculum.on()) row += fmt::format(",{},{},{},{}", s.task, s.window, s.task_best, s.task_mean);
   // Runs with a step-saving option (log schema 4): the steps the generation played.
-  if (config_.saving.on()) row += fmt::format(",{}", s.env_steps);
+  if (logs_steps(config_)) row += fmt::format(",{}", s.env_steps);
   // One write and an fsync per row: an interrupted run leaves at most one partial last line, which
   // resuming drops (log_before).
   append_file_synced(out_dir_ / "log.csv", row + "\n");
@@ -766,6 +794,8 @@ CheckpointData Trainer::checkpoint_data() const {
   c.stall = stall_;
   c.hitchhikers_removed = hitchhikers_removed_;
   c.env_steps = env_steps_;
+  c.restarts = restarts_;
+  c.restart_from = restart_from_;
   c.tpg_generations = tpg_generations_;
   c.sbb = sbb_;
   c.memory_chains = memory_chains_;

@@ -94,6 +94,8 @@ constexpr std::string_view kKeys[] = {"profile",
                                       "progress_elites_no_falls",
                                       "max_env_steps",
                                       "share_episodes",
+                                      "restart_steps",
+                                      "restart_below",
                                       "tau",
                                       "R",
                                       "curriculum_missing",
@@ -334,6 +336,9 @@ class Reader {
     get_u32("racing_episodes", sv.racing_episodes, 0, "0 (off) or an integer in [1, e - 1]");
     read_step_budget(sv.max_env_steps);
     get_bool("share_episodes", sv.share_episodes);
+    read_step_count("restart_steps", c.restart.restart_steps);
+    get_double("restart_below", c.restart.restart_below, "a finite number in [-1e9, 1e9]",
+               [](double v) { return v >= -1e9 && v <= 1e9; });
     get_u32("progress_elites", c.niche.progress_elites, 0, "0 (off) or an integer in [1, N - floor(N * gap)]");
     get_bool("progress_elites_no_falls", c.niche.progress_elites_no_falls);
     get_u32("top_k", c.top_k, 1, "an integer in [1, 1000] (the top agents written to RUN/top/)", 1000);
@@ -455,13 +460,15 @@ class Reader {
     out = n->as_boolean()->get();
   }
 
-  void read_step_budget(std::uint64_t& out) const {
+  void read_step_budget(std::uint64_t& out) const { read_step_count("max_env_steps", out); }
+
+  void read_step_count(std::string_view key, std::uint64_t& out) const {
     const std::string expect = "0 (off) or an integer in [1, 1e15] (environment steps)";
-    const toml::node* n = find("max_env_steps");
+    const toml::node* n = find(key);
     if (!n) return;
-    if (!n->is_integer()) wrong_type("max_env_steps", *n, expect);
+    if (!n->is_integer()) wrong_type(key, *n, expect);
     const std::int64_t v = n->as_integer()->get();
-    if (v < 0 || v > 1'000'000'000'000'000) out_of_range("max_env_steps", render(*n), expect);
+    if (v < 0 || v > 1'000'000'000'000'000) out_of_range(key, render(*n), expect);
     out = static_cast<std::uint64_t>(v);
   }
 
@@ -720,6 +727,23 @@ class Reader {
                            "does not (those that do: BipedalWalker-v3, BipedalWalkerHardcore-v3)",
                            e.id));
     }
+    const RestartConfig& rs = c.restart;
+    if (rs.on() != (find("restart_below") != nullptr))
+      fail(rs.on() ? fmt::format("key 'restart_steps' = {} needs restart_below (the fitness a population must reach "
+                                 "within restart_steps environment steps)",
+                                 rs.restart_steps)
+                   : std::string("key 'restart_below' is set but restart_steps is 0; expected restart_steps >= 1 (the "
+                                 "environment steps a population gets to reach restart_below) or no restart_below"));
+    if (rs.on()) {
+      const std::string v = std::to_string(rs.restart_steps);
+      if (p.G_sbb > 0)
+        fail(fmt::format("key 'restart_steps' = {} is not allowed with SBBr phases (G_sbb = {}); expected G_sbb = 0", v,
+                         p.G_sbb));
+      if (c.curriculum.on())
+        fail(fmt::format("key 'restart_steps' = {} is not allowed in a curriculum run; expected 0", v));
+      if (c.memory.on())
+        fail(fmt::format("key 'restart_steps' = {} is not allowed with the indexed memory on; expected 0", v));
+    }
     if (sv.share_episodes && c.memory.on())
       fail("key 'share_episodes' = true is not allowed with the indexed memory on; expected false (an "
            "agent's episodes then depend on the memory the agents before it wrote, so agents that choose the same "
@@ -946,6 +970,12 @@ std::string to_toml(const RunConfig& c) {
   if (c.saving.share_episodes) {
     out += "\n# Shared episodes (exact: every result as if each agent played alone; fewer env steps)\n";
     line("share_episodes", "true");
+  }
+
+  if (c.restart.on()) {
+    out += "\n# Restarts (opt-in; they change results): a fresh population when one stays below restart_below\n";
+    line("restart_steps", u(c.restart.restart_steps));
+    line("restart_below", d(c.restart.restart_below));
   }
 
   if (c.niche.on()) {

@@ -782,7 +782,11 @@ std::string checkpoint_json(const CheckpointData& c) {
   doc["rng"] = {{"scheme", "numpy-pcg64-seedsequence-keyed-v1"}, {"run_seed", c.config.seed}};
   doc["tpg_generations"] = c.tpg_generations;
   // Runs with a step budget only (what the budget counts), so other runs' files stay as they were.
-  if (c.config.saving.max_env_steps != 0) doc["env_steps"] = c.env_steps;
+  if (c.config.saving.max_env_steps != 0 || c.config.restart.on()) doc["env_steps"] = c.env_steps;
+  if (c.config.restart.on()) {
+    doc["restarts"] = c.restarts;
+    doc["restart_from"] = c.restart_from;
+  }
   doc["sbb"] = {{"phase", c.sbb.phase},
                 {"active", c.sbb.active},
                 {"generation", c.sbb.generation},
@@ -813,7 +817,12 @@ CheckpointData parse_checkpoint(const std::string& text, const std::string& file
   graph_from(d, c.graph, c.config.algorithm == Algorithm::kGp, false);
   c.graph.set_uid_counter(d.at("uid_counter").u64());
   c.tpg_generations = d.at("tpg_generations").u32(0, c.generation);
-  if (c.config.saving.max_env_steps != 0) c.env_steps = d.at("env_steps").u64();
+  if (c.config.saving.max_env_steps != 0 || c.config.restart.on()) c.env_steps = d.at("env_steps").u64();
+  if (c.config.restart.on()) {
+    c.restarts = d.at("restarts").u32(0, c.generation);
+    c.restart_from = d.at("restart_from").u64();
+    if (c.restart_from > c.env_steps) d.at("restart_from").fail("is more than env_steps (the steps played so far)");
+  }
   const Field sbb = d.at("sbb");
   c.sbb.phase = sbb.at("phase").u32(0, c.generation);
   c.sbb.active = sbb.at("active").boolean();

@@ -371,11 +371,11 @@ TEST(Config, ToTomlWritesEveryKeyOnce) {
   // So do the progress elites.
   const std::vector<std::string> saving_keys{"no_progress_steps", "no_progress_distance", "no_progress_reward",
                                              "racing_episodes", "progress_elites", "progress_elites_no_falls",
-                                             "max_env_steps", "share_episodes"};
+                                             "max_env_steps", "share_episodes", "restart_steps", "restart_below"};
   const std::string saving = tpg::to_toml(
       parse("env = \"BipedalWalker-v3\"\ne = 3\nno_progress_steps = 50\nno_progress_distance = 0.25\n"
             "no_progress_reward = -100\nracing_episodes = 1\nprogress_elites = 2\nprogress_elites_no_falls = true\n"
-            "max_env_steps = 1000\nshare_episodes = true"));
+            "max_env_steps = 1000\nshare_episodes = true\nrestart_steps = 500\nrestart_below = 50"));
   for (const std::string& key : saving_keys) {
     const std::string pattern = "\n" + key + " = ";
     const auto first = saving.find(pattern);
@@ -440,6 +440,8 @@ reevaluate_survivors = true
   configs.push_back(parse("env = \"BipedalWalkerHardcore-v3\"\nN = 10\nprogress_elites = 1\nprogress_elites_no_falls = true"));
   configs.push_back(parse("max_env_steps = 1000000000000000"));
   configs.push_back(parse("share_episodes = true"));
+  configs.push_back(parse("restart_steps = 5000000\nrestart_below = 50.25"));
+  configs.push_back(parse("restart_steps = 1\nrestart_below = -1e9\nmax_env_steps = 7"));
   configs.push_back(parse("env = \"CartPole-v1\"\ne = 2\nracing_episodes = 1\nshare_episodes = true"));
   for (const RunConfig& c : configs) {
     const std::string text = tpg::to_toml(c);
@@ -712,6 +714,15 @@ TEST(Config, StepSavingOptions) {
                "'no_progress_steps' = 5", "\"Pendulum-v1\" does not");
   EXPECT_ERROR("share_episodes = true\nops = \"memory\"", "'share_episodes' = true", "indexed memory");
   EXPECT_ERROR("share_episodes = 1", "'share_episodes'", "wrong type");
+  EXPECT_ERROR("restart_steps = 100", "'restart_steps' = 100", "needs restart_below");
+  EXPECT_ERROR("restart_below = 5", "'restart_below' is set but restart_steps is 0");
+  EXPECT_ERROR("restart_steps = -3\nrestart_below = 5", "'restart_steps'", "[1, 1e15]");
+  EXPECT_ERROR("restart_steps = 10\nrestart_below = \"x\"", "'restart_below'", "wrong type");
+  EXPECT_ERROR("restart_steps = 10\nrestart_below = 1e10", "'restart_below'", "[-1e9, 1e9]");
+  EXPECT_ERROR("restart_steps = 10\nrestart_below = 5\nG_sbb = 3", "'restart_steps' = 10", "SBBr phases");
+  EXPECT_ERROR("restart_steps = 10\nrestart_below = 5\nops = \"memory\"", "'restart_steps' = 10", "indexed memory");
+  EXPECT_ERROR("restart_steps = 10\nrestart_below = 5\n[[tasks]]\nenv = \"Pendulum-v1\"\n[[tasks]]\nenv = \"Pendulum-v1\"\n",
+               "'restart_steps' = 10", "curriculum");
   // Sharing alone writes its own block, not the one of the options that change results.
   const std::string shared = tpg::to_toml(parse("share_episodes = true"));
   EXPECT_EQ(shared.find("racing"), std::string::npos) << shared;

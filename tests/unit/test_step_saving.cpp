@@ -424,3 +424,66 @@ TEST(StepSaving, SharedEpisodesMatchPlayingAloneOnEveryBackend) {
   EXPECT_THROW(make_tbb_backend(1)->evaluate_shared(policies, jobs, one), std::invalid_argument);
   fs::remove_all(dir);
 }
+
+// Restarts (RestartConfig): a population that stays below restart_below for restart_steps steps is
+// replaced after that generation by a fresh one, drawn from the restart's own streams, whose uids go
+// on from the run's; a run that is never below the bar is the run without restarts.
+TEST(Restarts, AStuckPopulationIsReplacedAndOthersAreNotTouched) {
+  RunConfig cfg = parse_config(kWalkerTpgr, "test.toml");
+  cfg.checkpoint_every = 0;
+  cfg.evo.G = 8;
+  RunConfig stuck = cfg;
+  stuck.restart = RestartConfig{3000, 1e9};  // always below: a restart every 3,000 steps
+  const fs::path dir = test::fresh_dir("restart", "stuck");
+  Trainer t(stuck, dir, 2);
+  std::uint32_t restarts = 0;
+  std::uint64_t steps = 0, since = 0, last_uid = 0;
+  for (std::uint32_t g = 0; g < stuck.evo.G; ++g) {
+    const GenerationStats st = t.run_generation();
+    steps += st.env_steps;
+    since += st.env_steps;
+    EXPECT_EQ(st.restarted, since >= 3000) << "generation " << g;
+    for (TeamId r : t.graph().roots()) last_uid = std::max(last_uid, t.graph().team(r).meta.uid);
+    if (st.restarted) {
+      ++restarts;
+      since = 0;
+      // N fresh roots born at the next generation, younger than everything before.
+      EXPECT_EQ(t.graph().roots().size(), stuck.evo.N);
+      for (TeamId r : t.graph().roots()) {
+        EXPECT_EQ(t.graph().team(r).meta.created_gen, g + 1);
+        EXPECT_FALSE(t.graph().team(r).fitness.has_value());
+      }
+    }
+  }
+  EXPECT_GE(restarts, 2u);
+  EXPECT_EQ(t.env_steps(), steps);
+  t.save_checkpoint();
+  const std::string ck = read_file(dir / "checkpoint.json");
+  EXPECT_NE(ck.find("\"restarts\": " + std::to_string(restarts)), std::string::npos);
+  fs::remove_all(dir);
+  // Never below the bar: the same run as without restarts (but for the key in config_toml).
+  RunConfig never = cfg;
+  never.restart = RestartConfig{1, -1e9};
+  const fs::path a = test::fresh_dir("restart", "off"), b = test::fresh_dir("restart", "never");
+  run_to_end(cfg, a, 2);
+  run_to_end(never, b, 1);
+  EXPECT_EQ(test::log_without_timing(a / "log.csv"), test::log_without_timing(b / "log.csv"));
+  auto without_config = [](const fs::path& f) {
+    nlohmann::json j = nlohmann::json::parse(read_file(f));
+    j.erase("config_toml");
+    return j;
+  };
+  EXPECT_EQ(without_config(a / "champion.json"), without_config(b / "champion.json"));
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST(Restarts, RunsAreThreadIndependentAndResumeAcrossARestart) {
+  RunConfig cfg = parse_config(kWalkerTpgr, "test.toml");
+  cfg.evo.G = 5;
+  cfg.restart = RestartConfig{6000, 1e9};
+  test::expect_thread_and_resume_identical(cfg, "restart", [&](const fs::path& a) {
+    EXPECT_EQ(parse_config(read_file(a / "config.toml"), "config.toml"), cfg);
+    EXPECT_NE(read_file(a / "checkpoint.json").find("\"restart_from\""), std::string::npos);
+  });
+}

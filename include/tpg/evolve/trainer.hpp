@@ -51,6 +51,9 @@ struct GenerationStats {
   /// replays with their prefixes); logged when a step-saving option is on.
   std::uint64_t env_steps = 0;
   std::uint32_t raced_out = 0;  ///< agents that racing stopped after racing_episodes (not logged)
+  /// The population was replaced by a fresh one after this generation (RestartConfig; not logged:
+  /// the next row's roots, teams and learners show it, and `tpg train` says so).
+  bool restarted = false;
 };
 
 class Trainer {
@@ -134,6 +137,8 @@ class Trainer {
   void start_phase();
   void end_phase();
   void append_log(const GenerationStats& st) const;
+  void seed_population(std::uint32_t stream_generation);
+  void maybe_restart(GenerationStats& st);
   std::string top_agent_json(std::size_t i) const;
   void load_top_agents();
 
@@ -148,6 +153,8 @@ class Trainer {
   std::uint32_t stall_ = 0;
   std::uint64_t hitchhikers_removed_ = 0;
   std::uint64_t env_steps_ = 0;  ///< steps played so far (for StepSavingConfig::max_env_steps)
+  std::uint32_t restarts_ = 0;      ///< populations replaced so far (RestartConfig)
+  std::uint64_t restart_from_ = 0;  ///< env_steps_ when the current population started
   std::uint32_t tpg_generations_ = 0;
   VariationContext sbb_variation_;  ///< the TPGr parameters with act_atom = 1 (section 5)
   SbbPhase sbb_;
@@ -168,6 +175,9 @@ class Trainer {
   std::uint64_t trace_key(std::uint64_t index) const;
   std::vector<AgentFile> top_;  ///< the last ranking's best roots (write_champion), config left empty
 };
+
+/// Whether a run's log.csv has the env_steps column (schema 4): with a step-saving option or restarts.
+inline bool logs_steps(const RunConfig& c) { return c.saving.on() || c.restart.on(); }
 
 /// The log.csv header (schema kLogSchemaVersion; with `curriculum`, kCurriculumLogSchemaVersion; with
 /// `steps`, the column env_steps last and kStepsLogSchemaVersion).

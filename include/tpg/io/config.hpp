@@ -151,6 +151,19 @@ struct NicheConfig {
   bool operator==(const NicheConfig&) const = default;
 };
 
+/// Restarts (opt-in, not the thesis's; issue 19; docs/semantics.md, "Restarts"): a population that
+/// has spent restart_steps environment steps since it started without any root reaching a fitness of
+/// restart_below is replaced, after that generation, by a fresh initial population (its own random
+/// streams: the restart count is the initial population's stream generation). The run goes on with
+/// its generation count, step count and budget; the run's best_ever is kept. Runs that reach
+/// restart_below in time are not touched. Not with SBBr phases, a curriculum or the memory.
+struct RestartConfig {
+  std::uint64_t restart_steps = 0;  ///< 0 = off
+  double restart_below = 0.0;
+  bool on() const { return restart_steps != 0; }
+  bool operator==(const RestartConfig&) const = default;
+};
+
 /// How eq. 4.3 counts a window of the last R that an agent did not play (it was born later):
 /// kMean = as the mean of its F over the windows it played (the default; docs/semantics.md), kZero
 /// = as 0 (the literal sum, under which a child can hardly outrank an agent that played all R).
@@ -186,6 +199,7 @@ struct RunConfig {
   CurriculumConfig curriculum{};
   StepSavingConfig saving{};
   NicheConfig niche{};
+  RestartConfig restart{};
   static constexpr std::uint32_t kDefaultTopK = 5;
   std::uint32_t top_k = kDefaultTopK;  ///< how many top agents RUN/top/ holds (thesis 6.4.2: 5; chapter 5: 20)
   bool operator==(const RunConfig&) const = default;

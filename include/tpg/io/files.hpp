@@ -58,7 +58,9 @@ struct CheckpointData {
   std::uint32_t stall = 0;       ///< generations without improvement of best_ever
   std::uint64_t hitchhikers_removed = 0;
   std::uint32_t tpg_generations = 0;  ///< generations that evolved the TPG population (not SBBr phases)
-  std::uint64_t env_steps = 0;        ///< steps played so far; kept only with a step budget (max_env_steps)
+  std::uint64_t env_steps = 0;        ///< steps played so far; kept only with a step budget or restarts
+  std::uint32_t restarts = 0;         ///< restarts only: populations replaced so far (RestartConfig)
+  std::uint64_t restart_from = 0;     ///< restarts only: env_steps when the current population started
   SbbPhase sbb;
   /// memory_scope = "population": the cells of each chain's memory (tpg-semantics.md section 7).
   std::vector<std::vector<double>> memory_chains;
