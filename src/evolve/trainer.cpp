@@ -173,6 +173,10 @@ void Trainer::seed_population(std::uint32_t stream_generation) {
 void Trainer::maybe_restart(GenerationStats& st) {
   const RestartConfig& r = config_.restart;
   if (!r.on() || env_steps_ - restart_from_ < r.restart_steps || best_ever_ >= r.restart_below) return;
+  // Under a step budget a fresh population needs at least the steps its predecessor had to reach the
+  // bar; with less left it could only replace the run's agents by younger, weaker ones.
+  const std::uint64_t budget = config_.saving.max_env_steps;
+  if (budget != 0 && (env_steps_ >= budget || budget - env_steps_ < r.restart_steps)) return;
   Graph fresh;
   fresh.set_gp(graph_.gp());
   fresh.set_uid_counter(graph_.uid_counter());

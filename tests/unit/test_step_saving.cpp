@@ -461,6 +461,28 @@ TEST(Restarts, AStuckPopulationIsReplacedAndOthersAreNotTouched) {
   const std::string ck = read_file(dir / "checkpoint.json");
   EXPECT_NE(ck.find("\"restarts\": " + std::to_string(restarts)), std::string::npos);
   fs::remove_all(dir);
+  // Under a step budget, no restart once fewer than restart_steps steps are left: with a budget of
+  // one and a half restart periods the one restart comes at the first period, none after.
+  {
+    RunConfig budgeted = stuck;
+    budgeted.evo.G = 50;
+    budgeted.saving.max_env_steps = 3000 * 3 / 2;
+    const fs::path d = test::fresh_dir("restart", "budget");
+    Trainer tb(budgeted, d, 2);
+    std::uint32_t n = 0;
+    while (tb.env_steps() < budgeted.saving.max_env_steps) {
+      const std::uint64_t before = tb.env_steps();
+      const GenerationStats st = tb.run_generation();
+      const bool room = budgeted.saving.max_env_steps > tb.env_steps() &&
+                        budgeted.saving.max_env_steps - tb.env_steps() >= 3000;
+      if (st.restarted) ++n;
+      if (!room) {
+        EXPECT_FALSE(st.restarted) << "restart with " << before << " + " << st.env_steps << " steps spent";
+      }
+    }
+    EXPECT_LE(n, 1u);
+    fs::remove_all(d);
+  }
   // Never below the bar: the same run as without restarts (but for the key in config_toml).
   RunConfig never = cfg;
   never.restart = RestartConfig{1, -1e9};

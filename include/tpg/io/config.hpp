@@ -155,7 +155,8 @@ struct NicheConfig {
 /// has spent restart_steps environment steps since it started without any root reaching a fitness of
 /// restart_below is replaced, after that generation, by a fresh initial population (its own random
 /// streams: the restart count is the initial population's stream generation). The run goes on with
-/// its generation count, step count and budget; the run's best_ever is kept. Runs that reach
+/// its generation count, step count and budget; the run's best_ever is kept. Under a step budget
+/// there is no restart once fewer than restart_steps steps of it are left. Runs that reach
 /// restart_below in time are not touched. Not with SBBr phases, a curriculum or the memory.
 struct RestartConfig {
   std::uint64_t restart_steps = 0;  ///< 0 = off
