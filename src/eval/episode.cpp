@@ -82,8 +82,10 @@ class RunnerImpl final : public EpisodeRunner {
         const Decision d = g.contexts[m].decide(policies[jobs[g.members[m]].agent.index], obs_.data(), tracer);
         store_bits(info.action, mapping.map(d), member_bits_.data() + m * nv);
       }
+      // Only a group that can still split needs its actions (a group that splits off replays them).
       if (n > 1) split(g, nv, spawn);
-      g.actions.insert(g.actions.end(), member_bits_.begin(), member_bits_.begin() + static_cast<std::ptrdiff_t>(nv));
+      if (g.members.size() > 1)
+        g.actions.insert(g.actions.end(), member_bits_.begin(), member_bits_.begin() + static_cast<std::ptrdiff_t>(nv));
       s = env_.step(action_of(info.action, member_bits_.data()), obs_);
       ++steps;
       ended = count.after_step(env_, job, s, res);
