@@ -45,4 +45,11 @@ target_link_libraries(callgrind_workload PRIVATE m)
 add_executable(early_stop_bound early_stop_bound.cpp)
 target_link_libraries(early_stop_bound PRIVATE tpg_lib nlohmann_json::nlohmann_json)
 
-add_custom_target(benchmarks DEPENDS early_stop_bound ${TPG_BENCHMARKS} bench_export callgrind_workload bench_thesis_scale)
+# Loading a team of 1k ... 1M learners (issue 31), and such a file for timing the CLI on it.
+add_executable(bench_loader bench_loader.cpp)
+target_link_libraries(bench_loader PRIVATE tpg_lib benchmark::benchmark)
+target_compile_definitions(bench_loader PRIVATE TPG_BASE_AGENT="${CMAKE_SOURCE_DIR}/tests/data/malformed/base_agent.json")
+add_executable(make_big_agent make_big_agent.cpp)
+target_link_libraries(make_big_agent PRIVATE tpg_lib)
+
+add_custom_target(benchmarks DEPENDS early_stop_bound ${TPG_BENCHMARKS} bench_loader make_big_agent bench_export callgrind_workload bench_thesis_scale)

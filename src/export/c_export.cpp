@@ -624,6 +624,7 @@ std::string act_function(const Facts& F) {
   if (p.gp) {
     o += fmt::format("  {}_prog_0({}, out);\n  goto program;\n", n, call_args(F));
   } else {
+    std::vector<bool> listed(p.learners.size(), false);  // in the current team's `distinct`
     for (std::size_t t = 0; t < p.teams.size(); ++t) {
       const Policy::TeamNode& T = p.teams[t];
       std::string ls;
@@ -657,8 +658,12 @@ std::string act_function(const Facts& F) {
       std::vector<std::uint32_t> distinct;
       for (std::uint32_t k = 0; k < T.count; ++k) {
         const std::uint32_t l = p.team_learners[T.first + k];
-        if (std::find(distinct.begin(), distinct.end(), l) == distinct.end()) distinct.push_back(l);
+        if (!listed[l]) {
+          listed[l] = true;
+          distinct.push_back(l);
+        }
       }
+      for (std::uint32_t l : distinct) listed[l] = false;
       o += "  switch (w) {\n";
       for (std::size_t k = 0; k < distinct.size(); ++k)
         o += fmt::format("  {}:\n    {}\n",

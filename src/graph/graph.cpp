@@ -186,6 +186,10 @@ void Graph::rebuild_counts() {
 
 std::string Graph::check_invariants() const {
   std::vector<std::uint32_t> refs(learners_.size(), 0), in(teams_.size(), 0);
+  // The last team each learner was seen in: a team's duplicates are found in one pass over its
+  // learners (comparing each with those before it is 4.5 x 10^10 comparisons for a 300,000-learner team,
+  // which hung every reader: issue 31).
+  std::vector<TeamId> seen_in(learners_.size(), kNoId);
   for (TeamId t = 0; t < teams_.size(); ++t) {
     if (!team_alive_[t]) continue;
     const Team& T = teams_[t];
@@ -194,8 +198,8 @@ std::string Graph::check_invariants() const {
     for (std::size_t i = 0; i < T.learners.size(); ++i) {
       const LearnerId l = T.learners[i];
       if (!learner_alive(l)) return fmt::format("team {} holds deleted learner {}", t, l);
-      for (std::size_t j = 0; j < i; ++j)
-        if (T.learners[j] == l) return fmt::format("team {} holds learner {} twice", t, l);
+      if (seen_in[l] == t) return fmt::format("team {} holds learner {} twice", t, l);
+      seen_in[l] = t;
       ++refs[l];
       const Learner& L = learners_[l];
       if (L.is_atomic()) atomic = true;

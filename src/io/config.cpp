@@ -36,6 +36,9 @@ constexpr std::int64_t kMaxProgInit = 65536;
 constexpr std::int64_t kMaxRampancy = 1000;
 constexpr std::uint64_t kMaxEvaluationsPerGeneration = std::uint64_t{1} << 20;  // N x e episodes
 constexpr std::uint64_t kMaxInitialInstructions = std::uint64_t{1} << 25;       // initial population
+// Indexed-memory cells, memory_chains x memory_columns x prog_regs: 32 MiB of doubles, and a checkpoint
+// holding them all as JSON (up to 29 bytes a cell) stays well under the 256 MiB the reader accepts.
+constexpr std::uint64_t kMaxMemoryCells = std::uint64_t{1} << 22;
 
 // Every top-level key, in the order to_toml writes them.
 constexpr std::string_view kKeys[] = {"profile",
@@ -325,7 +328,10 @@ class Reader {
     get_enum("memory_profile", {MemoryProfile::kQuadratic, MemoryProfile::kCauchy, MemoryProfile::kCauchyNarrow},
              m.profile);
     get_double("memory_alpha", m.alpha, "a number in [0, 1]", [](double v) { return v >= 0 && v <= 1; });
-    get_double("memory_beta", m.beta, "a number >= 0", [](double v) { return v >= 0 && v < 1e6; });
+    // Finite: at column offset c = 0, eq. 5.1's (beta c)^2 with beta = inf is NaN. From beta = 1 on, every
+    // column but the two middle ones has probability 0 already, so 1e6 takes nothing away.
+    get_double("memory_beta", m.beta, "a number in [0, 1000000) (docs/files.md, limits)",
+               [](double v) { return v >= 0 && v < 1e6; });
     get_u32("memory_chains", m.chains, 1, "an integer in [1, 65536]", 65536);
     StepSavingConfig& sv = c.saving;
     get_u32("no_progress_steps", sv.no_progress_steps, 0, "0 (off) or an integer in [1, 1000000]", 1000000);
@@ -644,6 +650,13 @@ class Reader {
           "\"population\" (the default with memory ops), \"agent\" or \"episode\" (the probabilistic indexed "
           "memory, thesis 5.4)"));
 
+    const MemoryConfig& m = c.memory;
+    const std::uint64_t cells = std::uint64_t{m.chains} * m.columns * p.prog_regs;
+    if (m.on() && cells > kMaxMemoryCells)
+      fail(fmt::format("keys 'memory_chains' = {}, 'memory_columns' = {} and 'prog_regs' = {} ask for {} memory "
+                       "cells; expected memory_chains x memory_columns x prog_regs <= {} (2^22, docs/files.md, limits)",
+                       shown("memory_chains", m.chains), shown("memory_columns", m.columns),
+                       shown("prog_regs", p.prog_regs), cells, kMaxMemoryCells));
     if (std::uint64_t{p.N} * p.e > kMaxEvaluationsPerGeneration)
       fail(fmt::format("keys 'N' = {} and 'e' = {} ask for {} episodes per generation; expected N x e <= {} "
                        "(docs/files.md, limits)",

@@ -302,13 +302,40 @@ void graph_from(const Field& doc, Graph& g, bool gp, bool sbb) {
 // recurse, and a file of a million '[' must not exhaust the stack).
 constexpr int kMaxJsonDepth = 32;
 
+// nlohmann's DOM parser with the nesting checked at every value, key and container start, as a parse
+// callback would (`open` is the callback's depth). Not a callback: nlohmann's callback parser rescans
+// the enclosing array at the end of every object, so a team of n learners took n^2 / 2 steps (issue 31).
+// json_sax_dom_parser is nlohmann's own DOM builder (detail namespace; nlohmann-json3-dev 3.11.2 in Debian 12),
+// the one json::parse uses without a callback.
+struct DepthLimitedParser : nlohmann::detail::json_sax_dom_parser<json> {
+  using Dom = nlohmann::detail::json_sax_dom_parser<json>;
+  DepthLimitedParser(json& result, const std::string& file) : Dom(result, true), file(file) {}
+  const std::string& file;
+  std::size_t open = 0;  // containers open
+  void check() const {
+    if (open > static_cast<std::size_t>(kMaxJsonDepth))
+      throw FileError(fmt::format("{}: not a tpg file: JSON nested deeper than {} levels", file, kMaxJsonDepth));
+  }
+  bool null() { return check(), Dom::null(); }
+  bool boolean(bool v) { return check(), Dom::boolean(v); }
+  bool number_integer(json::number_integer_t v) { return check(), Dom::number_integer(v); }
+  bool number_unsigned(json::number_unsigned_t v) { return check(), Dom::number_unsigned(v); }
+  bool number_float(json::number_float_t v, const json::string_t& s) { return check(), Dom::number_float(v, s); }
+  bool string(json::string_t& v) { return check(), Dom::string(v); }
+  bool binary(json::binary_t& v) { return check(), Dom::binary(v); }
+  bool key(json::string_t& v) { return check(), Dom::key(v); }
+  bool start_object(std::size_t n) { return check(), ++open, Dom::start_object(n); }
+  bool start_array(std::size_t n) { return check(), ++open, Dom::start_array(n); }
+  bool end_object() { return --open, Dom::end_object(); }
+  bool end_array() { return --open, Dom::end_array(); }
+};
+
 json parse_json_text(const std::string& text, const std::string& file) {
   try {
-    return json::parse(text, [&file](int depth, json::parse_event_t, json&) {
-      if (depth > kMaxJsonDepth)
-        throw FileError(fmt::format("{}: not a tpg file: JSON nested deeper than {} levels", file, kMaxJsonDepth));
-      return true;
-    });
+    json doc;
+    DepthLimitedParser parser(doc, file);
+    json::sax_parse(text, &parser);
+    return doc;
   } catch (const json::parse_error& e) {
     throw FileError(fmt::format("{}: not valid JSON (truncated or corrupt?): {}", file, plain(e)));
   } catch (const json::exception& e) {  // out_of_range.406: a number beyond the double range

@@ -272,6 +272,30 @@ TEST(Config, ResourceLimits) {
   EXPECT_EQ(parse("N = 65536\ne = 16").evo.N, 65536u);
 }
 
+TEST(Config, MemoryCellsAreBounded) {
+  // Each key alone is in range, the product is 2^34 cells (128 GiB of doubles): refused, naming all three.
+  EXPECT_ERROR("ops = \"memory\"\nmemory_chains = 65536\nmemory_columns = 4096\nprog_regs = 64",
+               "configs/x.toml: keys 'memory_chains' = 65536, 'memory_columns' = 4096 and 'prog_regs' = 64 ask for "
+               "17179869184 memory cells; expected memory_chains x memory_columns x prog_regs <= 4194304 (2^22");
+  EXPECT_ERROR("memory_scope = \"agent\"\nmemory_chains = 65536",
+               "keys 'memory_chains' = 65536, 'memory_columns' = 100 (the default) and 'prog_regs' = 8 (the default) "
+               "ask for 52428800 memory cells");
+  // 2^22 exactly is allowed, one chain more is not.
+  EXPECT_EQ(parse("ops = \"memory\"\nmemory_chains = 16\nmemory_columns = 4096\nprog_regs = 64").memory.chains, 16u);
+  EXPECT_ERROR("ops = \"memory\"\nmemory_chains = 17\nmemory_columns = 4096\nprog_regs = 64",
+               "ask for 4456448 memory cells");
+  // Without the memory the keys allocate nothing (and still round-trip, IndexedMemory.ConfigKeysAndRefusals).
+  EXPECT_EQ(parse("memory_chains = 65536\nmemory_columns = 4096\nprog_regs = 64").memory.chains, 65536u);
+}
+
+TEST(Config, MemoryBetaRefusalStatesItsBound) {
+  // The bound is 1e6 (beta must be finite, eq. 5.1); the message used to say "a number >= 0".
+  EXPECT_ERROR("memory_beta = 1e6", "key 'memory_beta' = 1000000.0 is out of range; expected a number in [0, 1000000)");
+  EXPECT_ERROR("memory_beta = inf", "key 'memory_beta' = inf is out of range; expected a number in [0, 1000000)");
+  EXPECT_ERROR("memory_beta = -0.5", "key 'memory_beta' = -0.5 is out of range; expected a number in [0, 1000000)");
+  EXPECT_EQ(parse("memory_beta = 999999.5").memory.beta, 999999.5);
+}
+
 TEST(Config, TypeErrors) {
   EXPECT_ERROR("N = \"ten\"", "configs/x.toml: key 'N' = \"ten\" has the wrong type; expected an integer in [2, 65536]");
   EXPECT_ERROR("N = 3.5", "key 'N' = 3.5 has the wrong type; expected an integer in [2, 65536]");

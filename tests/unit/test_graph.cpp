@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <filesystem>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -14,10 +15,12 @@
 
 #include "tpg/core/instruction.hpp"
 #include "tpg/core/program.hpp"
+#include "tpg/envs/registry.hpp"
 #include "tpg/graph/genome.hpp"
 #include "tpg/graph/graph.hpp"
 #include "tpg/graph/policy.hpp"
 #include "tpg/graph/tracer.hpp"
+#include "tpg/io/files.hpp"
 
 namespace {
 
@@ -336,6 +339,56 @@ TEST(GraphInvariants, ActionProgramLearnerCountsAsAtomic) {
   g.place_team(2, team_of({3}));
   g.rebuild_counts();
   EXPECT_EQ(g.check_invariants(), "");
+}
+
+// One root team of `n` atomic learners (ids 1 ... n; the team is n + 1), compiled for kInputs inputs.
+Graph big_team(std::uint32_t n) {
+  Graph g;
+  Team t;
+  for (LearnerId l = 1; l <= n; ++l) {
+    g.place_learner(l, atomic(l % kInputs, l % 2));
+    t.learners.push_back(l);
+  }
+  g.place_team(n + 1, std::move(t));
+  g.rebuild_counts();
+  return g;
+}
+
+// Issue 31: a team of 300,000 learners hung every reader (the duplicate check compared each learner
+// with all before it). Timing is bench/bench_loader.cpp's; this checks that such a team is valid and
+// that a learner listed twice in it is still found, with the message it had.
+TEST(GraphInvariants, ManyLearnersInOneTeamAndADuplicateAmongThem) {
+  constexpr std::uint32_t kLearners = 50000;
+  Graph g = big_team(kLearners);
+  EXPECT_EQ(g.check_invariants(), "");
+  EXPECT_EQ(g.team(kLearners + 1).learners.size(), kLearners);
+  auto& ls = g.team(kLearners + 1).learners;
+  ls.insert(ls.begin() + kLearners / 2, 7);  // learner 7 again, in the middle
+  ls.push_back(3);                           // and learner 3 at the end: the first repeat is named
+  g.rebuild_counts();
+  EXPECT_EQ(g.check_invariants(), "team 50001 holds learner 7 twice");
+}
+
+TEST(GraphInvariants, AgentFileWithManyLearnersInOneTeamLoads) {
+  constexpr std::uint32_t kLearners = 50000;
+  tpg::AgentFile f = tpg::read_agent_file(std::filesystem::path(TPG_TEST_DATA_DIR) / "malformed/base_agent.json");
+  const tpg::EnvInfo env = tpg::env_info(f.config.env);
+  ASSERT_EQ(env.observation.dim, kInputs);
+  f.graph = big_team(kLearners);
+  f.root = kLearners + 1;
+  const tpg::AgentFile back = tpg::parse_agent_file(tpg::agent_file_json(f, env), "big.json");
+  EXPECT_EQ(back.graph.num_learners(), kLearners);
+  EXPECT_EQ(back.graph.team(kLearners + 1).learners, f.graph.team(kLearners + 1).learners);
+  EXPECT_EQ(back.graph.roots(), (std::vector<TeamId>{kLearners + 1}));
+
+  f.graph.team(kLearners + 1).learners.push_back(kLearners);  // the last learner twice
+  f.graph.rebuild_counts();
+  try {
+    tpg::parse_agent_file(tpg::agent_file_json(f, env), "big.json");
+    ADD_FAILURE() << "a team holding a learner twice was accepted";
+  } catch (const tpg::FileError& e) {
+    EXPECT_EQ(std::string(e.what()), "big.json: inconsistent graph: team 50001 holds learner 50000 twice");
+  }
 }
 
 TEST(GraphInvariants, CatchesLearnerInNoTeam) {
