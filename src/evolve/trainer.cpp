@@ -741,6 +741,10 @@ void Trainer::end_phase() {
   inject_phase_champions(graph_, sbb_.population, config_.evo.n_sbb);
   sbb_.population = Graph{};
   sbb_.active = false;
+  // The phase champion is the TPG root the running phase's episodes start from; it means nothing once
+  // the phase has ended (TPG generations may point learners at it, making it a sub-team, or delete it),
+  // so the checkpoint records it only while a phase runs (issue 31: a stale id made resume refuse it).
+  sbb_.champion = kNoId;
   stall_ = 0;  // the stall counter restarts after a phase (section 5)
 }
 

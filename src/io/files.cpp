@@ -863,6 +863,11 @@ CheckpointData parse_checkpoint(const std::string& text, const std::string& file
   if (c.sbb.active && p.G_sbb == 0)
     sbb.at("active").fail("is true but the config has G_sbb = 0 (no SBBr phases)");
   if (c.sbb.active && c.sbb.phase == 0) sbb.at("active").fail("is true but sbb.phase is 0 (no phase has started)");
+  // The phase champion exists only while its phase runs (Trainer::end_phase clears it), and the TPG
+  // population does not change during a phase, so it is still one of its roots.
+  if (c.sbb.champion != kNoId && !c.sbb.active)
+    champion.fail(fmt::format("= {} but no SBBr phase is active (sbb.active = false); expected null",
+                              c.sbb.champion));
   if (c.sbb.champion != kNoId && !c.graph.is_root(c.sbb.champion))
     champion.fail(fmt::format("= {} is not a root team of the population", c.sbb.champion));
   // Selection draws parents among the roots: a population without one cannot evolve.

@@ -45,7 +45,7 @@ struct SbbPhase {
   std::uint32_t generation = 0;  ///< the next generation inside the active phase
   double best = -std::numeric_limits<double>::infinity();  ///< best fitness of the current / last phase
   std::uint32_t stall = 0;                                 ///< phase generations without improvement
-  TeamId champion = kNoId;  ///< the TPG champion fixed for the phase; kNoId: start at step 0 (first phase)
+  TeamId champion = kNoId;  ///< the TPG champion fixed for the running phase; kNoId: none runs, or start at step 0
   Graph population;         ///< the phase's SBBr population (empty between phases)
 };
 
