@@ -18,11 +18,15 @@ CLI::App* add_analyze_subcommand(CLI::App& app, AnalyzeArgs& a) {
       "Post-training analysis (thesis 6.4.2): select each run's champion among its top agents on held-out seeds, "
       "score it on disjoint seeds, measure its complexity and actions");
   sub->add_option("runs", a.runs, "Run folders written by `tpg train`")->required()->check(CLI::ExistingDirectory);
-  sub->add_option("--out", a.out, "Output folder (runs.json, runs.csv, returns.csv, <run>/analysis.json)")->required();
+  sub->add_option("--out", a.out, "Output folder (runs.json, runs.csv, returns.csv, <run>/analysis.json)")
+      ->required()
+      ->check(output_path());
   sub->add_option("--episodes", a.options.episodes, "Episodes per seed set")
       ->check(CLI::Range(1u, std::numeric_limits<std::uint32_t>::max()));
-  sub->add_option("--select-seed", a.options.select_seed, "First seed of the selection set");
-  sub->add_option("--test-seed", a.options.test_seed, "First seed of the disjoint test set");
+  sub->add_option("--select-seed", a.options.select_seed, "First seed of the selection set")
+      ->check(integer_in(0, kMaxSeed));
+  sub->add_option("--test-seed", a.options.test_seed, "First seed of the disjoint test set")
+      ->check(integer_in(0, kMaxSeed));
   sub->add_option("--top", a.options.top, "Candidates per run: top/agent_1.json .. agent_K.json")
       ->check(CLI::Range(1u, std::numeric_limits<std::uint32_t>::max()));
   sub->add_option("--action-frames", a.options.action_frames, "Frames of the Figure 6.12 action record")

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "cli_common.hpp"
 #include "tpg/envs/bipedal/bipedal_replay.hpp"
 #include "tpg/envs/bipedal/bipedal_walker.hpp"
 #include "tpg/envs/registry.hpp"
@@ -48,7 +49,7 @@ std::pair<CLI::App*, CLI::App*> add_bipedal_fidelity_subcommands(CLI::App& app, 
       ->check(CLI::ExistingFile);
   replay->add_option("--env-param", args.env_params, "KEY=VALUE for the port, e.g. physics=2.4.1 (default 2.3)");
   replay->add_option("--run", args.run, "With --trace: the recorded run, e.g. gp_seed2");
-  replay->add_option("--seed", args.seed, "With --trace: the episode's seed");
+  replay->add_option("--seed", args.seed, "With --trace: the episode's seed")->check(integer_in(0, kMaxSeed));
   replay->add_flag("--trace", args.trace, "Print one episode step by step (port - original)");
 
   auto* champions = app.add_subcommand(
@@ -63,7 +64,8 @@ std::pair<CLI::App*, CLI::App*> add_bipedal_fidelity_subcommands(CLI::App& app, 
       ->check(CLI::ExistingFile);
   champions->add_option("--env-param", args.env_params,
                         "KEY=VALUE overriding the champions' recorded env parameters, e.g. physics=2.3");
-  champions->add_option("--episodes", args.episodes, "Seeds 0..N-1 for the means (the recorded ones use 100)");
+  champions->add_option("--episodes", args.episodes, "Seeds 0..N-1 for the means (the recorded ones use 100)")
+      ->check(integer_in(1, kU32Max));
   champions->add_option("--threads", args.threads, "Evaluation threads")->check(CLI::Range(1, 1024));
   return {replay, champions};
 }

@@ -10,7 +10,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <charconv>
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -59,6 +61,40 @@ CLI::Validator integer_in(std::uint64_t lo, std::uint64_t hi) {
         return "";
       },
       fmt::format("INT in [{}, {}]", lo, hi));
+}
+
+CLI::Validator output_path() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string { return s.empty() ? "an empty path; expected a file or folder name" : ""; },
+      "PATH");
+}
+
+std::string closest_name(const std::string& given, const std::vector<std::string>& names) {
+  // Levenshtein distance, one row at a time.
+  auto distance = [](const std::string& a, const std::string& b) {
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+      std::size_t diagonal = row[0];
+      row[0] = i;
+      for (std::size_t j = 1; j <= b.size(); ++j) {
+        const std::size_t up = row[j];
+        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
+        diagonal = up;
+      }
+    }
+    return row[b.size()];
+  };
+  std::string best;
+  std::size_t best_distance = 0;
+  for (const std::string& n : names) {
+    const std::size_t d = distance(given, n);
+    if (best.empty() || d < best_distance) {
+      best = n;
+      best_distance = d;
+    }
+  }
+  return !best.empty() && best_distance <= std::max<std::size_t>(3, best.size() / 3) ? best : "";
 }
 
 std::string env_text(const tpg::EnvSpec& e) {

@@ -19,8 +19,16 @@ namespace tpg_app {
 /// A decimal integer in [lo, hi], checked before CLI11 converts it.
 CLI::Validator integer_in(std::uint64_t lo, std::uint64_t hi);
 
-/// The largest seed: config.toml stores it as a TOML integer (int64).
-constexpr std::uint64_t kMaxSeed = static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
+/// An output path: refuses '' (CLI11 takes `--out ''` as given, and an empty path would silently mean
+/// the default folder, no file at all, or a failed rename of ".tmp").
+CLI::Validator output_path();
+
+/// The closest of `names` to `given` by edit distance, when it is within a third of its length (at
+/// least 3 edits); empty otherwise.
+std::string closest_name(const std::string& given, const std::vector<std::string>& names);
+
+using tpg::kMaxSeed;
+using tpg::same_file;
 constexpr std::uint64_t kU32Max = std::numeric_limits<std::uint32_t>::max();
 
 /// An environment as a user reads it: "Pendulum-v1 (g=2)".

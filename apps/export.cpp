@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "cli_common.hpp"
 #include "tpg/export/c_export.hpp"
 #include "tpg/io/files.hpp"
 
@@ -30,17 +31,33 @@ CLI::App* add_export_subcommand(CLI::App& app, ExportArgs& a) {
   auto* e = app.add_subcommand("export", "Write a champion as standalone C99 code (libm only)");
   e->add_option("champion", a.champion, "champion.json")->required()->check(CLI::ExistingFile);
   e->add_option("--lang", a.lang, "Target language")->check(CLI::IsMember({"c"}))->capture_default_str();
-  e->add_option("-o,--out", a.out, "The C file to write, e.g. policy.c")->required();
+  e->add_option("-o,--out", a.out, "The C file to write, e.g. policy.c")->required()->check(output_path());
   e->add_option("--name", a.name,
                 "Prefix of the exported symbols (NAME_reset, NAME_act, NAME_state); default: the output file's "
                 "name");
-  e->add_option("--header", a.header, "Also write the declarations alone to this header file");
+  e->add_option("--header", a.header, "Also write the declarations alone to this header file")->check(output_path());
   e->add_flag("--no-periodic-wrapper", a.no_periodic_wrapper,
               "An agent with periodic inputs: the caller appends them to obs (default: NAME_act computes them)");
   return e;
 }
 
 int cmd_export(const ExportArgs& args) {
+  // Checked before anything is written: an output that is an input would be replaced.
+  if (same_file(args.out, args.champion))
+    throw std::invalid_argument(
+        fmt::format("-o: '{}' is the champion being exported ({}); expected another file "
+                    "for the C source",
+                    args.out, args.champion));
+  if (same_file(args.header, args.champion))
+    throw std::invalid_argument(
+        fmt::format("--header: '{}' is the champion being exported ({}); expected another "
+                    "file for the header",
+                    args.header, args.champion));
+  if (same_file(args.header, args.out))
+    throw std::invalid_argument(
+        fmt::format("--header: '{}' is also the -o file ({}); expected another file for the "
+                    "header, e.g. policy.h",
+                    args.header, args.out));
   const tpg::AgentFile f = tpg::read_agent_file(args.champion);
   tpg::CExportOptions o;
   o.name = args.name.empty() ? name_from_path(args.out) : args.name;

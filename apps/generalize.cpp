@@ -23,10 +23,12 @@ CLI::App* add_generalize_subcommand(CLI::App& app, GeneralizeArgs& a) {
       ->required()
       ->check(CLI::ExistingDirectory);
   sub->add_option("--out", a.out, "Output folder (scores.csv, returns.csv, generalization.json, table.csv)")
-      ->required();
+      ->required()
+      ->check(output_path());
   sub->add_option("--episodes", a.options.episodes, "Initialisations per task (thesis: 50)")
       ->check(CLI::Range(1u, std::numeric_limits<std::uint32_t>::max()));
-  sub->add_option("--seed", a.options.seed, "First held-out seed: every agent plays seeds SEED.. on every task");
+  sub->add_option("--seed", a.options.seed, "First held-out seed: every agent plays seeds SEED.. on every task")
+      ->check(integer_in(0, kMaxSeed));
   sub->add_option("--top", a.options.top, "Agents per run: top/agent_1.json .. agent_K.json (thesis: 20)")
       ->check(CLI::Range(1u, std::numeric_limits<std::uint32_t>::max()));
   sub->add_option("--threads", a.options.threads, "Evaluation threads (0 = all cores); results do not depend on it")

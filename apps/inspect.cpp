@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <stdexcept>
 
 #include "cli_common.hpp"
 #include "tpg/eval/episode.hpp"
@@ -17,7 +18,7 @@ namespace tpg_app {
 CLI::App* add_inspect_subcommand(CLI::App& app, InspectArgs& a) {
   auto* inspect = app.add_subcommand("inspect", "Complexity of a champion and a Graphviz drawing");
   inspect->add_option("champion", a.champion, "champion.json")->required()->check(CLI::ExistingFile);
-  inspect->add_option("--dot", a.dot, "Write a Graphviz DOT file");
+  inspect->add_option("--dot", a.dot, "Write a Graphviz DOT file")->check(output_path());
   inspect->add_option("--seed", a.seed, "Seed of the traced episode")->check(integer_in(0, kMaxSeed));
   return inspect;
 }
@@ -25,6 +26,11 @@ CLI::App* add_inspect_subcommand(CLI::App& app, InspectArgs& a) {
 int cmd_inspect(const InspectArgs& args) {
   const std::string& path = args.champion;
   const std::uint64_t seed = args.seed;
+  if (same_file(args.dot, path))
+    throw std::invalid_argument(
+        fmt::format("--dot: '{}' is the agent file being inspected ({}); expected another "
+                    "file for the DOT drawing",
+                    args.dot, path));
   const tpg::AgentFile f = tpg::read_agent_file(path);
   const tpg::Policy p = tpg::agent_policy(f.graph, f.root, f.config);
   tpg::RecordingTracer tr;

@@ -2,14 +2,17 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <new>
 #include <string>
+#include <vector>
 
 #include "analyze.hpp"
 #include "bipedal_fidelity.hpp"
+#include "cli_common.hpp"
 #include "eval.hpp"
 #include "export.hpp"
 #include "generalize.hpp"
@@ -41,6 +44,21 @@ int main(int argc, char** argv) {
   tpg_app::BipedalFidelityArgs fidelity_args;
   const auto [bipedal_replay, bipedal_champions] = tpg_app::add_bipedal_fidelity_subcommands(app, fidelity_args);
 
+  // CLI11 answers an unknown subcommand ("tpg trian") with "A subcommand is required": name it, list
+  // the subcommands and suggest the closest. The first word that is not an option is the subcommand
+  // (the top-level options, --help and --version, take no value).
+  if (argc > 1 && argv[1][0] != '-') {
+    std::vector<std::string> names;
+    for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) names.push_back(sub->get_name());
+    if (std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+      std::string known;
+      for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
+      const std::string guess = tpg_app::closest_name(argv[1], names);
+      fmt::print(stderr, "tpg: error: unknown subcommand '{}'; expected one of {}{}\n", argv[1], known,
+                 guess.empty() ? "" : "; did you mean '" + guess + "'?");
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -335,7 +335,8 @@ CLI::App* add_play_subcommand(CLI::App& app, PlayArgs& a) {
                    "KEY=VALUE: an env parameter (a champion's recorded one is overridden), e.g. physics=2.4.1");
   play->add_option("--render", a.render_dir,
                    "BipedalWalker and Vizdoom*: write frame PNGs, strip.png or sheet.png, and episode.gif into DIR "
-                   "(DIR/episode_<seed>/ for several episodes)");
+                   "(DIR/episode_<seed>/ for several episodes)")
+      ->check(output_path());
   return play;
 }
 
@@ -347,6 +348,11 @@ int cmd_play(const PlayArgs& args) {
   const std::uint64_t seed = args.seed;
   const bool json = args.json;
   const bool render = !render_dir.empty();
+  if (render && same_file(render_dir, policy))
+    throw std::invalid_argument(
+        fmt::format("--render: '{}' is the --policy file ({}); expected a folder for the "
+                    "frames",
+                    render_dir, policy));
   if (!tpg::is_env_id(env_id)) tpg::make_env(tpg::EnvSpec{env_id, {}});  // throws: known ids, did-you-mean
   tpg::EnvSpec builtin_spec{env_id, {}};
   const bool vizdoom_builtin = is_vizdoom(env_id) && (policy == "idle" || policy == "scripted");

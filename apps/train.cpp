@@ -36,7 +36,7 @@ CLI::App* add_train_subcommand(CLI::App& app, TrainArgs& a) {
   train->add_option("config", a.config_path, "TOML run configuration")->check(CLI::ExistingFile);
   train->add_option("--resume", a.resume_dir, "Resume the run in this folder from its checkpoint")
       ->check(CLI::ExistingDirectory);
-  train->add_option("--out", a.out, "Output folder (default runs/<config>-s<seed>)");
+  train->add_option("--out", a.out, "Output folder (default runs/<config>-s<seed>)")->check(output_path());
   train->add_option("--threads", a.threads, "Evaluation threads (0 = all cores); results do not depend on it")
       ->check(integer_in(0, 1024));
   train->add_option("--seed", a.seed, "Override the config's seed")->check(integer_in(0, kMaxSeed));
@@ -46,6 +46,17 @@ CLI::App* add_train_subcommand(CLI::App& app, TrainArgs& a) {
   train->callback([&a] {
     if (a.config_path.empty() == a.resume_dir.empty())
       throw CLI::ValidationError("train", "give either CONFIG or --resume DIR");
+    // A resumed run continues in DIR with the seed of DIR/config.toml: another seed or folder would
+    // not continue it (docs/robustness.md), and both used to be ignored without a word.
+    if (!a.resume_dir.empty() && a.seed)
+      throw CLI::ValidationError("--seed", fmt::format("not with --resume: the run in {} keeps the seed of its "
+                                                       "config.toml; expected --resume DIR without --seed",
+                                                       a.resume_dir));
+    if (!a.resume_dir.empty() && !a.out.empty())
+      throw CLI::ValidationError("--out", fmt::format("not with --resume: a resumed run writes into its own folder "
+                                                      "{}; expected --resume DIR without --out (copy the folder "
+                                                      "first to continue a copy)",
+                                                      a.resume_dir));
   });
   return train;
 }
@@ -71,6 +82,12 @@ int train_on(const TrainArgs& args, std::unique_ptr<tpg::EvaluationBackend> back
     std::string out = args.out;
     if (out.empty())
       out = "runs/" + std::filesystem::path(args.config_path).stem().string() + "-s" + std::to_string(cfg.seed);
+    // --out CONFIG_DIR would write the resolved config over the config being read.
+    if (same_file((std::filesystem::path(out) / "config.toml").string(), args.config_path))
+      throw std::invalid_argument(
+          fmt::format("--out: '{}' holds the config file {}, which the run would replace "
+                      "with its resolved config.toml; expected another folder",
+                      out, args.config_path));
     trainer = std::make_unique<tpg::Trainer>(cfg, out, args.threads);
   }
   trainer->set_backend(std::move(backend));

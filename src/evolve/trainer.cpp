@@ -93,7 +93,12 @@ std::string log_before(const std::filesystem::path& path, std::uint32_t generati
   if (!std::filesystem::exists(path, ec)) return log_preamble(curriculum, steps);
   const std::string text = read_file(path);
   std::string kept;
-  std::size_t columns = 0;  // of the file's own header (schema 1 logs have fewer)
+  std::size_t columns = 0;  // of the header line, once read
+  // The resumed run appends its own rows: a log of another schema (an older run, another kind of
+  // run, a hand-edited header) would end up with rows that do not fit its header.
+  const int schema = steps ? kStepsLogSchemaVersion : curriculum ? kCurriculumLogSchemaVersion : kLogSchemaVersion;
+  const std::string expected = log_header(curriculum, steps);
+  constexpr std::string_view kSchemaLine = "# tpg log.csv schema ";
   std::optional<std::uint32_t> next;
   std::size_t begin = 0;
   for (std::size_t line_no = 1; begin < text.size(); ++line_no) {
@@ -104,12 +109,37 @@ std::string log_before(const std::filesystem::path& path, std::uint32_t generati
     auto fail = [&](const std::string& what) {
       throw FileError(fmt::format("{}: line {}: {}; expected a tpg log.csv (docs/files.md)", path.string(), line_no, what));
     };
+    if (line.rfind(kSchemaLine, 0) == 0 && line.substr(kSchemaLine.size()) != std::to_string(schema))
+      throw FileError(fmt::format("{}: line {}: schema {}; expected schema {}, the log of this run (docs/files.md)",
+                                  path.string(), line_no, line.substr(kSchemaLine.size()), schema));
     if (line.empty() || line[0] == '#') {
       kept += std::string(line) + "\n";
       continue;
     }
     const std::size_t commas = static_cast<std::size_t>(std::count(line.begin(), line.end(), ','));
     if (line.rfind("generation,", 0) == 0) {
+      if (line != expected) {
+        // The first column that differs, by position.
+        auto split = [](std::string_view csv) {
+          std::vector<std::string_view> names;
+          for (std::size_t from = 0;;) {
+            const std::size_t comma = csv.find(',', from);
+            names.push_back(csv.substr(from, comma == std::string_view::npos ? csv.npos : comma - from));
+            if (comma == std::string_view::npos) return names;
+            from = comma + 1;
+          }
+        };
+        const std::vector<std::string_view> found = split(line), wanted = split(expected);
+        std::size_t i = 0;
+        while (i < found.size() && i < wanted.size() && found[i] == wanted[i]) ++i;
+        throw FileError(fmt::format(
+            "{}: line {}: header column {} is {} where the log of this run (schema {}, {} columns) has {}; expected "
+            "that schema's header (docs/files.md)",
+            path.string(), line_no, i + 1,
+            i < found.size() ? fmt::format("'{}'", found[i])
+                             : fmt::format("missing (the header has {} columns)", found.size()),
+            schema, wanted.size(), i < wanted.size() ? fmt::format("'{}'", wanted[i]) : std::string("none")));
+      }
       columns = commas + 1;
       kept += std::string(line) + "\n";
       continue;
@@ -203,10 +233,23 @@ Trainer::Trainer(CheckpointData data, std::filesystem::path out_dir, int threads
       sbb_(std::move(data.sbb)),
       memory_chains_(std::move(data.memory_chains)) {
   init_common(threads);
+  load_top_agents();  // first: a refused top/ leaves log.csv as it was
   const auto log_path = out_dir_ / "log.csv";
   write_file_atomic(log_path, log_before(log_path, generation_, config_.curriculum.on(), logs_steps(config_)));
-  load_top_agents();
 }
+
+namespace {
+
+// The first line in which the two configs' TOML differ: what a refusal shows of two runs' configs.
+std::pair<std::string, std::string> first_difference(const RunConfig& a, const RunConfig& b) {
+  std::istringstream ta(to_toml(a)), tb(to_toml(b));
+  std::string la, lb;
+  while (std::getline(ta, la) && std::getline(tb, lb) && la == lb) {
+  }
+  return {la, lb};
+}
+
+}  // namespace
 
 std::unique_ptr<Trainer> Trainer::resume(const std::filesystem::path& out_dir, int threads) {
   CheckpointData data = read_checkpoint(checkpoint_path(out_dir));
@@ -219,10 +262,7 @@ std::unique_ptr<Trainer> Trainer::resume(const std::filesystem::path& out_dir, i
     RunConfig folder = load_config(config_path);
     folder.evo.G = data.config.evo.G;
     if (!(folder == data.config)) {
-      std::istringstream a(to_toml(data.config)), b(to_toml(folder));
-      std::string la, lb;
-      while (std::getline(a, la) && std::getline(b, lb) && la == lb) {
-      }
+      const auto [la, lb] = first_difference(data.config, folder);
       throw FileError(fmt::format("{}: config_toml disagrees with {}: `{}` in the checkpoint, `{}` in config.toml; a "
                                   "checkpoint resumes only the run it came from",
                                   checkpoint_path(out_dir).string(), config_path.string(), la, lb));
@@ -866,15 +906,28 @@ void Trainer::load_top_agents() {
     const auto path = out_dir_ / "top" / fmt::format("agent_{}.json", i);
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) break;
+    AgentFile f;
     try {
-      AgentFile f = read_agent_file(path);
-      f.config = RunConfig{};
-      top_.push_back(std::move(f));
+      f = read_agent_file(path);
     } catch (const FileError&) {
       // Unreadable (an older format, damage): rank afresh at the next TPG generation instead.
       top_.clear();
       return;
     }
+    // An agent of another run (another env, config or seed) would be written back as this run's
+    // ranking, champion.json included: refuse it as a checkpoint of another run is refused (G aside,
+    // which --generations extends).
+    RunConfig own = config_;
+    own.evo.G = f.config.evo.G;
+    if (!(f.config == own)) {
+      const auto [la, lb] = first_difference(f.config, own);
+      throw FileError(
+          fmt::format("{}: config_toml disagrees with the run in {}: `{}` in the agent, `{}` in the run's "
+                      "config; top/ holds only the run's own agents",
+                      path.string(), out_dir_.string(), la, lb));
+    }
+    f.config = RunConfig{};
+    top_.push_back(std::move(f));
   }
 }
 

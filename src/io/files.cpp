@@ -435,6 +435,17 @@ void append_file_synced(const std::filesystem::path& path, const std::string& te
   if (rc != 0) throw FileError(fmt::format("cannot append to {}: fsync: {}", path.string(), std::strerror(err)));
 }
 
+bool same_file(const std::filesystem::path& a, const std::filesystem::path& b) {
+  namespace fs = std::filesystem;
+  if (a.empty() || b.empty()) return false;
+  std::error_code ec;
+  if (fs::exists(a, ec) && fs::exists(b, ec)) return fs::equivalent(a, b, ec) && !ec;
+  const fs::path ca = fs::weakly_canonical(a, ec);
+  if (ec) return false;
+  const fs::path cb = fs::weakly_canonical(b, ec);
+  return !ec && ca == cb;
+}
+
 std::string read_file(const std::filesystem::path& path, std::size_t max_bytes) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) throw FileError(fmt::format("{}: cannot open ({})", path.string(), std::strerror(errno)));

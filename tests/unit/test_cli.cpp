@@ -351,6 +351,22 @@ TEST(Cli, SeedsAndCountsAreRangeCheckedNotWrapped) {
   EXPECT_NE(o.text.find("--seed: '-1' is not an integer"), std::string::npos) << o.text;
   o = run("inspect " + (dir / "r" / "champion.json").string() + " --seed -1");
   EXPECT_NE(o.text.find("--seed: '-1' is not an integer"), std::string::npos) << o.text;
+  // Issue 31: the seeds of analyze, generalize and bipedal-replay were still read wrapped.
+  const std::string run_dir = (dir / "r").string(), out = " --out " + (dir / "a").string();
+  for (const auto& [args, option] : std::vector<std::pair<std::string, std::string>>{
+           {"analyze " + run_dir + out + " --select-seed -1", "--select-seed"},
+           {"analyze " + run_dir + out + " --test-seed 18446744073709551615", "--test-seed"},
+           {"generalize " + run_dir + out + " --seed -1", "--seed"},
+           {"bipedal-replay --data " + cfg + " --seed -1", "--seed"}}) {
+    o = run(args);
+    EXPECT_NE(o.status, 0) << args;
+    EXPECT_NE(o.text.find(option + ": "), std::string::npos) << args << "\n" << o.text;
+    EXPECT_NE(o.text.find("is not an integer in [0, 9223372036854775807]"), std::string::npos) << args << "\n"
+                                                                                               << o.text;
+  }
+  o = run("bipedal-champions --agents " + dir.string() + " --data " + cfg + " --episodes 0");
+  EXPECT_NE(o.text.find("--episodes: '0' is not an integer in [1, 4294967295]"), std::string::npos) << o.text;
+  EXPECT_FALSE(fs::exists(dir / "a"));
   fs::remove_all(dir);
 }
 
@@ -414,6 +430,69 @@ TEST(Cli, WrongKindsOfFilesAndPoliciesAreNamed) {
   EXPECT_EQ(o.status, 2);
   EXPECT_NE(o.text.find("cannot write " + (r / "top").string() + ": it is not a directory"), std::string::npos)
       << o.text;
+  fs::remove(r / "top");
+  fs::rename(r / "top.keep", r / "top");
+  // Issue 31: a log.csv of another schema (a renamed column, schema 1's shorter header, another
+  // schema line) would get rows that do not fit its header.
+  const std::string log = slurp(r / "log.csv");
+  const std::string log_path = (r / "log.csv").string();
+  auto resume_with_log = [&](const std::string& from, const std::string& to) {
+    std::string edited = log;
+    edited.replace(edited.find(from), from.size(), to);
+    write(r / "log.csv", edited);
+    return run("train --resume " + r.string() + " --generations 6");
+  };
+  o = resume_with_log(",fit_mean,", ",fit_avg,");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.text.find(log_path + ": line 2: header column 6 is 'fit_avg' where the log of this run (schema 2, 32 "
+                                   "columns) has 'fit_mean'; expected that schema's header"),
+            std::string::npos)
+      << o.text;
+  o = resume_with_log(",population,phase,phase_generation,stall,sbb_best,sbb_teams,sbb_learners,external_teams\n",
+                      "\n");
+  EXPECT_NE(o.text.find(log_path + ": line 2: header column 25 is missing (the header has 24 columns) where the log of "
+                                   "this run (schema 2, 32 columns) has 'population'"),
+            std::string::npos)
+      << o.text;
+  o = resume_with_log("external_teams\n", "external_teams,extra\n");
+  EXPECT_NE(o.text.find(log_path + ": line 2: header column 33 is 'extra' where the log of this run (schema 2, 32 "
+                                   "columns) has none"),
+            std::string::npos)
+      << o.text;
+  o = resume_with_log("# tpg log.csv schema 2\n", "# tpg log.csv schema 4\n");
+  EXPECT_NE(o.text.find(log_path + ": line 1: schema 4; expected schema 2, the log of this run"), std::string::npos)
+      << o.text;
+  write(r / "log.csv", log);
+  // Issue 31: a top agent of another run (another seed, another env) would be written back as this
+  // run's ranking and champion.
+  const std::string checkpoint = slurp(r / "checkpoint.json"), agent2 = slurp(r / "top" / "agent_2.json");
+  std::string acrobot = kConfig;
+  acrobot.replace(acrobot.find("CartPole-v1"), 11, "Acrobot-v1");
+  write(dir / "acrobot.toml", acrobot);
+  ASSERT_EQ(run("train " + (dir / "c.toml").string() + " --out " + (dir / "s7").string() + " --seed 7").status, 0);
+  ASSERT_EQ(
+      run("train " + (dir / "acrobot.toml").string() + " --out " + (dir / "acro").string() + " --generations 1").status,
+      0);
+  const std::string top2 = (r / "top" / "agent_2.json").string();
+  write(r / "top" / "agent_2.json", slurp(dir / "s7" / "top" / "agent_2.json"));
+  o = run("train --resume " + r.string() + " --generations 6");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.text.find(top2 + ": config_toml disagrees with the run in " + r.string() +
+                        ": `seed = 7` in the agent, `seed = 4` in the run's config; top/ holds only the run's own "
+                        "agents"),
+            std::string::npos)
+      << o.text;
+  write(r / "top" / "agent_2.json", slurp(dir / "acro" / "top" / "agent_1.json"));
+  o = run("train --resume " + r.string() + " --generations 6");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.text.find(top2 + ": config_toml disagrees with the run in " + r.string() +
+                        ": `env = \"Acrobot-v1\"` in the agent, `env = \"CartPole-v1\"` in the run's config"),
+            std::string::npos)
+      << o.text;
+  EXPECT_EQ(slurp(r / "log.csv"), log);  // refused before anything was written
+  EXPECT_EQ(slurp(r / "checkpoint.json"), checkpoint);
+  write(r / "top" / "agent_2.json", agent2);
+  EXPECT_EQ(run("train --resume " + r.string() + " --generations 6").status, 0);
   fs::remove_all(dir);
 }
 
@@ -508,4 +587,126 @@ TEST(Cli, SigkillAtSeededPointsThenResumeGivesByteIdenticalFiles) {
   }
   EXPECT_EQ(log_without_times(part / "log.csv"), log_without_times(whole / "log.csv")) << "kill points " << points;
   fs::remove_all(dir);
+}
+
+// Issue 31: an output path that is empty (`--out ''`: CLI11 takes it as given, and it meant the
+// default folder, no file at all or a failed rename of ".tmp") is refused by option.
+TEST(Cli, EmptyOutputPathsAreRefused) {
+  const fs::path dir = temp("emptyout");
+  fs::create_directories(dir);
+  write(dir / "emptyout.toml", kConfig);
+  const fs::path r = dir / "r";
+  ASSERT_EQ(run("train " + (dir / "emptyout.toml").string() + " --out " + r.string() + " --generations 1").status, 0);
+  const std::string champ = (r / "champion.json").string();
+  for (const auto& [args, option] : std::vector<std::pair<std::string, std::string>>{
+           {"train " + (dir / "emptyout.toml").string() + " --out ''", "--out"},
+           {"inspect " + champ + " --dot ''", "--dot"},
+           {"export " + champ + " -o ''", "--out"},
+           {"export " + champ + " -o " + (dir / "p.c").string() + " --header ''", "--header"},
+           {"play CartPole-v1 --render ''", "--render"},
+           {"analyze " + r.string() + " --out ''", "--out"},
+           {"generalize " + r.string() + " --out ''", "--out"}}) {
+    const Output o = run(args);
+    EXPECT_NE(o.status, 0) << args;
+    EXPECT_NE(o.text.find(option + ": an empty path; expected a file or folder name"), std::string::npos)
+        << args << "\n"
+        << o.text;
+  }
+  EXPECT_FALSE(fs::exists("runs/emptyout-s4"));  // the default folder train used to fall back to
+  fs::remove_all("runs/emptyout-s4");
+  EXPECT_FALSE(fs::exists(dir / "p.c"));
+  fs::remove_all(dir);
+}
+
+// Issue 31: `--resume DIR` continues the run in DIR with its own seed; --seed and --out were ignored
+// without a word, and are refused now, before anything is written.
+TEST(Cli, ResumeRefusesSeedAndOut) {
+  const fs::path dir = temp("resumeargs");
+  fs::create_directories(dir);
+  write(dir / "c.toml", kConfig);
+  const fs::path r = dir / "r";
+  ASSERT_EQ(run("train " + (dir / "c.toml").string() + " --out " + r.string() + " --generations 2").status, 0);
+  const std::string checkpoint = slurp(r / "checkpoint.json");
+  Output o = run("train --resume " + r.string() + " --seed 5 --generations 3");
+  EXPECT_NE(o.status, 0);
+  EXPECT_NE(o.text.find("--seed: not with --resume: the run in " + r.string() +
+                        " keeps the seed of its config.toml; expected --resume DIR without --seed"),
+            std::string::npos)
+      << o.text;
+  o = run("train --resume " + r.string() + " --out " + (dir / "other").string() + " --generations 3");
+  EXPECT_NE(o.status, 0);
+  EXPECT_NE(o.text.find("--out: not with --resume: a resumed run writes into its own folder " + r.string()),
+            std::string::npos)
+      << o.text;
+  EXPECT_FALSE(fs::exists(dir / "other"));
+  EXPECT_EQ(slurp(r / "checkpoint.json"), checkpoint);
+  fs::remove_all(dir);
+}
+
+// Issue 31: an output that is one of the command's inputs would replace it; refused before anything
+// is written, however the path is spelled ("d/./x", "d/../d/x").
+TEST(Cli, OutputsThatAreInputsAreRefused) {
+  const fs::path dir = temp("inout");
+  fs::create_directories(dir / "cfg");
+  write(dir / "cfg" / "config.toml", kConfig);
+  const fs::path r = dir / "r";
+  ASSERT_EQ(run("train " + (dir / "cfg" / "config.toml").string() + " --out " + r.string() + " --generations 1").status,
+            0);
+  const std::string champ = (r / "champion.json").string(), text = slurp(champ);
+  const std::string dotted = (r / "." / "champion.json").string(), around = (r / ".." / "r" / "champion.json").string();
+  Output o = run("inspect " + champ + " --dot " + dotted);
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.text.find("--dot: '" + dotted + "' is the agent file being inspected (" + champ +
+                        "); expected another file for the DOT drawing"),
+            std::string::npos)
+      << o.text;
+  o = run("export " + champ + " -o " + around);
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.text.find("-o: '" + around + "' is the champion being exported (" + champ + ")"), std::string::npos)
+      << o.text;
+  o = run("export " + champ + " -o " + (dir / "p.c").string() + " --header " + champ);
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.text.find("--header: '" + champ + "' is the champion being exported"), std::string::npos) << o.text;
+  o = run("export " + champ + " -o " + (dir / "p.c").string() + " --header " + (dir / "." / "p.c").string());
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.text.find("--header: '" + (dir / "." / "p.c").string() + "' is also the -o file (" +
+                        (dir / "p.c").string() + "); expected another file for the header"),
+            std::string::npos)
+      << o.text;
+  EXPECT_FALSE(fs::exists(dir / "p.c"));
+  EXPECT_EQ(slurp(champ), text);
+  // The run's config.toml would replace the config it was trained from.
+  o = run("train " + (dir / "cfg" / "config.toml").string() + " --out " + (dir / "cfg" / ".").string());
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.text.find("--out: '" + (dir / "cfg" / ".").string() + "' holds the config file " +
+                        (dir / "cfg" / "config.toml").string() +
+                        ", which the run would replace with its resolved config.toml; expected another folder"),
+            std::string::npos)
+      << o.text;
+  EXPECT_EQ(slurp(dir / "cfg" / "config.toml"), kConfig);
+  // Frames rendered over the policy file.
+  const fs::path walker = dir / "walker.json";
+  fs::copy_file(std::string(TPG_TEST_DATA_DIR) + "/bipedal/legacy_champion_sbbr_seed5.json", walker);
+  o = run("play BipedalWalker-v3 --policy " + walker.string() + " --episodes 1 --render " + walker.string());
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.text.find("--render: '" + walker.string() + "' is the --policy file"), std::string::npos) << o.text;
+  fs::remove_all(dir);
+}
+
+// Issue 31: CLI11 answered `tpg trian` with "A subcommand is required".
+TEST(Cli, UnknownSubcommandIsNamedWithASuggestion) {
+  Output o = run("trian c.toml");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.text.find("tpg: error: unknown subcommand 'trian'; expected one of train, eval, play, inspect, export, "
+                        "analyze, generalize"),
+            std::string::npos)
+      << o.text;
+  EXPECT_NE(o.text.find("; did you mean 'train'?"), std::string::npos) << o.text;
+  o = run("inspekt x.json");
+  EXPECT_NE(o.text.find("did you mean 'inspect'?"), std::string::npos) << o.text;
+  o = run("xyzzyqwerty");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.text.find("unknown subcommand 'xyzzyqwerty'"), std::string::npos) << o.text;
+  EXPECT_EQ(o.text.find("did you mean"), std::string::npos) << o.text;
+  EXPECT_EQ(run("--version").status, 0);
 }

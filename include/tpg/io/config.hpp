@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -205,6 +206,10 @@ struct RunConfig {
   std::uint32_t top_k = kDefaultTopK;  ///< how many top agents RUN/top/ holds (thesis 6.4.2: 5; chapter 5: 20)
   bool operator==(const RunConfig&) const = default;
 };
+
+/// The largest run seed: config.toml stores it as a TOML integer (int64). The CLI's --seed and the
+/// Python module's seed= are checked against it.
+inline constexpr std::uint64_t kMaxSeed = static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
 
 /// Where a config comes from, for the environment parameters it does not set: a user's config gets
 /// today's defaults; one recorded in a champion or checkpoint file gets the values those files were

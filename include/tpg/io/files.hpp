@@ -109,6 +109,11 @@ void append_file_synced(const std::filesystem::path& path, const std::string& te
 /// The whole file; a file larger than `max_bytes` (or a directory) is refused with a FileError.
 std::string read_file(const std::filesystem::path& path, std::size_t max_bytes = kMaxJsonFileBytes);
 
+/// Whether paths `a` and `b` name one file: compared as files (std::filesystem::equivalent, so links
+/// count) where both exist, else as weakly canonical paths ("./x" is "x"); false if either is empty.
+/// For refusing an output that would replace an input (the CLI and the Python module alike).
+bool same_file(const std::filesystem::path& a, const std::filesystem::path& b);
+
 /// Recompiles the effective code of every program of `g` for the shapes given by config + env.
 void compile_all(Graph& g, const RunConfig& config, const EnvInfo& env);
 
