@@ -872,7 +872,15 @@ RunConfig load_config(const std::filesystem::path& path) {
   } catch (const FileError& e) {
     throw ConfigError(e.what());
   }
+  return parse_run_config(text, source);
+}
+
+RunConfig parse_run_config(const std::string& text, const std::string& source, bool env_given) {
+  if (text.size() > kMaxConfigBytes)
+    throw ConfigError(fmt::format("{}: TOML text of {} bytes; expected a config of at most {} bytes", source,
+                                  text.size(), kMaxConfigBytes));
   const RunConfig c = parse_config(text, source);
+  if (env_given) return c;
   // A run's config names its environment: an empty file must not silently train CartPole-v1.
   const toml::table root = toml::parse(text, source);
   if (!root.contains("env") && !root.contains("tasks"))

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace tpg {
@@ -19,11 +20,21 @@ struct ActionSpace {
   std::vector<double> low;  ///< Box bounds (size dim)
   std::vector<double> high;
 
-  static ActionSpace box(std::vector<double> low, std::vector<double> high);
-  static ActionSpace discrete(std::int64_t n);
-  static ActionSpace multi_button(std::size_t buttons);
+  /// The factories check the space (check_action_space); `what` names it in the message.
+  static ActionSpace box(std::vector<double> low, std::vector<double> high, std::string_view what = "action_space");
+  static ActionSpace discrete(std::int64_t n, std::string_view what = "action_space");
+  static ActionSpace multi_button(std::int64_t buttons, std::string_view what = "action_space");
   std::string describe() const;  ///< "Box(2)", "Discrete(3)", ...
 };
+
+/// The most buttons a MultiButton space may have: an action is a 64-bit mask (Action::buttons).
+inline constexpr std::int64_t kMaxButtons = 64;
+
+/// Throws std::invalid_argument unless decisions can be mapped into `space` (OutputMapping): Discrete
+/// n >= 1 (a register is taken modulo n), MultiButton 1..kMaxButtons buttons, Box bounds finite, of
+/// equal length >= 1 and low <= high. The message names `what` ("env.action_space"), the field, its
+/// value and what is allowed, e.g. "env.action_space.n = 0; expected an integer >= 1".
+void check_action_space(const ActionSpace& space, std::string_view what = "action_space");
 
 struct ObservationSpace {
   std::size_t dim = 0;

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "tpg/envs/spaces.hpp"
@@ -15,12 +17,16 @@ namespace tpg {
 /// Maps decisions to actions for one action space; owns the buffer a Box action is clipped into.
 class OutputMapping {
  public:
+  /// Throws std::invalid_argument for a space no decision maps into (check_action_space): the last
+  /// line against a Discrete(0) built by hand, whose modulo would be a division by zero.
   explicit OutputMapping(const ActionSpace& space, std::uint64_t button_mask = ~std::uint64_t{0})
-      : space_(space), mask_(button_mask), buffer_(space.kind == SpaceKind::kBox ? space.dim : 0) {}
+      : space_(checked(space)), mask_(button_mask), buffer_(space.kind == SpaceKind::kBox ? space.dim : 0) {}
 
   /// A single discrete action from a program register: non-finite -> 0, else
-  /// floor clamped to int64, then the mathematical modulo ((a mod n) + n) mod n.
+  /// floor clamped to int64, then the mathematical modulo ((a mod n) + n) mod n. Throws
+  /// std::invalid_argument for n < 1 (never taken through a checked space).
   static std::int64_t discrete_from_register(double r, std::int64_t n) {
+    if (n < 1) throw std::invalid_argument("discrete_from_register: n = " + std::to_string(n) + "; expected n >= 1");
     if (!std::isfinite(r)) return 0;
     const double f = std::floor(r);
     std::int64_t a;
@@ -62,6 +68,11 @@ class OutputMapping {
   }
 
  private:
+  static const ActionSpace& checked(const ActionSpace& space) {
+    check_action_space(space);
+    return space;
+  }
+
   ActionSpace space_;
   std::uint64_t mask_;
   std::vector<double> buffer_;

@@ -220,8 +220,13 @@ enum class ConfigOrigin : std::uint8_t { kUser, kRecorded };
 /// Parses and validates TOML text. `source` names the file in error messages.
 RunConfig parse_config(const std::string& toml_text, const std::string& source,
                        ConfigOrigin origin = ConfigOrigin::kUser);
-/// Reads and parses a file; errors name the path.
+/// Reads and parses a file with parse_run_config's checks; errors name the path.
 RunConfig load_config(const std::filesystem::path& path);
+/// A run's config from TOML text, with the checks `tpg train CONFIG` makes of its file: at most
+/// kMaxConfigBytes, an environment named ('env' or 'tasks'; an empty text must not silently train
+/// CartPole-v1) and its parameters legal. `env_given`: the environment comes from elsewhere (the
+/// Python module's env=), so the text need not name one.
+RunConfig parse_run_config(const std::string& text, const std::string& source, bool env_given = false);
 /// Builds the config's environment once; unknown or illegal `env_params` throw a ConfigError naming
 /// `source` and the key.
 void check_env_params(const RunConfig& c, const std::string& source);
