@@ -107,11 +107,56 @@ struct Field {
   }
 };
 
-// nlohmann's messages start with "[json.exception.parse_error.101] "; the rest is worth showing.
+// nlohmann's messages start with "[json.exception.parse_error.101] "; the rest is worth showing. Its
+// "last read: '...'" quotes the file's bytes: anything outside printable ASCII is shown as \xNN, so a
+// message is always valid UTF-8 (Python turns a what() that is not into an empty RuntimeError).
 std::string plain(const json::exception& e) {
   std::string s = e.what();
   if (s.rfind("[json.exception.", 0) == 0 && s.find("] ") != std::string::npos) s = s.substr(s.find("] ") + 2);
-  return s;
+  std::string out;
+  for (const char ch : s) {
+    const auto b = static_cast<unsigned char>(ch);
+    if (b >= 0x20 && b < 0x7f)
+      out += ch;
+    else
+      out += fmt::format("\\x{:02X}", b);
+  }
+  return out;
+}
+
+// The offset of the first byte that does not belong to a well-formed UTF-8 sequence (RFC 3629: no
+// overlong forms, no surrogates, nothing above U+10FFFF), or npos.
+std::size_t first_non_utf8(std::string_view s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto b = static_cast<unsigned char>(s[i]);
+    if (b < 0x80) {
+      ++i;
+      continue;
+    }
+    std::size_t n = 0;
+    unsigned char lo = 0x80, hi = 0xBF;  // the range of the second byte
+    if (b >= 0xC2 && b <= 0xDF) {
+      n = 1;
+    } else if (b >= 0xE0 && b <= 0xEF) {
+      n = 2;
+      if (b == 0xE0) lo = 0xA0;
+      if (b == 0xED) hi = 0x9F;
+    } else if (b >= 0xF0 && b <= 0xF4) {
+      n = 3;
+      if (b == 0xF0) lo = 0x90;
+      if (b == 0xF4) hi = 0x8F;
+    } else {
+      return i;
+    }
+    for (std::size_t k = 1; k <= n; ++k) {
+      if (i + k >= s.size()) return i;
+      const auto c = static_cast<unsigned char>(s[i + k]);
+      if (k == 1 ? (c < lo || c > hi) : (c < 0x80 || c > 0xBF)) return i;
+    }
+    i += n + 1;
+  }
+  return std::string_view::npos;
 }
 
 // JSON has no infinities: non-finite values are written as the strings "inf", "-inf", "nan".
@@ -128,9 +173,31 @@ json program_json(const Program& p) {
   return a;
 }
 
-Program program_from(const Field& a) {
+// What an instruction of this file's run (its config_toml) may hold: an op of the run's op set and a
+// dest register of its program. Compiling reduces src modulo its range by design (instruction.hpp),
+// but a dest or an op the run could not have made is a corrupt file, not something to wrap.
+struct InstructionRules {
+  std::uint32_t prog_regs = 0;     ///< bid programs' registers
+  std::uint32_t actProg_regs = 0;  ///< action programs' registers
+  std::uint32_t ops = 0;           ///< bit k: op k is in the run's op set
+  bool memory = false;             ///< the run has the indexed memory (read / write can run)
+  std::string allowed;             ///< the op set for messages: "0 (add), 1 (sub), ..."
+};
+
+InstructionRules instruction_rules(const RunConfig& c) {
+  InstructionRules r{c.evo.prog_regs, c.evo.actProg_regs, 0, c.memory.on(), ""};
+  for (const std::string& name : c.ops)
+    if (const auto op = op_from_name(name)) {
+      r.ops |= 1u << static_cast<unsigned>(*op);
+      r.allowed += fmt::format("{}{} ({})", r.allowed.empty() ? "" : ", ", static_cast<unsigned>(*op), name);
+    }
+  return r;
+}
+
+Program program_from(const Field& a, const InstructionRules& rules, bool action_program) {
   const std::size_t n = a.array("a non-empty array of [mode, op, dest, src]");
   if (n == 0) a.wrong_type("a non-empty array of [mode, op, dest, src]");
+  const std::uint32_t regs = action_program ? rules.actProg_regs : rules.prog_regs;
   Program p;
   p.instructions.reserve(n);
   for (std::size_t k = 0; k < n; ++k) {
@@ -138,7 +205,20 @@ Program program_from(const Field& a) {
     i.array("an instruction [mode, op, dest, src]", 4);
     const auto mode = i[0].u32(0, 1);
     const auto op = i[1].u32(0, kOpCount - 1);
+    if (!(rules.ops >> op & 1u)) {
+      const std::string_view name = op_name(static_cast<Op>(op));
+      if ((op == static_cast<unsigned>(Op::kRead) || op == static_cast<unsigned>(Op::kWrite)) && !rules.memory)
+        i[1].fail(fmt::format("= {} ({}) is a memory op, but the run has no memory (memory_scope = \"off\"); "
+                              "expected an op of its op set: {}",
+                              op, name, rules.allowed));
+      i[1].fail(fmt::format("= {} ({}) is not in the run's op set (config_toml's ops); expected one of {}", op, name,
+                            rules.allowed));
+    }
     const auto dest = i[2].u32(0, 255);
+    if (dest >= regs)
+      i[2].out_of_range(fmt::format("an integer in [0, {}] (a register of the {} program: {} = {})", regs - 1,
+                                    action_program ? "action" : "bid", action_program ? "actProg_regs" : "prog_regs",
+                                    regs));
     const auto src = i[3].u32();
     p.instructions.push_back(
         Instruction{src, static_cast<std::uint8_t>(dest), static_cast<Op>(op), static_cast<Mode>(mode), 0});
@@ -209,7 +289,8 @@ json learners_json(const Graph& g) {
 }
 
 // `sbb`: an SBBr sub-population, whose learners never point at teams (act_atom = 1, section 5).
-void graph_from(const Field& doc, Graph& g, bool gp, bool sbb) {
+// `rules`: what the run's programs may hold (its op set and register counts).
+void graph_from(const Field& doc, Graph& g, bool gp, bool sbb, const InstructionRules& rules) {
   const std::string& file = doc.file;
   g.set_gp(gp);
   const Field learners = doc.at("learners");
@@ -220,8 +301,12 @@ void graph_from(const Field& doc, Graph& g, bool gp, bool sbb) {
     Learner L;
     L.meta = meta_from(j.at("meta"));
     const Field bid = j.at("bid");
-    if (bid.array("an array of instructions") > 0) L.bid = program_from(bid);
+    if (bid.array("an array of instructions") > 0) L.bid = program_from(bid, rules, false);
     const Field a = j.at("action");
+    // One kind of action: with two, which one the learner takes would depend on the reader.
+    if (int{a.has("atomic")} + int{a.has("team")} + int{a.has("program")} > 1)
+      a.fail(fmt::format("= {} holds more than one of \"atomic\", \"team\" and \"program\"; expected exactly one",
+                         a.shown()));
     if (a.has("atomic")) {
       L.action_type = ActionType::kAtomic;
       L.atomic = a.at("atomic").i64(std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::max());
@@ -234,7 +319,7 @@ void graph_from(const Field& doc, Graph& g, bool gp, bool sbb) {
       L.team = a.at("team").u32(0, kMaxFileId - 1);
     } else if (a.has("program")) {
       L.action_type = ActionType::kProgram;
-      L.action_program = program_from(a.at("program"));
+      L.action_program = program_from(a.at("program"), rules, true);
     } else {
       a.fail("must hold \"atomic\", \"team\" or \"program\"");
     }
@@ -252,6 +337,10 @@ void graph_from(const Field& doc, Graph& g, bool gp, bool sbb) {
     Team T;
     const Field ls = j.at("learners");
     const std::size_t n = ls.array("an array of learner ids");
+    // A GP agent is one action program: its "team" holds exactly one learner.
+    if (gp && n != 1)
+      ls.fail(
+          fmt::format("holds {} learners; expected 1 (algorithm = \"gp\": an agent is a single action program)", n));
     for (std::size_t i = 0; i < n; ++i) {
       const LearnerId l = ls[i].u32(0, kMaxFileId - 1);
       if (!g.learner_alive(l))
@@ -259,7 +348,11 @@ void graph_from(const Field& doc, Graph& g, bool gp, bool sbb) {
       T.learners.push_back(l);
     }
     T.meta = meta_from(j.at("meta"));
-    if (!j.at("fitness").v.is_null()) T.fitness = j.at("fitness").number();
+    if (const Field fit = j.at("fitness"); !fit.v.is_null()) {
+      T.fitness = fit.number();
+      // Selection ranks teams by fitness: a NaN has no place in that order.
+      if (std::isnan(*T.fitness)) fit.fail("= \"nan\" is not a fitness; expected a number, \"inf\"/\"-inf\" or null");
+    }
     const Field eps = j.at("episodes");
     const std::size_t ne = eps.array("an array of [task, seed, return, length]");
     for (std::size_t i = 0; i < ne; ++i) {
@@ -297,6 +390,10 @@ void graph_from(const Field& doc, Graph& g, bool gp, bool sbb) {
   const std::string bad = g.check_invariants();
   if (!bad.empty()) throw FileError(file + ": inconsistent graph: " + bad);
 }
+
+// The checkpoint's `rng.scheme`: every draw comes from a numpy PCG64 stream keyed by (seed, purpose,
+// generation, index).
+constexpr const char* kRngScheme = "numpy-pcg64-seedsequence-keyed-v1";
 
 // Deeper nesting than any tpg file has is refused while parsing (nlohmann's dump and the checks here
 // recurse, and a file of a million '[' must not exhaust the stack).
@@ -337,6 +434,11 @@ json parse_json_text(const std::string& text, const std::string& file) {
     json::sax_parse(text, &parser);
     return doc;
   } catch (const json::parse_error& e) {
+    // JSON is UTF-8 (RFC 8259): a byte that is not is named by its offset, not quoted.
+    if (const std::size_t at = first_non_utf8(text); at != std::string_view::npos)
+      throw FileError(fmt::format("{}: not valid JSON: byte offset {} holds 0x{:02X}, which is not UTF-8; expected a "
+                                  "UTF-8 text file",
+                                  file, at, static_cast<unsigned char>(text[at])));
     throw FileError(fmt::format("{}: not valid JSON (truncated or corrupt?): {}", file, plain(e)));
   } catch (const json::exception& e) {  // out_of_range.406: a number beyond the double range
     throw FileError(fmt::format("{}: not valid JSON for tpg: {}", file, plain(e)));
@@ -627,6 +729,29 @@ json observation_wrappers_json(const EnvSpec& spec) {
   return w;
 }
 
+// The agent file's informative `env.params`: numbers, or the text of a named parameter ("physics").
+json env_params_json(const RunConfig& c) {
+  json params = json::object();
+  for (const auto& [k, v] : c.env.params)
+    params[k] = is_named_env_param(k) ? json(env_param_text(k, v)) : json(number(v));
+  return params;
+}
+
+// The agent file's informative `memory`: the training memory (tpg-semantics.md section 7), null without one.
+json memory_json(const RunConfig& c) {
+  if (!c.memory.on()) return nullptr;
+  const MemoryConfig& m = c.memory;
+  return {{"scope", to_string(m.scope)},
+          {"columns", m.columns},
+          {"rows", c.evo.prog_regs},
+          {"write", to_string(m.write)},
+          {"profile", to_string(m.profile)},
+          {"alpha", number(m.alpha)},
+          {"beta", number(m.beta)},
+          {"chains", m.chains},
+          {"eval_start", "cold"}};
+}
+
 // A curriculum's task ids in the config's order (the agent file's informative `tasks`).
 json task_ids_json(const RunConfig& c) {
   json ids = json::array();
@@ -658,11 +783,8 @@ std::string agent_file_json(const AgentFile& f, const EnvInfo& env) {
   doc["version"] = kChampionFormatVersion;
   doc["code_version"] = f.code_version;
   doc["generation"] = f.generation;
-  json params = json::object();
-  for (const auto& [k, v] : f.config.env.params)
-    params[k] = is_named_env_param(k) ? json(env_param_text(k, v)) : json(number(v));
   doc["env"] = {{"id", f.config.env.id},
-                {"params", params},
+                {"params", env_params_json(f.config)},
                 {"observation_dim", env.observation.dim},
                 {"observation_wrappers", observation_wrappers_json(f.config.env)},
                 {"action_space", action_space_json(env.action)},
@@ -679,15 +801,7 @@ std::string agent_file_json(const AgentFile& f, const EnvInfo& env) {
   doc["actProg_regs"] = f.config.evo.actProg_regs;
   // The memory the agent was trained with (tpg-semantics.md section 7; null without one). `tpg eval`
   // plays it from a cold (all-zero) memory unless given a snapshot.
-  if (f.config.memory.on()) {
-    const MemoryConfig& m = f.config.memory;
-    doc["memory"] = {{"scope", to_string(m.scope)},     {"columns", m.columns},   {"rows", f.config.evo.prog_regs},
-                     {"write", to_string(m.write)},     {"profile", to_string(m.profile)},
-                     {"alpha", number(m.alpha)},        {"beta", number(m.beta)}, {"chains", m.chains},
-                     {"eval_start", "cold"}};
-  } else {
-    doc["memory"] = nullptr;
-  }
+  doc["memory"] = memory_json(f.config);
   doc["config_toml"] = to_toml(f.config);
   doc["root"] = f.root;
   doc["teams"] = teams_json(f.graph);
@@ -699,6 +813,7 @@ namespace {
 RunConfig embedded_config(const Field& doc) {
   const Field t = doc.at("config_toml");
   const std::string text = t.string();
+  if (text.empty()) throw FileError(fmt::format("{}: config_toml is empty; expected the run's config", doc.file));
   if (text.size() > kMaxConfigBytes)
     t.fail(fmt::format("holds {} bytes; expected a config of at most {} bytes", text.size(), kMaxConfigBytes));
   try {
@@ -708,6 +823,59 @@ RunConfig embedded_config(const Field& doc) {
   } catch (const ConfigError& e) {
     throw FileError(e.what());
   }
+}
+
+// An agent file's top-level fields restate its config_toml (what the agent is built from) and its
+// environment: each must be what agent_file_json derives from them, compared as written (the same
+// JSON text), so that a field that says otherwise cannot mislead whoever reads the file.
+void check_restated(const Field& f, const json& expected, std::string_view source) {
+  if (f.v.dump() != json::parse(expected.dump()).dump())
+    f.fail(fmt::format("= {} disagrees with {}", f.shown(), source));
+}
+
+// The env.params an agent file restates. A file written before a named parameter existed
+// (BipedalWalker's physics) has it in neither config_toml nor env.params; parse_config filled in the
+// value such files were made under (ConfigOrigin::kRecorded), which env.params may then leave out.
+json restated_env_params(const RunConfig& c, const Field& params) {
+  json expected = env_params_json(c);
+  EnvSpec legacy{c.env.id, {}};
+  fill_env_param_defaults(legacy, true);
+  for (const auto& [k, v] : legacy.params)
+    if (!params.has(k) && c.env.params.count(k) && c.env.params.at(k) == v) expected.erase(k);
+  return expected;
+}
+
+// A run with action programs needs a register per action dimension (the first |A| registers are the
+// action): with fewer, playing the agent reads past its registers. make_variation_context refuses the
+// same config for training; here it is refused on load, for every command that plays a file.
+void check_action_registers(const RunConfig& c, const EnvInfo& env, const std::string& where) {
+  if (c.algorithm != Algorithm::kGp && c.action != ActionKind::kProgram) return;
+  const std::size_t outputs = env.action.kind == SpaceKind::kDiscrete ? 1 : env.action.dim;
+  if (c.evo.actProg_regs < outputs)
+    throw FileError(fmt::format("{} = {} is smaller than the action size of {} ({}, {} values); expected "
+                                "actProg_regs >= {} (an action program's first |A| registers are its action)",
+                                where, c.evo.actProg_regs, c.env.id, env.action.describe(), outputs, outputs));
+}
+
+// The largest uid of the population's teams and learners (0 for an empty one).
+std::uint64_t largest_uid(const Graph& g) {
+  std::uint64_t top = 0;
+  for (TeamId t : g.team_ids()) top = std::max(top, g.team(t).meta.uid);
+  for (LearnerId l : g.learner_ids()) top = std::max(top, g.learner(l).meta.uid);
+  return top;
+}
+
+// uid_counter is the last uid given out (Graph::next_uid returns ++uid_counter): at least every uid of
+// the population, or the next genome would repeat one, and below the top of its range, or it would
+// wrap to 0.
+std::uint64_t uid_counter_from(const Field& f, const Graph& g) {
+  const std::uint64_t counter = f.u64(), top = largest_uid(g);
+  const std::uint64_t hi = std::numeric_limits<std::uint64_t>::max() - 1;
+  if (counter < top || counter > hi)
+    f.out_of_range(fmt::format("an integer in [{}, {}] (the last uid given out: at least the largest uid of its "
+                               "population, {}, and below the top of the range)",
+                               top, hi, top));
+  return counter;
 }
 }  // namespace
 
@@ -733,13 +901,33 @@ AgentFile parse_agent_file(const std::string& text, const std::string& file) {
     const Field tasks = d.at("tasks");
     if (tasks.v != ids) tasks.fail(fmt::format("= {} disagrees with config_toml (tasks {})", tasks.shown(), ids.dump()));
   }
-  graph_from(d, f.graph, f.config.algorithm == Algorithm::kGp, false);
+  const RunConfig& c = f.config;
+  // Fields named as the config's keys: "= 4 disagrees with config_toml (prog_regs = 8)".
+  for (const auto& [key, value] :
+       {std::pair<const char*, json>{"algorithm", to_string(c.algorithm)}, {"action", to_string(c.action)},
+        {"ops", c.ops}, {"registers", to_string(c.registers)}, {"prog_regs", c.evo.prog_regs},
+        {"actProg_regs", c.evo.actProg_regs}})
+    check_restated(d.at(key), value, fmt::format("config_toml ({} = {})", key, value.dump()));
+  check_restated(d.at("memory"), memory_json(c),
+                 c.memory.on() ? fmt::format("config_toml (expected {})", memory_json(c).dump())
+                               : std::string("config_toml (memory_scope = \"off\"; expected null)"));
+  check_restated(env_field.at("frames"), c.frames, fmt::format("config_toml (frames = {})", c.frames));
+  const json params = restated_env_params(c, env_field.at("params"));
+  check_restated(env_field.at("params"), params, fmt::format("config_toml (env_params: expected {})", params.dump()));
+  // Before the programs are read: with too few action registers every action program would be refused
+  // for its dest registers, which would hide the cause.
+  const EnvInfo env = env_info(f.config.env);
+  check_action_registers(c, env, file + ": field 'actProg_regs'");
+  graph_from(d, f.graph, f.config.algorithm == Algorithm::kGp, false, instruction_rules(f.config));
   check_task_ids(f.graph, f.config, file);
   if (!f.graph.is_root(f.root)) root.fail(fmt::format("= {} is not a root team of the file", f.root));
-  const EnvInfo env = env_info(f.config.env);
   const Field dim = env_field.at("observation_dim");
   if (dim.integer(0, std::numeric_limits<std::uint64_t>::max()) != env.observation.dim)
     dim.fail(fmt::format("= {} does not match {} ({})", dim.shown(), f.config.env.id, env.observation.dim));
+  check_restated(env_field.at("action_space"), action_space_json(env.action),
+                 fmt::format("{} (expected {})", c.env.id, json::parse(action_space_json(env.action).dump()).dump()));
+  check_restated(env_field.at("max_episode_steps"), env.max_episode_steps,
+                 fmt::format("{} (max_episode_steps = {})", c.env.id, env.max_episode_steps));
   check_actions(f.graph, f.config, env, file);
   compile_all(f.graph, f.config, env);
   return f;
@@ -817,7 +1005,7 @@ std::string checkpoint_json(const CheckpointData& c) {
   doc["uid_counter"] = c.graph.uid_counter();
   // Every random draw comes from a stream keyed by (seed, purpose, generation, index), so the only
   // RNG state a run carries between generations is its seed; recorded here for the reader.
-  doc["rng"] = {{"scheme", "numpy-pcg64-seedsequence-keyed-v1"}, {"run_seed", c.config.seed}};
+  doc["rng"] = {{"scheme", kRngScheme}, {"run_seed", c.config.seed}};
   doc["tpg_generations"] = c.tpg_generations;
   // Runs with a step budget only (what the budget counts), so other runs' files stay as they were.
   if (c.config.saving.max_env_steps != 0 || c.config.restart.on()) doc["env_steps"] = c.env_steps;
@@ -849,11 +1037,26 @@ CheckpointData parse_checkpoint(const std::string& text, const std::string& file
   c.code_version = d.at("code_version").string();
   // `generation` is the next one to run: at most G (a finished run), never past it.
   c.generation = d.at("generation").u32(0, p.G);
-  c.best_ever = d.at("best_ever").number();
+  const Field best_ever = d.at("best_ever");
+  c.best_ever = best_ever.number();
+  if (std::isnan(c.best_ever))
+    best_ever.fail("= \"nan\" is not a fitness; expected a number (\"-inf\" before the first generation)");
   c.stall = d.at("stall").u32(0, c.generation);
   c.hitchhikers_removed = d.at("hitchhikers_removed").u64();
-  graph_from(d, c.graph, c.config.algorithm == Algorithm::kGp, false);
-  c.graph.set_uid_counter(d.at("uid_counter").u64());
+  const EnvInfo env = env_info(c.config.env);
+  check_action_registers(c.config, env, file + " (config_toml): key 'actProg_regs'");
+  const InstructionRules rules = instruction_rules(c.config);
+  graph_from(d, c.graph, c.config.algorithm == Algorithm::kGp, false, rules);
+  c.graph.set_uid_counter(uid_counter_from(d.at("uid_counter"), c.graph));
+  // Every draw comes from a stream keyed by the run's seed (checkpoint_json): a checkpoint of another
+  // scheme or seed would not continue its run.
+  const Field rng = d.at("rng");
+  const Field scheme = rng.at("scheme");
+  if (scheme.string() != kRngScheme)
+    scheme.fail(fmt::format("= {} is not an RNG scheme this build knows; expected \"{}\"", scheme.shown(), kRngScheme));
+  const Field run_seed = rng.at("run_seed");
+  if (run_seed.u64() != c.config.seed)
+    run_seed.fail(fmt::format("= {} disagrees with config_toml (seed = {})", run_seed.shown(), c.config.seed));
   c.tpg_generations = d.at("tpg_generations").u32(0, c.generation);
   if (c.config.saving.max_env_steps != 0 || c.config.restart.on()) c.env_steps = d.at("env_steps").u64();
   if (c.config.restart.on()) {
@@ -865,12 +1068,15 @@ CheckpointData parse_checkpoint(const std::string& text, const std::string& file
   c.sbb.phase = sbb.at("phase").u32(0, c.generation);
   c.sbb.active = sbb.at("active").boolean();
   c.sbb.generation = sbb.at("generation").u32(0, p.G_sbb);
-  c.sbb.best = sbb.at("best").number();
+  const Field sbb_best = sbb.at("best");
+  c.sbb.best = sbb_best.number();
+  if (std::isnan(c.sbb.best))
+    sbb_best.fail("= \"nan\" is not a fitness; expected a number (\"-inf\" before the phase's first generation)");
   c.sbb.stall = sbb.at("stall").u32(0, c.sbb.generation);
   const Field champion = sbb.at("champion");
   c.sbb.champion = champion.v.is_null() ? kNoId : champion.u32(0, kMaxFileId - 1);
-  graph_from(sbb, c.sbb.population, false, true);
-  c.sbb.population.set_uid_counter(sbb.at("uid_counter").u64());
+  graph_from(sbb, c.sbb.population, false, true, rules);
+  c.sbb.population.set_uid_counter(uid_counter_from(sbb.at("uid_counter"), c.sbb.population));
   if (c.sbb.active && p.G_sbb == 0)
     sbb.at("active").fail("is true but the config has G_sbb = 0 (no SBBr phases)");
   if (c.sbb.active && c.sbb.phase == 0) sbb.at("active").fail("is true but sbb.phase is 0 (no phase has started)");
@@ -890,7 +1096,6 @@ CheckpointData parse_checkpoint(const std::string& text, const std::string& file
     c.memory_chains = chains_from(d.at("memory_chains"), c.config.memory.chains, c.config.memory.columns,
                                   c.config.evo.prog_regs);
   check_task_ids(c.graph, c.config, file);
-  const EnvInfo env = env_info(c.config.env);
   check_actions(c.graph, c.config, env, file);
   compile_all(c.graph, c.config, env);
   check_actions(c.sbb.population, c.config, env, file + " (sbb)");

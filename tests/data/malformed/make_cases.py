@@ -54,7 +54,7 @@ base = load("base_agent.json")
 def agent(name, edit, message):
     d = load("base_agent.json")
     text = edit(d)
-    case("agent", name, text if isinstance(text, str) else dump(d), message)
+    case("agent", name, text if isinstance(text, (str, bytes)) else dump(d), message)
 
 
 def set_(path, value):
@@ -83,6 +83,52 @@ agent("atomic_2_63.json", lambda d: dump(d).replace('"atomic": ', '"atomic": 922
 agent("config_other_env.json", lambda d: dump(d).replace('env = \\"CartPole-v1\\"', 'env = \\"Acrobot-v1\\"'), "field 'env.id' = \"CartPole-v1\" disagrees with config_toml (env = \"Acrobot-v1\")")
 agent("config_env_params.json", lambda d: dump(d).replace('[env_params]\\n', '[env_params]\\nbogus = 1.0\\n'), "(config_toml): key 'env_params': CartPole-v1: unknown parameter 'bogus'")
 agent("origin_2.json", set_(["teams", 0, "meta", 3], 2), "field 'teams[0].meta[3]' = 2 is out of range; expected an integer in [0, 1]")
+# Instructions the run could not have made: a dest past the program's registers (once wrapped modulo
+# prog_regs), an op outside the file's op set, a memory op without a memory.
+agent("instruction_dest.json", set_(["learners", 0, "bid", 0, 2], 8), "field 'learners[0].bid[0][2]' = 8 is out of range; expected an integer in [0, 7] (a register of the bid program: prog_regs = 8)")
+agent("instruction_read_no_memory.json", set_(["learners", 0, "bid", 0, 1], 10), "field 'learners[0].bid[0][1]' = 10 (read) is a memory op, but the run has no memory (memory_scope = \"off\"); expected an op of its op set: 0 (add), 1 (sub), 2 (mul), 3 (div), 5 (neg_if_less), 7 (cos)")
+agent("instruction_write_no_memory.json", set_(["learners", 1, "bid", 0, 1], 11), "field 'learners[1].bid[0][1]' = 11 (write) is a memory op, but the run has no memory")
+agent("instruction_op_not_in_ops.json", set_(["learners", 0, "bid", 0, 1], 9), "field 'learners[0].bid[0][1]' = 9 (exp) is not in the run's op set (config_toml's ops); expected one of 0 (add), 1 (sub), 2 (mul), 3 (div), 5 (neg_if_less), 7 (cos)")
+agent("action_atomic_and_team.json", set_(["learners", 0, "action"], {"atomic": 0, "team": 1}), "field 'learners[0].action' = {\"atomic\":0,\"team\":1} holds more than one of \"atomic\", \"team\" and \"program\"; expected exactly one")
+agent("fitness_nan.json", set_(["teams", 0, "fitness"], "nan"), "field 'teams[0].fitness' = \"nan\" is not a fitness; expected a number, \"inf\"/\"-inf\" or null")
+# Top-level fields that restate config_toml or the environment and contradict them.
+agent("prog_regs_contradicts.json", set_(["prog_regs"], 4), "field 'prog_regs' = 4 disagrees with config_toml (prog_regs = 8)")
+agent("actProg_regs_contradicts.json", set_(["actProg_regs"], 2), "field 'actProg_regs' = 2 disagrees with config_toml (actProg_regs = 8)")
+agent("registers_contradicts.json", set_(["registers"], "decision"), "field 'registers' = \"decision\" disagrees with config_toml (registers = \"episode\")")
+agent("ops_contradicts.json", set_(["ops"], ["add", "sub"]), "field 'ops' = [\"add\",\"sub\"] disagrees with config_toml (ops = [\"add\",\"sub\",\"mul\",\"div\",\"neg_if_less\",\"cos\"])")
+agent("algorithm_contradicts.json", set_(["algorithm"], "sbb"), "field 'algorithm' = \"sbb\" disagrees with config_toml (algorithm = \"tpg\")")
+agent("action_contradicts.json", set_(["action"], "program"), "field 'action' = \"program\" disagrees with config_toml (action = \"discrete\")")
+agent("memory_contradicts.json", set_(["memory"], {"scope": "population", "columns": 100, "rows": 8}), "field 'memory' = {\"columns\":100,\"rows\":8,\"scope\":\"population\"} disagrees with config_toml (memory_scope = \"off\"; expected null)")
+agent("action_space_contradicts.json", set_(["env", "action_space"], {"kind": "discrete", "n": 3}), "field 'env.action_space' = {\"kind\":\"discrete\",\"n\":3} disagrees with CartPole-v1 (expected {\"kind\":\"discrete\",\"n\":2})")
+agent("max_episode_steps_contradicts.json", set_(["env", "max_episode_steps"], 200), "field 'env.max_episode_steps' = 200 disagrees with CartPole-v1 (max_episode_steps = 500)")
+agent("frames_contradicts.json", set_(["env", "frames"], 100), "field 'env.frames' = 100 disagrees with config_toml (frames = 0)")
+agent("env_params_contradicts.json", set_(["env", "params"], {"gravity": 9.8}), "field 'env.params' = {\"gravity\":9.8} disagrees with config_toml (env_params: expected {})")
+agent("config_toml_empty.json", set_(["config_toml"], ""), "config_toml is empty; expected the run's config")
+agent("not_utf8.json", lambda d: dump(d).encode().replace(b'"CartPole-v1"', b'"CartPole\xff-v1"', 1), "not valid JSON: byte offset 1456 holds 0xFF, which is not UTF-8; expected a UTF-8 text file")
+
+# A GP agent (BipedalWalker-v3, 4 actions) from tests/data/export: a team of two learners; an actProg_regs
+# below the action size (train and export refused it, eval and play read past the registers).
+def gp_agent(name, edit, message):
+    d = load("../export/bipedal_gp_seed1.json")
+    edit(d)
+    case("agent", name, dump(d), message)
+
+
+def gp_two_learners(d):
+    second = json.loads(json.dumps(d["learners"][0]))
+    second["id"] = d["learners"][0]["id"] + 1
+    d["learners"].append(second)
+    d["teams"][0]["learners"].append(second["id"])
+
+
+def gp_actprog_regs_2(d):
+    d["config_toml"] = d["config_toml"].replace("actProg_regs = 8", "actProg_regs = 2")
+    d["actProg_regs"] = 2
+
+
+gp_agent("gp_team_two_learners.json", gp_two_learners, "field 'teams[0].learners' holds 2 learners; expected 1 (algorithm = \"gp\": an agent is a single action program)")
+gp_agent("gp_actProg_regs_2.json", gp_actprog_regs_2, "field 'actProg_regs' = 2 is smaller than the action size of BipedalWalker-v3")
+
 case("agent", "deep_nesting.json", "[" * 1000 + "]" * 1000, "not a tpg file: JSON nested deeper than 32 levels")
 case("agent", "truncated.json", dump(base)[:500], "not valid JSON (truncated or corrupt?)")
 
@@ -117,6 +163,26 @@ checkpoint("sbb_learner_points_at_team.json", sbb_points_at_team, "field 'sbb.le
 checkpoint("sbb_generation_past.json", set_(["sbb", "generation"], 4), "field 'sbb.generation' = 4 is out of range; expected an integer in [0, 3]", "base_sbb_checkpoint.json")
 checkpoint("sbb_champion_float.json", set_(["sbb", "champion"], 1.5), "field 'sbb.champion' = 1.5 has the wrong type", "base_sbb_checkpoint.json")
 checkpoint("not_checkpoint.json", lambda d: dump(base), "not a tpg-checkpoint file (field \"format\" must be \"tpg-checkpoint\")")
+checkpoint("best_ever_nan.json", set_(["best_ever"], "nan"), "field 'best_ever' = \"nan\" is not a fitness; expected a number (\"-inf\" before the first generation)")
+checkpoint("team_fitness_nan.json", set_(["teams", 0, "fitness"], "nan"), "field 'teams[0].fitness' = \"nan\" is not a fitness")
+checkpoint("sbb_best_nan.json", set_(["sbb", "best"], "nan"), "field 'sbb.best' = \"nan\" is not a fitness", "base_sbb_checkpoint.json")
+# uid_counter is the last uid given out (the next genome gets uid_counter + 1).
+checkpoint("uid_counter_below.json", set_(["uid_counter"], 25), "field 'uid_counter' = 25 is out of range; expected an integer in [26, 18446744073709551614] (the last uid given out: at least the largest uid of its population, 26, and below the top of the range)")
+checkpoint("uid_counter_top.json", set_(["uid_counter"], 18446744073709551615), "field 'uid_counter' = 18446744073709551615 is out of range; expected an integer in [26, 18446744073709551614]")
+checkpoint("sbb_uid_counter_below.json", set_(["sbb", "uid_counter"], 12), "field 'sbb.uid_counter' = 12 is out of range; expected an integer in [29, 18446744073709551614]", "base_sbb_checkpoint.json")
+checkpoint("rng_missing.json", lambda d: d.pop("rng"), "field 'rng' is missing")
+checkpoint("rng_scheme.json", set_(["rng", "scheme"], "mt19937"), "field 'rng.scheme' = \"mt19937\" is not an RNG scheme this build knows; expected \"numpy-pcg64-seedsequence-keyed-v1\"")
+checkpoint("rng_run_seed.json", set_(["rng", "run_seed"], 2), "field 'rng.run_seed' = 2 disagrees with config_toml (seed = 1)")
+checkpoint("config_toml_empty.json", set_(["config_toml"], ""), "config_toml is empty; expected the run's config")
+checkpoint("instruction_dest.json", set_(["learners", 0, "bid", 0, 2], 8), "field 'learners[0].bid[0][2]' = 8 is out of range; expected an integer in [0, 7] (a register of the bid program: prog_regs = 8)")
+checkpoint("sbb_action_dest.json", set_(["sbb", "learners", 0, "action", "program", 0, 2], 8), "field 'sbb.learners[0].action.program[0][2]' = 8 is out of range; expected an integer in [0, 7] (a register of the action program: actProg_regs = 8)", "base_sbb_checkpoint.json")
+
+
+def bipedal_actprog_regs_2(d):
+    d["config_toml"] = d["config_toml"].replace('env = "Pendulum-v1"', 'env = "BipedalWalker-v3"').replace("actProg_regs = 8", "actProg_regs = 2")
+
+
+checkpoint("actProg_regs_2.json", bipedal_actprog_regs_2, "(config_toml): key 'actProg_regs' = 2 is smaller than the action size of BipedalWalker-v3", "base_sbb_checkpoint.json")
 checkpoint("learners_object.json", set_(["learners"], {"a": 1}), "field 'learners' = {\"a\":1} has the wrong type; expected an array of learners")
 
 # --- log.csv on resume (log_before, cut at generation 2)
