@@ -926,8 +926,14 @@ AgentFile parse_agent_file(const std::string& text, const std::string& file) {
     dim.fail(fmt::format("= {} does not match {} ({})", dim.shown(), f.config.env.id, env.observation.dim));
   check_restated(env_field.at("action_space"), action_space_json(env.action),
                  fmt::format("{} (expected {})", c.env.id, json::parse(action_space_json(env.action).dump()).dump()));
-  check_restated(env_field.at("max_episode_steps"), env.max_episode_steps,
-                 fmt::format("{} (max_episode_steps = {})", c.env.id, env.max_episode_steps));
+  // A Python environment's time limit is the object's own (given with env= when the agent is loaded,
+  // and a file of an older module recorded `frames` where the env had none): it is not the file's to
+  // restate. A built-in environment's is fixed by its id.
+  if (!is_external_env_id(c.env.id))
+    check_restated(env_field.at("max_episode_steps"), env.max_episode_steps,
+                   fmt::format("{} (max_episode_steps = {})", c.env.id, env.max_episode_steps));
+  else
+    env_field.at("max_episode_steps").u32(1, std::numeric_limits<std::uint32_t>::max());
   check_actions(f.graph, f.config, env, file);
   compile_all(f.graph, f.config, env);
   return f;

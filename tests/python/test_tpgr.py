@@ -262,6 +262,16 @@ class Tpgr(unittest.TestCase):
         want = json.loads(tpg("eval", os.path.join(builtin, "champion.json"), "--episodes", "2", "--json"))
         env = tpgr.make("CartPole-v1")
         self.assertEqual([play(agent, env, k)[0] for k in range(2)], want["returns"])
+        # A Python env's time limit is the object's, not the file's: a file that recorded another one
+        # (an older module recorded `frames` for an env without a limit) loads with env= as before.
+        with open(champion) as f:
+            doc = json.load(f)
+        doc["env"]["max_episode_steps"] = 123
+        older = os.path.join(self.tmp.name, "older_limit.json")
+        with open(older, "w") as f:
+            json.dump(doc, f)
+        self.assertEqual([play(tpgr.load(older, env=tpgr.make("CartPole-v1")), env, k)[0] for k in range(2)],
+                         want["returns"])
         # A pure-Python environment class (called once): deterministic runs, and clear refusals.
         runs = [os.path.join(self.tmp.name, f"walk{k}") for k in range(2)]
         for run in runs:
