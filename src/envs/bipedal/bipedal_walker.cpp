@@ -1,19 +1,20 @@
-// BipedalWalker-v3 / BipedalWalkerHardcore-v3 on Box2D 2.4.1. Section numbers refer to the
-// bipedal-walker.md spec; constants and formulas follow gymnasium/envs/box2d/bipedal_walker.py, with
-// Python's operation order kept wherever it changes a double's rounding.
+// BipedalWalker-v3 / BipedalWalkerHardcore-v3, the environment proper: terrain, walker, lidar,
+// observation, reward, reset and step, ported from Gymnasium's gymnasium/envs/box2d/bipedal_walker.py
+// (v3, with the Generator/PCG64 seeding of gym >= 0.22) onto Debian's Box2D 2.4.1. Section numbers
+// refer to the bipedal-walker.md spec; constants and formulas follow the Python file, with Python's
+// operation order kept wherever it changes a double's rounding. The physics step and its two profiles
+// ("2.3", "2.4.1") are in bipedal_physics.cpp and bipedal_physics_2_3.cpp.
 
 #include "tpg/envs/bipedal/bipedal_walker.hpp"
-#include "tpg/util/step_profile.hpp"
 
 #include <box2d/box2d.h>
 
-#include <algorithm>
 #include <cassert>
-#include <cfloat>
 #include <cmath>
 #include <stdexcept>
 
 #include "../classic/classic_common.hpp"
+#include "bipedal_physics.hpp"
 #include "tpg/rng/numpy_random.hpp"
 
 namespace tpg {
@@ -21,7 +22,7 @@ namespace {
 using classic_detail::to_f32;
 
 // Section 1. Pixel constants are divided by SCALE in double, as Python does.
-constexpr double kFps = 50.0;
+using bipedal_detail::kFps;  // 50, shared with the physics step
 constexpr double kScale = 30.0;
 constexpr double kMotorsTorque = 80.0;
 constexpr double kSpeedHip = 4.0;
@@ -65,180 +66,6 @@ class LidarCallback final : public b2RayCastCallback {
   float fraction = 1.0f;
 };
 
-/// Physics "2.3", edge-versus-polygon contact (docs/fidelity.md, mechanism 2): the manifold Box2D
-/// 2.3's b2CollideEdgeAndPolygon gives for a two-sided edge without neighbours (our terrain edges),
-/// computed in the edge's frame from the same float operations. Differences from 2.4.1's rewrite:
-/// the side of the edge is the polygon centroid's side (2.4.1: the side of larger separation); the
-/// polygon axis wins when its separation exceeds 0.98 x the edge's + 0.001 (2.4.1 compares the
-/// separations minus the radius); and when a polygon face is the reference, the incident segment
-/// runs v1 -> v2 and both clip points carry the same feature id (2.4.1: v2 -> v1, distinct ids),
-/// which changes the point order and which stored impulse warm-starts which point.
-void edge_polygon_manifold_23(b2Manifold& m, const b2EdgeShape& edge, const b2Transform& xf_edge,
-                              const b2PolygonShape& poly, const b2Transform& xf_poly) {
-  m.pointCount = 0;
-  const b2Transform xf = b2MulT(xf_edge, xf_poly);
-  const b2Vec2 centroid = b2Mul(xf, poly.m_centroid);
-  const b2Vec2 v1 = edge.m_vertex1, v2 = edge.m_vertex2;
-  b2Vec2 along = v2 - v1;
-  along.Normalize();
-  const b2Vec2 n1(along.y, -along.x);
-  const bool front = b2Dot(n1, centroid - v1) >= 0.0f;
-  const b2Vec2 normal = front ? n1 : -n1;
-  const b2Vec2 limit = -normal;  // 2.3's lower and upper normal limits without neighbouring edges
-  const int count = poly.m_count;
-  std::array<b2Vec2, b2_maxPolygonVertices> vs, ns;
-  for (int i = 0; i < count; ++i) {
-    vs[static_cast<std::size_t>(i)] = b2Mul(xf, poly.m_vertices[i]);
-    ns[static_cast<std::size_t>(i)] = b2Mul(xf.q, poly.m_normals[i]);
-  }
-  const float radius = 2.0f * b2_polygonRadius;
-
-  float edge_sep = FLT_MAX;
-  for (int i = 0; i < count; ++i) edge_sep = std::min(edge_sep, b2Dot(normal, vs[static_cast<std::size_t>(i)] - v1));
-  if (edge_sep > radius) return;
-
-  int face = -1;
-  float face_sep = -FLT_MAX;
-  for (int i = 0; i < count; ++i) {
-    const std::size_t k = static_cast<std::size_t>(i);
-    const b2Vec2 n = -ns[k];
-    const float s = b2Min(b2Dot(n, vs[k] - v1), b2Dot(n, vs[k] - v2));
-    if (s > radius) return;  // separated along this face normal
-    if (b2Dot(n - limit, normal) < -b2_angularSlop) continue;
-    if (s > face_sep) {
-      face = i;
-      face_sep = s;
-    }
-  }
-  const bool polygon_reference = face >= 0 && face_sep > 0.98f * edge_sep + 0.001f;
-
-  b2ClipVertex incident[2];
-  int ref1 = 0, ref2 = 1;
-  b2Vec2 rv1, rv2, rnormal;
-  if (!polygon_reference) {
-    m.type = b2Manifold::e_faceA;
-    int best = 0;
-    float best_dot = b2Dot(normal, ns[0]);
-    for (int i = 1; i < count; ++i) {
-      const float d = b2Dot(normal, ns[static_cast<std::size_t>(i)]);
-      if (d < best_dot) {
-        best_dot = d;
-        best = i;
-      }
-    }
-    const int i2 = best + 1 < count ? best + 1 : 0;
-    for (int k = 0; k < 2; ++k) {
-      const int iv = k == 0 ? best : i2;
-      incident[k].v = vs[static_cast<std::size_t>(iv)];
-      incident[k].id.cf.indexA = 0;
-      incident[k].id.cf.indexB = static_cast<std::uint8_t>(iv);
-      incident[k].id.cf.typeA = b2ContactFeature::e_face;
-      incident[k].id.cf.typeB = b2ContactFeature::e_vertex;
-    }
-    if (front) {
-      rv1 = v1, rv2 = v2, rnormal = n1;
-    } else {
-      ref1 = 1, ref2 = 0, rv1 = v2, rv2 = v1, rnormal = -n1;
-    }
-  } else {
-    m.type = b2Manifold::e_faceB;
-    for (int k = 0; k < 2; ++k) {
-      incident[k].v = k == 0 ? v1 : v2;
-      incident[k].id.cf.indexA = 0;
-      incident[k].id.cf.indexB = static_cast<std::uint8_t>(face);
-      incident[k].id.cf.typeA = b2ContactFeature::e_vertex;
-      incident[k].id.cf.typeB = b2ContactFeature::e_face;
-    }
-    ref1 = face;
-    ref2 = face + 1 < count ? face + 1 : 0;
-    rv1 = vs[static_cast<std::size_t>(ref1)];
-    rv2 = vs[static_cast<std::size_t>(ref2)];
-    rnormal = ns[static_cast<std::size_t>(ref1)];
-  }
-  const b2Vec2 side1(rnormal.y, -rnormal.x);
-  const b2Vec2 side2 = -side1;
-  b2ClipVertex clip1[2], clip2[2];
-  if (b2ClipSegmentToLine(clip1, incident, side1, b2Dot(side1, rv1), ref1) < b2_maxManifoldPoints) return;
-  if (b2ClipSegmentToLine(clip2, clip1, side2, b2Dot(side2, rv2), ref2) < b2_maxManifoldPoints) return;
-  if (!polygon_reference) {
-    m.localNormal = rnormal;
-    m.localPoint = rv1;
-  } else {
-    m.localNormal = poly.m_normals[ref1];
-    m.localPoint = poly.m_vertices[ref1];
-  }
-  int n = 0;
-  for (int i = 0; i < b2_maxManifoldPoints; ++i) {
-    if (b2Dot(rnormal, clip2[i].v - rv1) > radius) continue;
-    b2ManifoldPoint& p = m.points[n++];
-    if (!polygon_reference) {
-      p.localPoint = b2MulT(xf, clip2[i].v);
-      p.id = clip2[i].id;
-    } else {
-      p.localPoint = clip2[i].v;
-      p.id.cf.typeA = clip2[i].id.cf.typeB;
-      p.id.cf.typeB = clip2[i].id.cf.typeA;
-      p.id.cf.indexA = clip2[i].id.cf.indexB;
-      p.id.cf.indexB = clip2[i].id.cf.indexA;
-    }
-  }
-  m.pointCount = n;
-}
-
-/// Section 5: hull contact ends the episode; the lower legs' contact flag is a plain boolean set on
-/// begin and cleared on end (not a counter, as in the original).
-class ContactDetector final : public b2ContactListener {
- public:
-  /// Physics "2.3": replaces 2.4.1's edge-polygon manifold by 2.3's before the solver sees it, with
-  /// the stored impulses matched by feature id as b2Contact::Update does. Where 2.3 finds no point,
-  /// the contact sits this step out (a manifold cannot be emptied here). The reverse, 2.3 touching
-  /// where 2.4.1 does not, cannot be reached from a listener (PreSolve is not called then).
-  void PreSolve(b2Contact* contact, const b2Manifold* old) override {
-    if (!edge_manifold_23) return;
-    const b2Fixture* fa = contact->GetFixtureA();
-    const b2Fixture* fb = contact->GetFixtureB();
-    if (fa->GetType() != b2Shape::e_edge || fb->GetType() != b2Shape::e_polygon) return;
-    b2Manifold m;
-    edge_polygon_manifold_23(m, *static_cast<const b2EdgeShape*>(fa->GetShape()), fa->GetBody()->GetTransform(),
-                             *static_cast<const b2PolygonShape*>(fb->GetShape()), fb->GetBody()->GetTransform());
-    b2Manifold* out = contact->GetManifold();
-    if (m.pointCount == 0) {
-      for (int i = 0; i < out->pointCount; ++i) out->points[i].normalImpulse = out->points[i].tangentImpulse = 0.0f;
-      contact->SetEnabled(false);
-      return;
-    }
-    for (int i = 0; i < m.pointCount; ++i) {
-      b2ManifoldPoint& p = m.points[i];
-      p.normalImpulse = p.tangentImpulse = 0.0f;
-      for (int j = 0; j < old->pointCount; ++j)
-        if (old->points[j].id.key == p.id.key) {
-          p.normalImpulse = old->points[j].normalImpulse;
-          p.tangentImpulse = old->points[j].tangentImpulse;
-          break;
-        }
-    }
-    *out = m;
-  }
-  void BeginContact(b2Contact* contact) override {
-    const b2Body* a = contact->GetFixtureA()->GetBody();
-    const b2Body* b = contact->GetFixtureB()->GetBody();
-    if (a == hull || b == hull) game_over = true;
-    for (int k = 0; k < 2; ++k)
-      if (a == lower[k] || b == lower[k]) ground_contact[k] = true;
-  }
-  void EndContact(b2Contact* contact) override {
-    const b2Body* a = contact->GetFixtureA()->GetBody();
-    const b2Body* b = contact->GetFixtureB()->GetBody();
-    for (int k = 0; k < 2; ++k)
-      if (a == lower[k] || b == lower[k]) ground_contact[k] = false;
-  }
-  const b2Body* hull = nullptr;
-  std::array<const b2Body*, 2> lower{};
-  bool game_over = false;
-  std::array<bool, 2> ground_contact{};
-  bool edge_manifold_23 = false;
-};
-
 BipedalPolygon polygon_from(const b2Shape* shape) {
   BipedalPolygon p;
   if (shape->GetType() == b2Shape::e_edge) {
@@ -254,27 +81,18 @@ BipedalPolygon polygon_from(const b2Shape* shape) {
   return p;
 }
 
-/// Box2D 2.3's revolute limit state (b2RevoluteJoint::InitVelocityConstraints in 2.3), decided once
-/// per step from the angle at its start.
-enum class LimitState : std::uint8_t { kInactive, kAtLower, kAtUpper, kEqual };
-
-/// Far enough that the open side of a one-sided 2.4.1 limit never acts: its speculative speed bound
-/// (far - angle) / dt is about 5e5 rad/s.
-constexpr float kFarAngle = 1.0e4f;
-
 }  // namespace
 
 struct BipedalWalkerBase::Impl {
+  explicit Impl(BipedalPhysics profile) : physics(profile) {}
+
   std::unique_ptr<b2World> world;
-  ContactDetector contacts;
+  bipedal_detail::ContactDetector contacts;
   std::vector<b2Body*> static_bodies;  // creation order
   b2Body* hull = nullptr;
   std::array<b2Body*, 4> legs{};             // upper0, lower0, upper1, lower1
   std::array<b2RevoluteJoint*, 4> joints{};  // hip0, knee0, hip1, knee1
-  // Physics "2.3": each joint's limits and its 2.3 limit state (every joint starts inactive).
-  BipedalPhysics physics = BipedalPhysics::k23;
-  std::array<float, 4> lower_limit{}, upper_limit{};
-  std::array<LimitState, 4> limit_state{};
+  bipedal_detail::WalkerPhysics physics;
   std::array<LidarCallback, kLidarCount> lidar;
   std::array<double, kLidarCount> lidar_fraction{};
 
@@ -417,6 +235,26 @@ struct BipedalWalkerBase::Impl {
     }
   }
 
+  /// A hip (A = hull) or knee (A = upper leg) as the original's revoluteJointDef makes it (section 2),
+  /// B's anchor at (0, LEG_H/2). Under "2.3" the limits start disabled: they are decided before each
+  /// step (bipedal_physics_2_3.cpp).
+  b2RevoluteJoint* create_joint(b2Body* a, b2Body* b, double anchor_a_y, float lower, float upper, float motor_speed) {
+    b2RevoluteJointDef def;
+    def.bodyA = a;
+    def.bodyB = b;
+    def.localAnchorA.Set(0.0f, static_cast<float>(anchor_a_y));
+    def.localAnchorB.Set(0.0f, static_cast<float>(kLegH / 2));
+    // Quirk 1: pybox2d sets referenceAngle = bodyB.angle - bodyA.angle (from the float angles).
+    def.referenceAngle = static_cast<float>(static_cast<double>(b->GetAngle()) - static_cast<double>(a->GetAngle()));
+    def.enableMotor = true;
+    def.enableLimit = physics.native_limits();
+    def.maxMotorTorque = static_cast<float>(kMotorsTorque);
+    def.motorSpeed = motor_speed;
+    def.lowerAngle = lower;
+    def.upperAngle = upper;
+    return static_cast<b2RevoluteJoint*>(world->CreateJoint(&def));
+  }
+
   // Section 2.
   void create_walker() {
     const double init_x = kTerrainStep * kTerrainStartpad / 2;
@@ -470,24 +308,8 @@ struct BipedalWalkerBase::Impl {
       b2Body* upper = world->CreateBody(&ubd);
       upper->CreateFixture(&upper_fd);
 
-      b2RevoluteJointDef hip;
-      hip.bodyA = hull;
-      hip.bodyB = upper;
-      hip.localAnchorA.Set(0.0f, static_cast<float>(kLegDown));
-      hip.localAnchorB.Set(0.0f, static_cast<float>(kLegH / 2));
-      // Quirk 1: pybox2d sets referenceAngle = bodyB.angle - bodyA.angle (from the float angles).
-      hip.referenceAngle =
-          static_cast<float>(static_cast<double>(upper->GetAngle()) - static_cast<double>(hull->GetAngle()));
-      hip.enableMotor = true;
-      hip.enableLimit = physics == BipedalPhysics::k241;  // "2.3": decided before each step
-      hip.maxMotorTorque = static_cast<float>(kMotorsTorque);
-      hip.motorSpeed = static_cast<float>(i);
-      hip.lowerAngle = -0.8f;
-      hip.upperAngle = 1.1f;
       legs[2 * side] = upper;
-      joints[2 * side] = static_cast<b2RevoluteJoint*>(world->CreateJoint(&hip));
-      lower_limit[2 * side] = hip.lowerAngle;
-      upper_limit[2 * side] = hip.upperAngle;
+      joints[2 * side] = create_joint(hull, upper, kLegDown, -0.8f, 1.1f, static_cast<float>(i));
 
       b2BodyDef lbd;
       lbd.type = b2_dynamicBody;
@@ -496,25 +318,10 @@ struct BipedalWalkerBase::Impl {
       b2Body* lower = world->CreateBody(&lbd);
       lower->CreateFixture(&lower_fd);
 
-      b2RevoluteJointDef knee;
-      knee.bodyA = upper;
-      knee.bodyB = lower;
-      knee.localAnchorA.Set(0.0f, static_cast<float>(-kLegH / 2));
-      knee.localAnchorB.Set(0.0f, static_cast<float>(kLegH / 2));
-      knee.referenceAngle =
-          static_cast<float>(static_cast<double>(lower->GetAngle()) - static_cast<double>(upper->GetAngle()));
-      knee.enableMotor = true;
-      knee.enableLimit = physics == BipedalPhysics::k241;
-      knee.maxMotorTorque = static_cast<float>(kMotorsTorque);
-      knee.motorSpeed = 1.0f;
-      knee.lowerAngle = -1.6f;
-      knee.upperAngle = -0.1f;
       legs[2 * side + 1] = lower;
-      joints[2 * side + 1] = static_cast<b2RevoluteJoint*>(world->CreateJoint(&knee));
-      lower_limit[2 * side + 1] = knee.lowerAngle;
-      upper_limit[2 * side + 1] = knee.upperAngle;
+      joints[2 * side + 1] = create_joint(upper, lower, -kLegH / 2, -1.6f, -0.1f, 1.0f);
     }
-    limit_state.fill(LimitState::kInactive);
+    physics.attach({{hull, legs[0], legs[1], legs[2], legs[3]}, joints});
     contacts.hull = hull;
     contacts.lower = {legs[1], legs[3]};
     contacts.ground_contact = {false, false};
@@ -594,137 +401,11 @@ struct BipedalWalkerBase::Impl {
     r.reward = reward;
     return r;
   }
-
-  /// Physics "2.3", revolute limits (docs/fidelity.md, mechanism 1). Box2D 2.3 decides at the start
-  /// of each step, from the joint angle then, whether a limit acts in that step: equal limits if
-  /// |upper - lower| < 2 b2_angularSlop, at the lower limit if angle <= lower, at the upper if
-  /// angle >= upper, otherwise inactive, and then neither the velocity nor the position iterations
-  /// look at it (so a joint inside its limits can overshoot within the step). Its limit impulse is
-  /// reset when the state changes and warm-starts the next step while it stays. 2.4.1 always treats
-  /// both limits, speculatively. We reproduce 2.3's rule with 2.4.1's per-step controls: no limit
-  /// when inactive, only the active side otherwise (the other pushed out of reach); 2.4.1's
-  /// EnableLimit and SetLimits reset the limit impulses exactly when they change something, that is
-  /// on a change of state, so a direct lower-to-upper switch resets them as 2.3 does.
-  void apply_limit_rule_23() {
-    for (std::size_t j = 0; j < 4; ++j) {
-      b2RevoluteJoint* joint = joints[j];
-      const float lo = lower_limit[j], hi = upper_limit[j];
-      const float angle = joint->GetJointAngle();
-      LimitState s = LimitState::kInactive;
-      if (b2Abs(hi - lo) < 2.0f * b2_angularSlop)
-        s = LimitState::kEqual;
-      else if (angle <= lo)
-        s = LimitState::kAtLower;
-      else if (angle >= hi)
-        s = LimitState::kAtUpper;
-      if (s == limit_state[j]) continue;
-      limit_state[j] = s;
-      switch (s) {
-        case LimitState::kInactive:
-          joint->EnableLimit(false);
-          break;
-        case LimitState::kAtLower:
-          joint->SetLimits(lo, kFarAngle);
-          joint->EnableLimit(true);
-          break;
-        case LimitState::kAtUpper:
-          joint->SetLimits(-kFarAngle, hi);
-          joint->EnableLimit(true);
-          break;
-        case LimitState::kEqual:
-          joint->SetLimits(lo, hi);
-          joint->EnableLimit(true);
-          break;
-      }
-    }
-  }
-
-  // Physics "2.3", contact order (mechanism 3): the walker bodies' contact lists, permuted for one step.
-  struct EdgeRecord {
-    b2ContactEdge* edge;
-    b2Contact* contact;
-    b2Body* other;
-  };
-  std::vector<EdgeRecord> edge_records;
-  std::vector<b2ContactEdge*> order_nodes;
-  std::vector<EdgeRecord> order_items;
-
-  static std::uintptr_t terrain_index(b2Contact* c) {
-    return c->GetFixtureA()->GetUserData().pointer + c->GetFixtureB()->GetUserData().pointer;
-  }
-
-  /// Box2D 2.3 sorts the broad phase's new pairs by proxy id before it creates their contacts; the
-  /// terrain's proxies come first, in creation order, so a body's contacts created in one step are
-  /// listed from the last-created terrain fixture to the first (contacts are prepended). 2.4.1
-  /// creates them in the order of its tree queries. The solver takes a body's contacts in its list
-  /// order, and with two feet on two edges each the order changes the result. We permute which
-  /// contact each of a walker body's list nodes stands for, for the duration of one b2World::Step,
-  /// and restore the nodes afterwards. Only contacts whose shapes' AABBs overlap now are moved: those
-  /// cannot be destroyed by the step's broad phase (a destroyed contact unlinks its own node).
-  void order_contacts_23() {
-    edge_records.clear();
-    for (std::size_t i = 0; i < 5; ++i) {
-      order_nodes.clear();
-      order_items.clear();
-      for (b2ContactEdge* ce = body(i)->GetContactList(); ce; ce = ce->next) {
-        b2Fixture* fa = ce->contact->GetFixtureA();
-        b2Fixture* fb = ce->contact->GetFixtureB();
-        b2AABB a, c;
-        fa->GetShape()->ComputeAABB(&a, fa->GetBody()->GetTransform(), 0);
-        fb->GetShape()->ComputeAABB(&c, fb->GetBody()->GetTransform(), 0);
-        if (!b2TestOverlap(a, c)) continue;
-        order_nodes.push_back(ce);
-        order_items.push_back({ce, ce->contact, ce->other});
-      }
-      edge_records.insert(edge_records.end(), order_items.begin(), order_items.end());
-      // A stable insertion sort (a body has a handful of contacts; std::stable_sort may allocate).
-      for (std::size_t k = 1; k < order_items.size(); ++k)
-        for (std::size_t m = k;
-             m > 0 && terrain_index(order_items[m - 1].contact) < terrain_index(order_items[m].contact); --m)
-          std::swap(order_items[m - 1], order_items[m]);
-      for (std::size_t k = 0; k < order_nodes.size(); ++k) {
-        order_nodes[k]->contact = order_items[k].contact;
-        order_nodes[k]->other = order_items[k].other;
-      }
-    }
-  }
-
-  /// Puts back what order_contacts_23 moved. The moved nodes' contacts survive the step (see above),
-  /// so the nodes are still there; nodes of contacts destroyed or created in the step were not moved.
-  void restore_contact_order() {
-    for (const EdgeRecord& r : edge_records) {
-      r.edge->contact = r.contact;
-      r.edge->other = r.other;
-    }
-    edge_records.clear();
-  }
-
-  /// Section 6, physics. Before the step, wake every sleeping body: 2.3's motor setters woke both
-  /// bodies on every call, 2.4.1's only when the value changes (section 10, item 4).
-  void physics_step() {
-    for (std::size_t i = 0; i < 5; ++i)
-      if (!body(i)->IsAwake()) body(i)->SetAwake(true);
-    const bool v23 = physics == BipedalPhysics::k23;
-    if (v23) {
-      apply_limit_rule_23();
-      order_contacts_23();
-    }
-    // Timed only when a benchmark switches step_profile on (one predictable branch otherwise).
-    if (step_profile::on()) {
-      const std::uint64_t t0 = step_profile::now_ns();
-      world->Step(static_cast<float>(1.0 / kFps), 6 * 30, 2 * 30);
-      step_profile::pending_physics_ns += step_profile::now_ns() - t0;
-      if (v23) restore_contact_order();
-      return;
-    }
-    world->Step(static_cast<float>(1.0 / kFps), 6 * 30, 2 * 30);
-    if (v23) restore_contact_order();
-  }
 };
 
 BipedalWalkerBase::BipedalWalkerBase(const char* id, bool hardcore, std::uint32_t max_episode_steps,
                                      const std::map<std::string, double>& params)
-    : hardcore_(hardcore), impl_(std::make_unique<Impl>()) {
+    : hardcore_(hardcore) {
   classic_detail::check_params(id, params, {"physics"});
   if (const auto it = params.find("physics"); it != params.end()) {
     if (it->second == kBipedalPhysics23)
@@ -736,7 +417,7 @@ BipedalWalkerBase::BipedalWalkerBase(const char* id, bool hardcore, std::uint32_
                                   ": parameter 'physics' is \"2.3\" or \"2.4.1\" (codes 23, 241), not " +
                                   std::to_string(it->second));
   }
-  impl_->physics = physics_;
+  impl_ = std::make_unique<Impl>(physics_);
   info_.id = id;
   // Section 6, spaces (float32 bounds).
   const double pi = to_f32(kPi);
@@ -754,9 +435,6 @@ BipedalWalkerBase::BipedalWalkerBase(const char* id, bool hardcore, std::uint32_
   impl_->terrain_x.reserve(kTerrainLength);
   impl_->terrain_y.reserve(kTerrainLength);
   impl_->static_bodies.reserve(512);
-  impl_->edge_records.reserve(256);  // physics "2.3": no allocation per step
-  impl_->order_nodes.reserve(64);
-  impl_->order_items.reserve(64);
 }
 
 BipedalWalkerBase::~BipedalWalkerBase() = default;
@@ -770,7 +448,7 @@ void BipedalWalkerBase::reset(std::uint64_t seed, std::span<double> obs) {
   m.static_bodies.clear();
   m.obstacles.clear();
   m.world = std::make_unique<b2World>(b2Vec2(0.0f, -10.0f));  // fresh world (section 11.1)
-  m.contacts = ContactDetector{};
+  m.contacts = bipedal_detail::ContactDetector{};
   m.contacts.edge_manifold_23 = physics_ == BipedalPhysics::k23;
   m.world->SetContactListener(&m.contacts);
   m.has_prev_shaping = false;
@@ -782,7 +460,7 @@ void BipedalWalkerBase::reset(std::uint64_t seed, std::span<double> obs) {
   // Section 4.6: the observation of step([0, 0, 0, 0]), not counted by the time limit.
   static constexpr std::array<double, 4> kZero{};
   m.apply_action(kZero);
-  m.physics_step();
+  m.physics.step(*m.world);
   m.finish(kZero, obs);
 }
 
@@ -790,7 +468,7 @@ StepResult BipedalWalkerBase::step(const Action& a, std::span<double> obs) {
   assert(a.continuous.size() == kActionDim);
   Impl& m = *impl_;
   m.apply_action(a.continuous);
-  m.physics_step();
+  m.physics.step(*m.world);
   StepResult r = m.finish(a.continuous, obs);
   r.truncated = ++elapsed_ >= info_.max_episode_steps;
   return r;
@@ -798,7 +476,7 @@ StepResult BipedalWalkerBase::step(const Action& a, std::span<double> obs) {
 
 void BipedalWalkerBase::physics_step_only(std::span<const double> action) {
   impl_->apply_action(action);
-  impl_->physics_step();
+  impl_->physics.step(*impl_->world);
 }
 
 std::span<const double> BipedalWalkerBase::terrain_x() const { return impl_->terrain_x; }
