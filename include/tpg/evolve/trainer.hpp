@@ -117,6 +117,10 @@ class Trainer {
   std::filesystem::path out_dir() const { return out_dir_; }
 
  private:
+  // The member functions live in src/evolve/, one file per mechanism: trainer.cpp (construction, the
+  // generation loop, a TPG generation), evaluation.cpp, refill.cpp, sbb_phases.cpp,
+  // curriculum_step.cpp, hitchhikers.cpp, champion_trace.cpp, memory_jobs.cpp, restarts.cpp and
+  // run_files.cpp (log, champion, top/, checkpoint, resume).
   Trainer(CheckpointData data, std::filesystem::path out_dir, int threads);
   void init_common(int threads);
   Policy policy_for(TeamId root) const;
@@ -131,13 +135,19 @@ class Trainer {
   /// every root, fills the curriculum columns of `st` and returns the per-window elites.
   void curriculum_step(const std::vector<TeamId>& evaluated, std::uint32_t task, GenerationStats& st,
                        std::vector<TeamId>& elites);
+  /// Hitchhiker removal when this TPG generation is a g_hh-th one; fills st's count and times.
+  void remove_hitchhikers_if_due(GenerationStats& st);
   void count_sbb_material(GenerationStats& st) const;
   GenerationStats run_tpg_generation();
   GenerationStats run_sbb_generation();
+  /// Whether an SBBr phase starts before this generation (Algorithm 8).
+  bool phase_due() const;
   void start_phase();
   void end_phase();
   void append_log(const GenerationStats& st) const;
   void seed_population(std::uint32_t stream_generation);
+  /// Whether the step budget (StepSavingConfig::max_env_steps) is spent.
+  bool step_budget_spent() const;
   void maybe_restart(GenerationStats& st);
   std::string top_agent_json(std::size_t i) const;
   void load_top_agents();
