@@ -1,6 +1,8 @@
 #include "tpg/io/config.hpp"
 
 // The only translation unit that sees toml++: it is a heavy header, and nothing else needs it.
+// Over 600 lines: every section's keys are parsed here; issue 32 item 3 splits it per section with one
+// table of keys.
 #include <toml++/toml.h>
 
 #include <fmt/format.h>

@@ -1,5 +1,10 @@
-// The only translation unit (with apps/main.cpp) that includes nlohmann/json: keep it that way.
+// Agent files, checkpoints, memory snapshots and the file primitives (atomic writes, bounded reads).
+// nlohmann/json stays in the library's .cpp files (json_field.hpp), out of its public headers.
+// Over 600 lines: agent files and checkpoints share the graph reader and every check of its fields
+// against config_toml (issue 31); the next split is one file per format over a shared graph reader.
 #include "tpg/io/files.hpp"
+
+#include "json_field.hpp"
 
 #include <fcntl.h>
 #include <fmt/format.h>
@@ -18,153 +23,12 @@
 namespace tpg {
 namespace {
 
-using nlohmann::json;
-
-// A JSON value and where it sits in its file, so that every message names the file and the field
-// ("checkpoint.json: field 'teams[3].id' = -1 is out of range; ...") instead of nlohmann's own text.
-// Integers are read only from JSON integers and range-checked before any cast: a float such as
-// 4294967296.0 or 1.1e74 where an integer belongs is refused, never converted.
-struct Field {
-  const json& v;
-  const std::string& file;
-  std::string path;
-
-  [[noreturn]] void fail(std::string_view what) const {
-    throw FileError(fmt::format("{}: field '{}' {}", file, path, what));
-  }
-  std::string shown() const {
-    std::string s = v.dump();
-    if (s.size() > 60) s = s.substr(0, 57) + "...";
-    return s;
-  }
-  [[noreturn]] void wrong_type(std::string_view expect) const {
-    fail(fmt::format("= {} has the wrong type; expected {}", shown(), expect));
-  }
-  [[noreturn]] void out_of_range(std::string_view expect) const {
-    fail(fmt::format("= {} is out of range; expected {}", shown(), expect));
-  }
-  std::string child(std::string_view key) const { return path.empty() ? std::string(key) : path + "." + std::string(key); }
-
-  bool has(std::string_view key) const { return v.is_object() && v.contains(key); }
-  Field at(std::string_view key) const {
-    if (!v.is_object()) wrong_type("an object");
-    const auto it = v.find(key);
-    if (it == v.end()) throw FileError(fmt::format("{}: field '{}' is missing", file, child(key)));
-    return {*it, file, child(key)};
-  }
-  Field operator[](std::size_t i) const { return {v[i], file, fmt::format("{}[{}]", path, i)}; }
-  /// The array's elements; `n` (if set) is the exact size required.
-  std::size_t array(std::string_view expect, std::optional<std::size_t> n = std::nullopt) const {
-    if (!v.is_array() || (n && v.size() != *n)) wrong_type(expect);
-    return v.size();
-  }
-  std::uint64_t integer(std::uint64_t lo, std::uint64_t hi) const {
-    const std::string expect = fmt::format("an integer in [{}, {}]", lo, hi);
-    if (v.is_number_unsigned()) {
-      const auto u = v.get<std::uint64_t>();
-      if (u < lo || u > hi) out_of_range(expect);
-      return u;
-    }
-    if (v.is_number_integer()) out_of_range(expect);  // nlohmann stores only negative values as signed
-    wrong_type(expect);
-  }
-  std::uint32_t u32(std::uint32_t lo = 0, std::uint32_t hi = std::numeric_limits<std::uint32_t>::max()) const {
-    return static_cast<std::uint32_t>(integer(lo, hi));
-  }
-  std::uint64_t u64() const { return integer(0, std::numeric_limits<std::uint64_t>::max()); }
-  std::int64_t i64(std::int64_t lo, std::int64_t hi) const {
-    const std::string expect = fmt::format("an integer in [{}, {}]", lo, hi);
-    if (v.is_number_unsigned()) {
-      const auto u = v.get<std::uint64_t>();
-      if (hi < 0 || u > static_cast<std::uint64_t>(hi)) out_of_range(expect);
-      return static_cast<std::int64_t>(u);
-    }
-    if (v.is_number_integer()) {
-      const auto i = v.get<std::int64_t>();
-      if (i < lo || i > hi) out_of_range(expect);
-      return i;
-    }
-    wrong_type(expect);
-  }
-  bool boolean() const {
-    if (!v.is_boolean()) wrong_type("true or false");
-    return v.get<bool>();
-  }
-  std::string string() const {
-    if (!v.is_string()) wrong_type("a string");
-    return v.get<std::string>();
-  }
-  // JSON has no infinities: non-finite values are the strings "inf", "-inf", "nan".
-  double number() const {
-    if (v.is_number()) return v.get<double>();
-    if (v.is_string()) {
-      const std::string& s = v.get_ref<const std::string&>();
-      if (s == "inf") return std::numeric_limits<double>::infinity();
-      if (s == "-inf") return -std::numeric_limits<double>::infinity();
-      if (s == "nan") return std::numeric_limits<double>::quiet_NaN();
-    }
-    wrong_type("a number or \"inf\"/\"-inf\"/\"nan\"");
-  }
-};
-
-// nlohmann's messages start with "[json.exception.parse_error.101] "; the rest is worth showing. Its
-// "last read: '...'" quotes the file's bytes: anything outside printable ASCII is shown as \xNN, so a
-// message is always valid UTF-8 (Python turns a what() that is not into an empty RuntimeError).
-std::string plain(const json::exception& e) {
-  std::string s = e.what();
-  if (s.rfind("[json.exception.", 0) == 0 && s.find("] ") != std::string::npos) s = s.substr(s.find("] ") + 2);
-  std::string out;
-  for (const char ch : s) {
-    const auto b = static_cast<unsigned char>(ch);
-    if (b >= 0x20 && b < 0x7f)
-      out += ch;
-    else
-      out += fmt::format("\\x{:02X}", b);
-  }
-  return out;
-}
-
-// The offset of the first byte that does not belong to a well-formed UTF-8 sequence (RFC 3629: no
-// overlong forms, no surrogates, nothing above U+10FFFF), or npos.
-std::size_t first_non_utf8(std::string_view s) {
-  std::size_t i = 0;
-  while (i < s.size()) {
-    const auto b = static_cast<unsigned char>(s[i]);
-    if (b < 0x80) {
-      ++i;
-      continue;
-    }
-    std::size_t n = 0;
-    unsigned char lo = 0x80, hi = 0xBF;  // the range of the second byte
-    if (b >= 0xC2 && b <= 0xDF) {
-      n = 1;
-    } else if (b >= 0xE0 && b <= 0xEF) {
-      n = 2;
-      if (b == 0xE0) lo = 0xA0;
-      if (b == 0xED) hi = 0x9F;
-    } else if (b >= 0xF0 && b <= 0xF4) {
-      n = 3;
-      if (b == 0xF0) lo = 0x90;
-      if (b == 0xF4) hi = 0x8F;
-    } else {
-      return i;
-    }
-    for (std::size_t k = 1; k <= n; ++k) {
-      if (i + k >= s.size()) return i;
-      const auto c = static_cast<unsigned char>(s[i + k]);
-      if (k == 1 ? (c < lo || c > hi) : (c < 0x80 || c > 0xBF)) return i;
-    }
-    i += n + 1;
-  }
-  return std::string_view::npos;
-}
-
-// JSON has no infinities: non-finite values are written as the strings "inf", "-inf", "nan".
-json number(double v) {
-  if (std::isfinite(v)) return v;
-  if (std::isnan(v)) return "nan";
-  return v > 0 ? "inf" : "-inf";
-}
+using json_io::Field;
+using json_io::first_non_utf8;
+using json_io::json;
+using json_io::number;
+using json_io::parse_json_text;
+using json_io::plain;
 
 json program_json(const Program& p) {
   json a = json::array();
@@ -395,56 +259,6 @@ void graph_from(const Field& doc, Graph& g, bool gp, bool sbb, const Instruction
 // generation, index).
 constexpr const char* kRngScheme = "numpy-pcg64-seedsequence-keyed-v1";
 
-// Deeper nesting than any tpg file has is refused while parsing (nlohmann's dump and the checks here
-// recurse, and a file of a million '[' must not exhaust the stack).
-constexpr int kMaxJsonDepth = 32;
-
-// nlohmann's DOM parser with the nesting checked at every value, key and container start, as a parse
-// callback would (`open` is the callback's depth). Not a callback: nlohmann's callback parser rescans
-// the enclosing array at the end of every object, so a team of n learners took n^2 / 2 steps (issue 31).
-// json_sax_dom_parser is nlohmann's own DOM builder (detail namespace; nlohmann-json3-dev 3.11.2 in Debian 12),
-// the one json::parse uses without a callback.
-struct DepthLimitedParser : nlohmann::detail::json_sax_dom_parser<json> {
-  using Dom = nlohmann::detail::json_sax_dom_parser<json>;
-  DepthLimitedParser(json& result, const std::string& file) : Dom(result, true), file(file) {}
-  const std::string& file;
-  std::size_t open = 0;  // containers open
-  void check() const {
-    if (open > static_cast<std::size_t>(kMaxJsonDepth))
-      throw FileError(fmt::format("{}: not a tpg file: JSON nested deeper than {} levels", file, kMaxJsonDepth));
-  }
-  bool null() { return check(), Dom::null(); }
-  bool boolean(bool v) { return check(), Dom::boolean(v); }
-  bool number_integer(json::number_integer_t v) { return check(), Dom::number_integer(v); }
-  bool number_unsigned(json::number_unsigned_t v) { return check(), Dom::number_unsigned(v); }
-  bool number_float(json::number_float_t v, const json::string_t& s) { return check(), Dom::number_float(v, s); }
-  bool string(json::string_t& v) { return check(), Dom::string(v); }
-  bool binary(json::binary_t& v) { return check(), Dom::binary(v); }
-  bool key(json::string_t& v) { return check(), Dom::key(v); }
-  bool start_object(std::size_t n) { return check(), ++open, Dom::start_object(n); }
-  bool start_array(std::size_t n) { return check(), ++open, Dom::start_array(n); }
-  bool end_object() { return --open, Dom::end_object(); }
-  bool end_array() { return --open, Dom::end_array(); }
-};
-
-json parse_json_text(const std::string& text, const std::string& file) {
-  try {
-    json doc;
-    DepthLimitedParser parser(doc, file);
-    json::sax_parse(text, &parser);
-    return doc;
-  } catch (const json::parse_error& e) {
-    // JSON is UTF-8 (RFC 8259): a byte that is not is named by its offset, not quoted.
-    if (const std::size_t at = first_non_utf8(text); at != std::string_view::npos)
-      throw FileError(fmt::format("{}: not valid JSON: byte offset {} holds 0x{:02X}, which is not UTF-8; expected a "
-                                  "UTF-8 text file",
-                                  file, at, static_cast<unsigned char>(text[at])));
-    throw FileError(fmt::format("{}: not valid JSON (truncated or corrupt?): {}", file, plain(e)));
-  } catch (const json::exception& e) {  // out_of_range.406: a number beyond the double range
-    throw FileError(fmt::format("{}: not valid JSON for tpg: {}", file, plain(e)));
-  }
-}
-
 json parse_json(const std::string& text, const std::string& file, const char* format, int version) {
   json doc = parse_json_text(text, file);
   if (!doc.is_object() || !doc.contains("format") || doc["format"] != format)
@@ -576,99 +390,6 @@ std::string read_file(const std::filesystem::path& path, std::size_t max_bytes) 
   }
   ::close(fd);
   return out;
-}
-
-std::string eval_job_json(const EvalJob& j) {
-  json prefix = json::array();
-  for (double v : j.prefix_actions) prefix.push_back(number(v));
-  json doc = {{"job_id", j.job_id},
-                    {"agent", j.agent.index},
-                    {"env",
-                     {{"id", j.env.id},
-                      {"params", j.env.params},
-                      {"periodic_inputs", std::string(to_string(j.env.periodic_inputs))}}},
-                    {"seed", j.seed},
-                    {"max_steps", j.max_steps},
-                    {"prefix_actions", prefix},
-                    {"handover_step", j.handover_step},
-                    {"task", j.task},
-                    {"action_mask", j.action_mask},
-                    {"memory_chain", j.memory_chain},
-                    {"memory_key", j.memory_key},
-                    {"record_actions", j.record_actions}};
-  // Written only when on, so the jobs of runs without it keep their text.
-  if (j.progress_steps) {
-    doc["progress_steps"] = j.progress_steps;
-    doc["progress_distance"] = number(j.progress_distance);
-    if (j.progress_reward != 0) doc["progress_reward"] = number(j.progress_reward);
-  }
-  return doc.dump();
-}
-
-EvalJob eval_job_from_json(const std::string& text) {
-  static const std::string kSource = "evaluation job";
-  const json d = parse_json_text(text, kSource);
-  const Field f{d, kSource, ""};
-  EvalJob j;
-  j.job_id = f.at("job_id").u64();
-  j.agent.index = f.at("agent").u32();
-  const Field env = f.at("env");
-  j.env.id = env.at("id").string();
-  const Field params = env.at("params");
-  if (!params.v.is_object()) params.wrong_type("an object of numbers");
-  for (const auto& [k, v] : params.v.items()) j.env.params[k] = Field{v, kSource, params.child(k)}.number();
-  const Field periodic = env.at("periodic_inputs");
-  if (!parse_periodic_inputs(periodic.string(), j.env.periodic_inputs))
-    periodic.out_of_range("\"none\", \"harness\" or \"text\"");
-  j.seed = f.at("seed").u64();
-  j.max_steps = f.at("max_steps").u32();
-  const Field prefix = f.at("prefix_actions");
-  const std::size_t n = prefix.array("an array of numbers");
-  for (std::size_t i = 0; i < n; ++i) j.prefix_actions.push_back(prefix[i].number());
-  j.handover_step = f.at("handover_step").u32();
-  j.task = f.at("task").u32();
-  j.action_mask = f.at("action_mask").u64();
-  j.memory_chain = static_cast<std::int32_t>(
-      f.at("memory_chain").i64(std::numeric_limits<std::int32_t>::min(), std::numeric_limits<std::int32_t>::max()));
-  j.memory_key = f.has("memory_key") ? f.at("memory_key").u64() : 0;
-  j.record_actions = f.at("record_actions").boolean();
-  if (f.has("progress_steps")) {
-    j.progress_steps = f.at("progress_steps").u32();
-    j.progress_distance = f.at("progress_distance").number();
-    if (f.has("progress_reward")) j.progress_reward = f.at("progress_reward").number();
-  }
-  return j;
-}
-
-std::string eval_result_json(const EvalResult& r) {
-  json actions = json::array();
-  for (double v : r.actions) actions.push_back(number(v));
-  json doc = {{"job_id", r.job_id},         {"return", number(r.episode_return)}, {"length", r.length},
-              {"terminated", r.terminated}, {"truncated", r.truncated},           {"decisions", r.decisions},
-              {"actions", actions}};
-  // Only environments that report progress have it, so other results stay as they were.
-  if (r.progress != 0) doc["progress"] = number(r.progress);
-  if (r.fell) doc["fell"] = true;
-  return doc.dump();
-}
-
-EvalResult eval_result_from_json(const std::string& text) {
-  static const std::string kSource = "evaluation result";
-  const json d = parse_json_text(text, kSource);
-  const Field f{d, kSource, ""};
-  EvalResult r;
-  r.job_id = f.at("job_id").u64();
-  r.episode_return = f.at("return").number();
-  r.length = f.at("length").u32();
-  r.terminated = f.at("terminated").boolean();
-  r.truncated = f.at("truncated").boolean();
-  r.decisions = f.at("decisions").u64();
-  if (f.has("progress")) r.progress = f.at("progress").number();
-  if (f.has("fell")) r.fell = f.at("fell").boolean();
-  const Field actions = f.at("actions");
-  const std::size_t n = actions.array("an array of numbers");
-  for (std::size_t i = 0; i < n; ++i) r.actions.push_back(actions[i].number());
-  return r;
 }
 
 Graph extract_agent(const Graph& g, TeamId root) {

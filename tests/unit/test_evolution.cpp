@@ -10,6 +10,7 @@
 
 #include "tpg/envs/registry.hpp"
 #include "tpg/eval/episode.hpp"
+#include "tpg/eval/job_json.hpp"
 #include "tpg/eval/summary.hpp"
 #include "tpg/evolve/selection.hpp"
 #include "tpg/evolve/trainer.hpp"

@@ -10,24 +10,10 @@
 #include <string>
 #include <vector>
 
+#include "tpg/params/run_config.hpp"
 #include "tpg/rng/streams.hpp"
 
 namespace tpg {
-
-/// (profile) What one write decides at random: whole columns (the thesis: "writes the contents of
-/// the MaxReg register values to each column ... such that the probability of a write follows"
-/// eq. 5.1) or each cell separately with its column's probability (PyTPG).
-enum class MemoryWrite : std::uint8_t { kColumn, kCell };
-
-/// The probability shape over the offset c of a column from the centre. kQuadratic is eq. 5.1,
-/// alpha - (beta c)^2; the two others are PyTPG's alternatives, 1 / (pi (c^2 + 1)) and
-/// 0.25 / (0.5 pi (c^2 + 0.25)).
-enum class MemoryProfile : std::uint8_t { kQuadratic, kCauchy, kCauchyNarrow };
-
-/// Where a memory lives (tpg-semantics.md section 7): off; one memory per chain of agents carried
-/// across agents and generations (the thesis's population-wide memory); reset before each agent;
-/// reset before each episode.
-enum class MemoryScope : std::uint8_t { kOff, kPopulation, kAgent, kEpisode };
 
 const char* to_string(MemoryWrite w);
 const char* to_string(MemoryProfile p);

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "tpg/core/instruction.hpp"
-#include "tpg/io/config.hpp"
+#include "tpg/params/run_config.hpp"
 #include "tpg/rng/streams.hpp"
 
 namespace tpg {

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "tpg/core/instruction.hpp"
-#include "tpg/io/config.hpp"
+#include "tpg/params/run_config.hpp"
 
 namespace tpg {
 

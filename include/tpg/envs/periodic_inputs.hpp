@@ -22,10 +22,9 @@
 #include <string_view>
 
 #include "tpg/envs/env.hpp"
+#include "tpg/params/run_config.hpp"
 
 namespace tpg {
-
-enum class PeriodicInputs : std::uint8_t { kNone, kHarness, kText };
 
 inline constexpr std::size_t kPeriodicInputCount = 6;
 

@@ -11,18 +11,9 @@
 
 #include "tpg/envs/env.hpp"
 #include "tpg/envs/periodic_inputs.hpp"
+#include "tpg/params/run_config.hpp"
 
 namespace tpg {
-
-/// An environment id plus optional numeric parameters (for example Pendulum's "g") and observation
-/// wrappers; recorded in champion files so that a replay builds the same environment.
-struct EnvSpec {
-  std::string id;
-  std::map<std::string, double> params;
-  /// The thesis's six periodic inputs appended to the observation (tpg/envs/periodic_inputs.hpp).
-  PeriodicInputs periodic_inputs = PeriodicInputs::kNone;
-  bool operator==(const EnvSpec&) const = default;
-};
 
 /// Environment parameters whose values are names, not numbers: BipedalWalker's `physics` ("2.3",
 /// "2.4.1"). Configs, champion files and the command line write the name; EnvSpec::params carries

@@ -1,6 +1,7 @@
 #pragma once
-// Run configuration: TOML files whose keys keep the thesis's names (Table 6.1, Table 5.1), plus the
-// profile keys of tpg-semantics.md. Every key is validated on load.
+// Run configuration files: TOML whose keys keep the thesis's names (Table 6.1, Table 5.1), plus the
+// profile keys of tpg-semantics.md, parsed into and written from the plain data of
+// tpg/params/run_config.hpp. Every key is validated on load.
 
 #include <cstdint>
 #include <filesystem>
@@ -12,6 +13,7 @@
 
 #include "tpg/core/memory.hpp"
 #include "tpg/envs/registry.hpp"
+#include "tpg/params/run_config.hpp"
 
 namespace tpg {
 
@@ -20,196 +22,6 @@ class ConfigError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
-
-enum class Algorithm : std::uint8_t { kGp, kSbb, kTpg };
-enum class ActionKind : std::uint8_t { kDiscrete, kProgram };     ///< TPGd atomic actions | TPGr action programs
-enum class PopulationMode : std::uint8_t { kRoots, kTeams };      ///< (profile) section 4
-enum class RegisterMode : std::uint8_t { kEpisode, kDecision };   ///< section 1
-enum class MutationLoop : std::uint8_t { kUntilChanged, kOnce };  ///< (profile) Algorithm 2
-enum class Profile : std::uint8_t { kPytpg, kThesisText };
-/// (profile) TPGd's "at least two learners with different actions" (thesis 2.5.2; a team pointer
-/// counts as an action): kInitial = at initialisation only (PyTPG), kKept = also kept through
-/// learner deletion, action mutation and hitchhiker removal (the thesis text).
-enum class DistinctActions : std::uint8_t { kInitial, kKept };
-
-/// Rampancy (freq, r_min, r_max), thesis 4.4; freq = 0 disables it.
-struct Rampancy {
-  std::uint32_t freq = 0;
-  std::uint32_t r_min = 1;
-  std::uint32_t r_max = 1;
-  bool operator==(const Rampancy&) const = default;
-};
-
-/// The evolutionary parameters, named as in the thesis (Algorithm 1 inputs and "mutateParams").
-struct EvolutionParams {
-  std::uint32_t N = 360;
-  std::uint32_t G = 100;
-  double gap = 0.5;
-  std::uint32_t e = 5;
-  Rampancy rampancy{};
-  std::uint32_t team_min = 2;
-  std::uint32_t team_max = 4;  ///< 0 = no upper bound
-  std::uint32_t team_maxInit = 2;
-  double lrnr_del = 0.3;
-  double lrnr_add = 0.3;
-  double lrnr_mut = 0.7;
-  double prog_mut = 0.5;
-  double act_mut = 0.7;
-  double act_atom = 0.8;  ///< forced to 1 for algorithm = "sbb"
-  std::uint32_t prog_maxInit = 128;
-  std::uint32_t prog_regs = 8;
-  std::uint32_t actProg_maxInit = 128;
-  std::uint32_t actProg_regs = 8;
-  double inst_del = 0.5;
-  double inst_add = 0.5;
-  double inst_swp = 0.5;
-  double inst_mut = 0.5;
-  std::uint32_t prog_max = 0;  ///< safety cap on program length; 0 = off (thesis: no bound)
-  MutationLoop mutation_loop = MutationLoop::kOnce;
-  PopulationMode population = PopulationMode::kRoots;
-  DistinctActions distinct_actions = DistinctActions::kInitial;
-  bool reevaluate_survivors = false;
-  std::uint32_t g_hh = 0;  ///< hitchhiker removal every g_hh generations; 0 = off
-  /// Intermittent SBBr sub-populations (TPGr+SBBr, thesis 4.2, Algorithms 8-9; tpg-semantics.md
-  /// section 5): at most G_sbb generations per phase (0 = no phases), started at generation 0 and when
-  /// the TPG best has not improved for more than g_fail generations; a phase stops early after more
-  /// than g_fail generations without improvement; its n_sbb best teams become pointer targets.
-  std::uint32_t G_sbb = 0;
-  std::uint32_t g_fail = 100;
-  std::uint32_t n_sbb = 20;
-  bool operator==(const EvolutionParams&) const = default;
-};
-
-/// Probabilistic indexed memory (thesis 5.4, tpg-semantics.md section 7). The cells per column are
-/// MaxReg = prog_regs; the keys are written to config.toml only when the memory is on.
-struct MemoryConfig {
-  MemoryScope scope = MemoryScope::kOff;
-  std::uint32_t columns = 100;  ///< L (even)
-  MemoryWrite write = MemoryWrite::kCell;
-  MemoryProfile profile = MemoryProfile::kQuadratic;
-  double alpha = 0.25;  ///< eq. 5.1 (quadratic profile)
-  double beta = 0.01;
-  /// population scope: the number of ordered chains, each with its own memory; agent a of a batch
-  /// belongs to chain a mod chains (never the thread count). 1 = the thesis's single memory.
-  std::uint32_t chains = 1;
-  bool on() const { return scope != MemoryScope::kOff; }
-  bool operator==(const MemoryConfig&) const = default;
-};
-
-/// Opt-in ways to spend fewer environment steps in training (issue 19). They change what evolution
-/// does, so they are off in every thesis config; the keys are written to config.toml only when on,
-/// and a run with them logs the steps it spent (log.csv column env_steps). Evaluation outside
-/// training (`tpg eval`, analyze, generalize) always plays whole episodes.
-struct StepSavingConfig {
-  /// No-progress early end: a training episode ends, counted as truncated, once the environment's
-  /// progress (BipedalWalker: hull x, world units) has not risen by no_progress_distance over
-  /// no_progress_steps steps. 0 = off.
-  std::uint32_t no_progress_steps = 0;
-  double no_progress_distance = 0.0;
-  /// Added to the return of a training episode that the no-progress rule ends (0 = nothing). A value
-  /// such as BipedalWalker's -100 makes stopping cost what falling costs, so standing still is no
-  /// longer a safe place for a population to settle (it changes the fitness; opt-in).
-  double no_progress_reward = 0.0;
-  /// Racing: new agents first play racing_episodes of the e episodes; only those whose mean so far is
-  /// at least the worst surviving root's fitness play the rest (the others keep that mean, which
-  /// cannot survive). 0 = off; else in [1, e - 1]. Not with a curriculum or the indexed memory.
-  std::uint32_t racing_episodes = 0;
-  /// A step budget: training stops after the first generation whose end brings the run's environment
-  /// steps (log.csv env_steps, summed) to at least max_env_steps, or at G, whichever comes first, so a
-  /// run that has found walkers (long episodes) does fewer generations than one whose agents stand.
-  /// The steps are the run's own, so where it stops is the same for every thread count. 0 = off.
-  std::uint64_t max_env_steps = 0;
-  /// Shared episodes (exact): the agents of a batch that play the same episode are stepped together
-  /// while they choose the same actions (bit for bit), so each distinct course of the episode is
-  /// simulated once; where an agent's action differs, its course is replayed from the reset and goes
-  /// on alone. Every result, fitness, selection and file is what playing each agent alone gives;
-  /// only env_steps (the steps simulated, replays included) and the time are smaller. Under a step
-  /// budget a run therefore gets further before it stops. Not with the indexed memory, nor on the MPI
-  /// backend. Off by default, so committed step counts reproduce.
-  bool share_episodes = false;
-  bool on() const {
-    return no_progress_steps != 0 || racing_episodes != 0 || max_env_steps != 0 || share_episodes;
-  }
-  bool operator==(const StepSavingConfig&) const = default;
-};
-
-/// Progress elites (opt-in, not the thesis's; issue 19; docs/semantics.md, "Progress elites"): at each
-/// truncation of the root population, the progress_elites evaluated roots whose episodes moved
-/// furthest forward on average (EvalResult::progress; ties to the lower uid) survive whatever their
-/// fitness, as a curriculum's per-task elites do: the next worse root goes instead, so floor(R gap)
-/// are still deleted. On BipedalWalker an agent that steps and falls (-100) scores below one that
-/// kneels and stays (+11), so a population that has learnt to kneel deletes every agent that tries to
-/// walk; the elites keep those that went furthest, to breed. SBBr phases' populations do not have
-/// them. 0 = off; needs an environment that reports progress.
-/// progress_elites_no_falls: a training episode that ended in a fall (EvalResult::fell) counts no
-/// progress in that mean, so the elites are the roots that moved furthest without falling, not those
-/// that lunged forward and fell (session 11's pilots, docs/benchmarks.md section 16). Needs the
-/// elites on and an environment that reports falls.
-struct NicheConfig {
-  std::uint32_t progress_elites = 0;
-  bool progress_elites_no_falls = false;
-  bool on() const { return progress_elites != 0; }
-  bool operator==(const NicheConfig&) const = default;
-};
-
-/// Restarts (opt-in, not the thesis's; issue 19; docs/semantics.md, "Restarts"): a population that
-/// has spent restart_steps environment steps since it started without any root reaching a fitness of
-/// restart_below is replaced, after that generation, by a fresh initial population (its own random
-/// streams: the restart count is the initial population's stream generation). The run goes on with
-/// its generation count, step count and budget; the run's best_ever is kept. Under a step budget
-/// there is no restart once fewer than restart_steps steps of it are left. Runs that reach
-/// restart_below in time are not touched. Not with SBBr phases, a curriculum or the memory.
-struct RestartConfig {
-  std::uint64_t restart_steps = 0;  ///< 0 = off
-  double restart_below = 0.0;
-  bool on() const { return restart_steps != 0; }
-  bool operator==(const RestartConfig&) const = default;
-};
-
-/// How eq. 4.3 counts a window of the last R that an agent did not play (it was born later):
-/// kMean = as the mean of its F over the windows it played (the default; docs/semantics.md), kZero
-/// = as 0 (the literal sum, under which a child can hardly outrank an agent that played all R).
-enum class CurriculumMissing : std::uint8_t { kMean, kZero };
-
-/// The multi-task curriculum (thesis 4.3, eqs 4.1-4.3; tpg-semantics.md section 6). With tasks, a
-/// task is drawn every tau TPG generations without replacement (the pool refilled when empty), every
-/// root plays every generation, and fitness is eq. 4.3 over the last R windows.
-struct CurriculumConfig {
-  static constexpr std::uint32_t kMaxTasks = 64;  ///< docs/files.md, limits
-  std::vector<EnvSpec> tasks;  ///< empty = a single-task run on RunConfig::env
-  std::uint32_t tau = 5;
-  std::uint32_t R = 3;
-  CurriculumMissing missing = CurriculumMissing::kMean;
-  bool on() const { return !tasks.empty(); }
-  bool operator==(const CurriculumConfig&) const = default;
-};
-
-/// Everything a run needs; `tpg train` writes it back resolved (every default filled in).
-struct RunConfig {
-  Profile profile = Profile::kPytpg;
-  Algorithm algorithm = Algorithm::kTpg;
-  ActionKind action = ActionKind::kProgram;
-  /// The environment; in a curriculum run, the first task (all tasks share its spaces).
-  EnvSpec env{"CartPole-v1", {}};
-  std::uint32_t frames = 0;      ///< per-episode step cap; 0 = the environment's time limit
-  std::vector<std::string> ops;  ///< resolved op names (a preset name in the file expands here)
-  RegisterMode registers = RegisterMode::kEpisode;
-  std::uint64_t seed = 0;
-  std::uint32_t checkpoint_every = 10;  ///< generations between checkpoints; 0 = only at the end / on signal
-  EvolutionParams evo{};
-  MemoryConfig memory{};
-  CurriculumConfig curriculum{};
-  StepSavingConfig saving{};
-  NicheConfig niche{};
-  RestartConfig restart{};
-  static constexpr std::uint32_t kDefaultTopK = 5;
-  std::uint32_t top_k = kDefaultTopK;  ///< how many top agents RUN/top/ holds (thesis 6.4.2: 5; chapter 5: 20)
-  bool operator==(const RunConfig&) const = default;
-};
-
-/// The largest run seed: config.toml stores it as a TOML integer (int64). The CLI's --seed and the
-/// Python module's seed= are checked against it.
-inline constexpr std::uint64_t kMaxSeed = static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max());
 
 /// Where a config comes from, for the environment parameters it does not set: a user's config gets
 /// today's defaults; one recorded in a champion or checkpoint file gets the values those files were

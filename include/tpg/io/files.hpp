@@ -9,7 +9,6 @@
 #include <vector>
 
 #include "tpg/envs/env.hpp"
-#include "tpg/eval/job.hpp"
 #include "tpg/graph/graph.hpp"
 #include "tpg/io/config.hpp"
 
@@ -85,12 +84,6 @@ std::vector<std::vector<double>> read_memory_snapshot(const std::filesystem::pat
 std::string checkpoint_json(const CheckpointData& c);
 CheckpointData read_checkpoint(const std::filesystem::path& path);
 CheckpointData parse_checkpoint(const std::string& text, const std::string& file);
-
-/// The evaluation job / result schema as JSON (what an MPI backend ships); exact round trip.
-std::string eval_job_json(const EvalJob& job);
-EvalJob eval_job_from_json(const std::string& text);
-std::string eval_result_json(const EvalResult& result);
-EvalResult eval_result_from_json(const std::string& text);
 
 /// Copies the teams and learners reachable from `root` into a new graph with the same ids.
 Graph extract_agent(const Graph& g, TeamId root);
