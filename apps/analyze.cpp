@@ -5,7 +5,6 @@
 #include <CLI/CLI.hpp>
 
 #include <filesystem>
-#include <limits>
 #include "cli_common.hpp"
 
 #include "tpg/io/files.hpp"
@@ -17,23 +16,14 @@ CLI::App* add_analyze_subcommand(CLI::App& app, AnalyzeArgs& a) {
       "analyze",
       "Post-training analysis (thesis 6.4.2): select each run's champion among its top agents on held-out seeds, "
       "score it on disjoint seeds, measure its complexity and actions");
-  sub->add_option("runs", a.runs, "Run folders written by `tpg train`")->required()->check(CLI::ExistingDirectory);
-  sub->add_option("--out", a.out, "Output folder (runs.json, runs.csv, returns.csv, <run>/analysis.json)")
-      ->required()
-      ->check(output_path());
-  sub->add_option("--episodes", a.options.episodes, "Episodes per seed set")
-      ->check(CLI::Range(1u, std::numeric_limits<std::uint32_t>::max()));
-  sub->add_option("--select-seed", a.options.select_seed, "First seed of the selection set")
-      ->check(integer_in(0, kMaxSeed));
-  sub->add_option("--test-seed", a.options.test_seed, "First seed of the disjoint test set")
-      ->check(integer_in(0, kMaxSeed));
-  sub->add_option("--top", a.options.top, "Candidates per run: top/agent_1.json .. agent_K.json")
-      ->check(CLI::Range(1u, std::numeric_limits<std::uint32_t>::max()));
-  sub->add_option("--action-frames", a.options.action_frames, "Frames of the Figure 6.12 action record")
-      ->check(CLI::Range(1u, std::numeric_limits<std::uint32_t>::max()));
-  sub->add_option("--threads", a.options.threads, "Evaluation threads (0 = all cores); results do not depend on it")
-      ->check(CLI::Range(0, 1024));
-  add_backend_option(*sub, a.backend);
+  add_runs_and_out_options(*sub, a.runs, "Run folders written by `tpg train`", a.out,
+                           "Output folder (runs.json, runs.csv, returns.csv, <run>/analysis.json)");
+  add_count_option(*sub, "--episodes", a.options.episodes, "Episodes per seed set");
+  add_seed_option(*sub, "--select-seed", a.options.select_seed, "First seed of the selection set");
+  add_seed_option(*sub, "--test-seed", a.options.test_seed, "First seed of the disjoint test set");
+  add_count_option(*sub, "--top", a.options.top, "Candidates per run: top/agent_1.json .. agent_K.json");
+  add_count_option(*sub, "--action-frames", a.options.action_frames, "Frames of the Figure 6.12 action record");
+  add_evaluation_options(*sub, a.options.threads, a.backend);
   return sub;
 }
 
@@ -52,12 +42,7 @@ int cmd_analyze(const AnalyzeArgs& args) {
     std::vector<tpg::RunAnalysis> runs;
     for (std::size_t i = 0; i < folders.size(); ++i) {
       const tpg::RunFolder& f = folders[i];
-      if (f.top_from_champion)
-        fmt::print(stderr, "tpg analyze: warning: {} has no top/ folder; selecting among champion.json alone\n",
-                   f.dir.string());
-      else if (f.top.size() < args.options.top)
-        fmt::print(stderr, "tpg analyze: warning: {} has {} top agents, fewer than --top {}\n", f.dir.string(),
-                   f.top.size(), args.options.top);
+      warn_fewer_than_top("analyze", f, args.options.top, "selecting among champion.json alone");
       fmt::print(stderr, "analyzing {} ({}, {} generations, {} candidates) ...\n", f.dir.string(),
                  tpg::to_string(f.type), f.generations(), f.top.size());
       runs.push_back(tpg::analyze_run(f, names[i], args.options, *backend));

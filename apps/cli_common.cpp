@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "tpg/analysis/champion_selection.hpp"
+#include "tpg/analysis/run_folder.hpp"
 #include "tpg/eval/mpi_backend.hpp"
 
 #include <fmt/format.h>
@@ -181,6 +182,35 @@ void add_backend_option(CLI::App& sub, std::string& backend) {
                  "ranks play; results are the same)")
       ->check(CLI::IsMember({"thread", "mpi"}))
       ->capture_default_str();
+}
+
+void add_runs_and_out_options(CLI::App& sub, std::vector<std::string>& runs, const std::string& runs_help,
+                              std::string& out, const std::string& out_help) {
+  sub.add_option("runs", runs, runs_help)->required()->check(CLI::ExistingDirectory);
+  sub.add_option("--out", out, out_help)->required()->check(output_path());
+}
+
+void add_count_option(CLI::App& sub, const std::string& name, std::uint32_t& count, const std::string& help) {
+  sub.add_option(name, count, help)->check(CLI::Range(1u, std::numeric_limits<std::uint32_t>::max()));
+}
+
+void add_seed_option(CLI::App& sub, const std::string& name, std::uint64_t& seed, const std::string& help) {
+  sub.add_option(name, seed, help)->check(integer_in(0, kMaxSeed));
+}
+
+void add_evaluation_options(CLI::App& sub, int& threads, std::string& backend) {
+  sub.add_option("--threads", threads, "Evaluation threads (0 = all cores); results do not depend on it")
+      ->check(CLI::Range(0, 1024));
+  add_backend_option(sub, backend);
+}
+
+void warn_fewer_than_top(const std::string& command, const tpg::RunFolder& f, std::uint32_t top,
+                         const std::string& alone) {
+  if (f.top_from_champion)
+    fmt::print(stderr, "tpg {}: warning: {} has no top/ folder; {}\n", command, f.dir.string(), alone);
+  else if (f.top.size() < top)
+    fmt::print(stderr, "tpg {}: warning: {} has {} top agents, fewer than --top {}\n", command, f.dir.string(),
+               f.top.size(), top);
 }
 
 int with_backend(const std::string& backend, int threads,

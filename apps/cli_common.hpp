@@ -14,6 +14,10 @@
 #include "tpg/eval/backend.hpp"
 #include "tpg/io/files.hpp"
 
+namespace tpg {
+struct RunFolder;
+}
+
 namespace tpg_app {
 
 /// A decimal integer in [lo, hi], checked before CLI11 converts it.
@@ -51,6 +55,25 @@ void add_backend_option(CLI::App& sub, std::string& backend);
 /// code; an error on any rank aborts the whole job (MPI_Abort) after printing it.
 int with_backend(const std::string& backend, int threads,
                  const std::function<int(std::unique_ptr<tpg::EvaluationBackend>)>& body);
+
+/// The run folders `tpg analyze` / `tpg generalize` read (positional, each an existing folder) and their
+/// --out folder, both required; `runs_help` and `out_help` word them for the subcommand.
+void add_runs_and_out_options(CLI::App& sub, std::vector<std::string>& runs, const std::string& runs_help,
+                              std::string& out, const std::string& out_help);
+
+/// A count option (--episodes, --top, ...): an integer in [1, 2^32 - 1].
+void add_count_option(CLI::App& sub, const std::string& name, std::uint32_t& count, const std::string& help);
+
+/// A seed option (--seed, --test-seed, ...): an integer in [0, kMaxSeed].
+void add_seed_option(CLI::App& sub, const std::string& name, std::uint64_t& seed, const std::string& help);
+
+/// --threads (0 = all cores) and --backend of `tpg analyze` / `tpg generalize`.
+void add_evaluation_options(CLI::App& sub, int& threads, std::string& backend);
+
+/// Warns on stderr, as `tpg COMMAND`, when run folder `f` offers fewer agents than --top `top`: no top/
+/// folder (champion.json alone stands in; `alone` says what COMMAND then does with it) or fewer agents.
+void warn_fewer_than_top(const std::string& command, const tpg::RunFolder& f, std::uint32_t top,
+                         const std::string& alone);
 
 /// --env-param KEY=VALUE on `tpg eval` / `tpg play`: overrides a recorded (or default) environment
 /// parameter, and says so on stderr.

@@ -19,21 +19,12 @@ CLI::App* add_generalize_subcommand(CLI::App& app, GeneralizeArgs& a) {
       "Multi-task generalization (thesis 5.5.2): each curriculum run's top agents play every task on the same "
       "held-out seeds; their scores normalised per task (eq. 5.2) and summed over every combination of 3..T tasks "
       "(eq. 5.3), pooled and per seed; Table 5.2's Wilcoxon tests: scripts/vizdoom_report.py");
-  sub->add_option("runs", a.runs, "Curriculum run folders written by `tpg train`")
-      ->required()
-      ->check(CLI::ExistingDirectory);
-  sub->add_option("--out", a.out, "Output folder (scores.csv, returns.csv, generalization.json, table.csv)")
-      ->required()
-      ->check(output_path());
-  sub->add_option("--episodes", a.options.episodes, "Initialisations per task (thesis: 50)")
-      ->check(CLI::Range(1u, std::numeric_limits<std::uint32_t>::max()));
-  sub->add_option("--seed", a.options.seed, "First held-out seed: every agent plays seeds SEED.. on every task")
-      ->check(integer_in(0, kMaxSeed));
-  sub->add_option("--top", a.options.top, "Agents per run: top/agent_1.json .. agent_K.json (thesis: 20)")
-      ->check(CLI::Range(1u, std::numeric_limits<std::uint32_t>::max()));
-  sub->add_option("--threads", a.options.threads, "Evaluation threads (0 = all cores); results do not depend on it")
-      ->check(CLI::Range(0, 1024));
-  add_backend_option(*sub, a.backend);
+  add_runs_and_out_options(*sub, a.runs, "Curriculum run folders written by `tpg train`", a.out,
+                           "Output folder (scores.csv, returns.csv, generalization.json, table.csv)");
+  add_count_option(*sub, "--episodes", a.options.episodes, "Initialisations per task (thesis: 50)");
+  add_seed_option(*sub, "--seed", a.options.seed, "First held-out seed: every agent plays seeds SEED.. on every task");
+  add_count_option(*sub, "--top", a.options.top, "Agents per run: top/agent_1.json .. agent_K.json (thesis: 20)");
+  add_evaluation_options(*sub, a.options.threads, a.backend);
   return sub;
 }
 
@@ -71,12 +62,7 @@ int cmd_generalize(const GeneralizeArgs& args) {
     std::vector<tpg::RunGeneralization> runs;
     for (std::size_t i = 0; i < folders.size(); ++i) {
       const tpg::RunFolder& f = folders[i];
-      if (f.top_from_champion)
-        fmt::print(stderr, "tpg generalize: warning: {} has no top/ folder; assessing champion.json alone\n",
-                   f.dir.string());
-      else if (f.top.size() < args.options.top)
-        fmt::print(stderr, "tpg generalize: warning: {} has {} top agents, fewer than --top {}\n", f.dir.string(),
-                   f.top.size(), args.options.top);
+      warn_fewer_than_top("generalize", f, args.options.top, "assessing champion.json alone");
       fmt::print(stderr, "generalizing {} ({} generations, {} agents x {} tasks x {} episodes) ...\n", f.dir.string(),
                  f.generations(), std::min<std::size_t>(f.top.size(), args.options.top),
                  f.config.curriculum.tasks.size(), args.options.episodes);

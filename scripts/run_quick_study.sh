@@ -16,18 +16,9 @@ seeds=("$@")
 threads=${THREADS:-$(nproc)}
 configs=${CONFIGS:-configs/bipedal/%s_quick.toml}
 runs=${RUNS:-results/bipedal/runs}
+source scripts/lib/run_loop.sh
 for seed in "${seeds[@]}"; do
   for kind in gp sbbr tpgr tpgr-sbbr; do
-    out=$runs/${kind}_seed${seed}
-    if [ -f "$out/done" ]; then echo "done: $out"; continue; fi
-    start=$(date +%s)
-    if [ -f "$out/checkpoint.json" ]; then
-      "$tpg" train --resume "$out" --threads "$threads"
-    else
-      rm -rf "$out"
-      "$tpg" train "$(printf "$configs" "$kind")" --out "$out" --seed "$seed" --threads "$threads"
-    fi
-    echo "$(( $(date +%s) - start )) s wall on $threads threads ($(uname -n))" > "$out/done"
-    echo "finished $out in $(cat "$out/done")"
+    train_run "$tpg" "$threads" "$(printf "$configs" "$kind")" "$runs/${kind}_seed${seed}" "$seed"
   done
 done

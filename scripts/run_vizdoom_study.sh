@@ -16,21 +16,12 @@ kinds=(${3:-tpgd tpgr})
 shift 3 || true
 seeds=("$@")
 [ ${#seeds[@]} -gt 0 ] || seeds=(1 2 3 4 5)
+source scripts/lib/run_loop.sh
 for seed in "${seeds[@]}"; do
   for kind in "${kinds[@]}"; do
     cfg=$kind; [[ $cfg == *_quick* ]] || cfg=${kind}_quick
     name=${kind%_quick}; name=${name/_quick_/_}
-    out=results/vizdoom/runs/${name}_seed${seed}
-    if [ -f "$out/done" ]; then echo "done: $out"; continue; fi
-    start=$(date +%s)
-    if [ -f "$out/checkpoint.json" ]; then
-      "$tpg" train --resume "$out" --threads "$threads"
-    else
-      rm -rf "$out"
-      "$tpg" train "configs/vizdoom/${cfg}.toml" --out "$out" --seed "$seed" --threads "$threads"
-    fi
-    echo "$(( $(date +%s) - start )) s wall on $threads threads ($(uname -n))" > "$out/done"
-    scripts/vizdoom_agents.sh pack "$out"
-    echo "finished $out in $(cat "$out/done")"
+    train_run "$tpg" "$threads" "configs/vizdoom/${cfg}.toml" "results/vizdoom/runs/${name}_seed${seed}" "$seed" \
+      scripts/vizdoom_agents.sh pack
   done
 done

@@ -3,52 +3,41 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <functional>
 #include <limits>
 #include <stdexcept>
 #include <string>
 
+#include "test_util.hpp"
 #include "tpg/envs/spaces.hpp"
 #include "tpg/eval/output_mapping.hpp"
 
 using namespace tpg;
 
-namespace {
-
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "(no exception)";
-}
-
-}  // namespace
-
 TEST(ActionSpaceChecks, FactoriesRefuseSpacesNoDecisionMapsInto) {
   const double nan = std::nan(""), inf = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(message_of([] { ActionSpace::discrete(0); }), "action_space.n = 0; expected an integer >= 1");
-  EXPECT_EQ(message_of([] { ActionSpace::discrete(-5, "env.action_space"); }),
+  EXPECT_EQ(test::thrown<std::invalid_argument>([] { ActionSpace::discrete(0); }),
+            "action_space.n = 0; expected an integer >= 1");
+  EXPECT_EQ(test::thrown<std::invalid_argument>([] { ActionSpace::discrete(-5, "env.action_space"); }),
             "env.action_space.n = -5; expected an integer >= 1");
-  EXPECT_EQ(message_of([] { ActionSpace::multi_button(0); }),
+  EXPECT_EQ(test::thrown<std::invalid_argument>([] { ActionSpace::multi_button(0); }),
             "action_space.n = 0; expected an integer in [1, 64] (the buttons of a 64-bit mask)");
-  EXPECT_EQ(message_of([] { ActionSpace::multi_button(65); }),
+  EXPECT_EQ(test::thrown<std::invalid_argument>([] { ActionSpace::multi_button(65); }),
             "action_space.n = 65; expected an integer in [1, 64] (the buttons of a 64-bit mask)");
-  EXPECT_EQ(message_of([] { ActionSpace::multi_button(-1); }),
+  EXPECT_EQ(test::thrown<std::invalid_argument>([] { ActionSpace::multi_button(-1); }),
             "action_space.n = -1; expected an integer in [1, 64] (the buttons of a 64-bit mask)");
-  EXPECT_EQ(message_of([] { ActionSpace::box({}, {}); }),
+  EXPECT_EQ(test::thrown<std::invalid_argument>([] { ActionSpace::box({}, {}); }),
             "action_space: low and high are empty; expected at least one dimension");
-  EXPECT_EQ(message_of([] {
+  EXPECT_EQ(test::thrown<std::invalid_argument>([] {
               ActionSpace::box({0.0, 0.0}, {1.0});
             }),
             "action_space: low has 2 values and high 1; expected bounds of equal length");
-  EXPECT_EQ(message_of([&] { ActionSpace::box({nan}, {1.0}); }), "action_space.low[0] = nan; expected a finite number");
-  EXPECT_EQ(message_of([&] {
+  EXPECT_EQ(test::thrown<std::invalid_argument>([&] { ActionSpace::box({nan}, {1.0}); }),
+            "action_space.low[0] = nan; expected a finite number");
+  EXPECT_EQ(test::thrown<std::invalid_argument>([&] {
               ActionSpace::box({0.0, 0.0}, {1.0, inf});
             }),
             "action_space.high[1] = inf; expected a finite number");
-  EXPECT_EQ(message_of([] {
+  EXPECT_EQ(test::thrown<std::invalid_argument>([] {
               ActionSpace::box({0.0, 2.0}, {1.0, 1.5});
             }),
             "action_space: low[1] = 2 > high[1] = 1.5; expected low <= high");
@@ -60,7 +49,8 @@ TEST(ActionSpaceChecks, FactoriesRefuseSpacesNoDecisionMapsInto) {
 
 TEST(ActionSpaceChecks, OutputMappingRefusesASpaceBuiltByHand) {
   ActionSpace zero;  // the default: Discrete with n = 0
-  EXPECT_EQ(message_of([&] { OutputMapping m(zero); }), "action_space.n = 0; expected an integer >= 1");
+  EXPECT_EQ(test::thrown<std::invalid_argument>([&] { OutputMapping m(zero); }),
+            "action_space.n = 0; expected an integer >= 1");
   ActionSpace buttons = ActionSpace::multi_button(4);
   buttons.dim = 65;
   buttons.n = 66;

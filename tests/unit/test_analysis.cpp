@@ -3,9 +3,6 @@
 // types, the selection rule, the disjoint-seed re-evaluation, statistics, complexity, actions, files.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -14,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "test_util.hpp"
 #include "tpg/analysis/run_analysis.hpp"
 #include "tpg/evolve/trainer.hpp"
 #include "tpg/io/files.hpp"
@@ -24,38 +22,8 @@ using namespace tpg;
 
 namespace {
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("tpg_analysis_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
-
-template <class F>
-std::string thrown(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
-
-struct Output {
-  int status;
-  std::string text;
-};
-Output run_cli(const std::string& args) {
-  const std::string cmd = std::string(TPG_BINARY) + " " + args + " 2>&1";
-  FILE* p = ::popen(cmd.c_str(), "r");
-  std::string text;
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) text.append(buf, n);
-  const int st = ::pclose(p);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, text};
-}
+using test::thrown;
+using test::write_text;
 
 const char* kSchema1 =
     "# tpg log.csv schema 1\n"
@@ -105,7 +73,7 @@ checkpoint_every = 0
 // A run folder by hand: the config, a log with known values, and the `top` best roots of a
 // two-generation Pendulum run as top/agent_<k>.json (best training fitness first).
 fs::path synthetic_run(const std::string& name, std::size_t top) {
-  const fs::path base = fresh_dir(name);
+  const fs::path base = test::empty_dir("analysis", name);
   const RunConfig cfg = parse_config(kPendulum, "test.toml");
   Trainer t(cfg, base / "train", 1);
   t.run();
@@ -117,8 +85,8 @@ fs::path synthetic_run(const std::string& name, std::size_t top) {
   EXPECT_GE(roots.size(), top);
   const fs::path run = base / name;
   fs::create_directories(run / "top");
-  write(run / "config.toml", to_toml(cfg));
-  write(run / "log.csv", kSchema1);
+  write_text(run / "config.toml", to_toml(cfg));
+  write_text(run / "log.csv", kSchema1);
   for (std::size_t k = 0; k < top && k < roots.size(); ++k) {
     AgentFile f;
     f.config = cfg;
@@ -148,8 +116,8 @@ std::vector<double> play(const AgentFile& f, std::uint64_t first, std::uint32_t 
 }  // namespace
 
 TEST(LogTable, ReadsColumnsByNameInBothSchemas) {
-  const fs::path d = fresh_dir("log");
-  write(d / "a.csv", kSchema1);
+  const fs::path d = test::empty_dir("analysis", "log");
+  write_text(d / "a.csv", kSchema1);
   const LogTable a = read_log_csv(d / "a.csv");
   EXPECT_EQ(a.schema, 1);
   ASSERT_EQ(a.rows.size(), 2u);
@@ -160,7 +128,7 @@ TEST(LogTable, ReadsColumnsByNameInBothSchemas) {
   EXPECT_NE(missing.find("a.csv"), std::string::npos) << missing;
   EXPECT_NE(missing.find("'sbb_teams'"), std::string::npos) << missing;
 
-  write(d / "b.csv", kSchema2);
+  write_text(d / "b.csv", kSchema2);
   const LogTable b = read_log_csv(d / "b.csv");
   EXPECT_EQ(b.schema, 2);
   EXPECT_EQ(b.text(0, "population"), "sbbr");
@@ -169,10 +137,10 @@ TEST(LogTable, ReadsColumnsByNameInBothSchemas) {
   const std::string nan = thrown([&] { b.number(0, "population"); });
   EXPECT_NE(nan.find("line 3"), std::string::npos) << nan;
 
-  write(d / "short.csv", std::string(kSchema1) + "2,0.1\n");
+  write_text(d / "short.csv", std::string(kSchema1) + "2,0.1\n");
   const std::string cut = thrown([&] { read_log_csv(d / "short.csv"); });
   EXPECT_NE(cut.find("short.csv: line 5"), std::string::npos) << cut;
-  write(d / "nomagic.csv", "generation,fit_max\n0,1\n");
+  write_text(d / "nomagic.csv", "generation,fit_max\n0,1\n");
   EXPECT_NE(thrown([&] { read_log_csv(d / "nomagic.csv"); }).find("line 1"), std::string::npos);
   EXPECT_NE(thrown([&] { read_log_csv(d / "none.csv"); }).find("none.csv"), std::string::npos);
   fs::remove_all(d);
@@ -191,17 +159,17 @@ TEST(RunFolder, RunTypesFollowAlgorithmAndGsbb) {
 }
 
 TEST(RunFolder, MissingFilesAreNamedAndChampionStandsInForTop) {
-  const fs::path d = fresh_dir("folder");
+  const fs::path d = test::empty_dir("analysis", "folder");
   std::string e = thrown([&] { read_run_folder(d); });
   EXPECT_NE(e.find("config.toml"), std::string::npos) << e;
-  write(d / "config.toml", kPendulum);
+  write_text(d / "config.toml", kPendulum);
   e = thrown([&] { read_run_folder(d); });
   EXPECT_NE(e.find("no log.csv"), std::string::npos) << e;
   EXPECT_NE(e.find(d.string()), std::string::npos) << e;
-  write(d / "log.csv", kSchema1);
+  write_text(d / "log.csv", kSchema1);
   e = thrown([&] { read_run_folder(d); });
   EXPECT_NE(e.find("champion.json"), std::string::npos) << e;
-  write(d / "champion.json", "{}");
+  write_text(d / "champion.json", "{}");
   const RunFolder r = read_run_folder(d);
   EXPECT_TRUE(r.top_from_champion);
   ASSERT_EQ(r.top.size(), 1u);
@@ -351,10 +319,10 @@ TEST(RunAnalysis, SelectsTheBestMeanOfTheTopAgentsAndScoresItOnDisjointSeeds) {
 }
 
 TEST(RunAnalysis, CommandWritesTheFilesAndNamesBadFolders) {
-  EXPECT_EQ(run_cli("analyze --help").status, 0);
+  EXPECT_EQ(test::run_tpg("analyze --help").status, 0);
   const fs::path run = synthetic_run("cli", 2);
   const fs::path out = run.parent_path() / "analysis";
-  Output o = run_cli("analyze " + run.string() + " --out " + out.string() + " --episodes 3 --threads 2");
+  test::CliOutput o = test::run_tpg("analyze " + run.string() + " --out " + out.string() + " --episodes 3 --threads 2");
   ASSERT_EQ(o.status, 0) << o.text;
   EXPECT_NE(o.text.find("fewer than --top 5"), std::string::npos) << o.text;
   for (const char* f : {"runs.json", "runs.csv", "returns.csv", "cli/analysis.json"})
@@ -363,10 +331,10 @@ TEST(RunAnalysis, CommandWritesTheFilesAndNamesBadFolders) {
   EXPECT_EQ(j["candidates"].size(), 2u);
   EXPECT_EQ(j["protocol"]["test_seed"], 100000);
   fs::remove(run / "log.csv");
-  o = run_cli("analyze " + run.string() + " --out " + out.string());
+  o = test::run_tpg("analyze " + run.string() + " --out " + out.string());
   EXPECT_EQ(o.status, 2);
   EXPECT_NE(o.text.find("no log.csv"), std::string::npos) << o.text;
-  o = run_cli("analyze " + run.string() + " --out " + out.string() + " --select-seed 0 --test-seed 10");
+  o = test::run_tpg("analyze " + run.string() + " --out " + out.string() + " --select-seed 0 --test-seed 10");
   EXPECT_EQ(o.status, 2);
   EXPECT_NE(o.text.find("overlap"), std::string::npos) << o.text;
   fs::remove_all(run.parent_path());

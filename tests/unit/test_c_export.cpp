@@ -139,12 +139,6 @@ Lockstep lockstep(const AgentFile& f, Compiled& c, std::uint64_t decisions, std:
   return r;
 }
 
-fs::path scratch(const std::string& name) {
-  const fs::path d = test::fresh_dir("CExport", name);
-  fs::create_directories(d);
-  return d;
-}
-
 /// Trains `toml` and returns its champion.
 AgentFile train(const std::string& toml, const fs::path& dir) {
   {
@@ -156,7 +150,7 @@ AgentFile train(const std::string& toml, const fs::path& dir) {
 
 void expect_identical(const AgentFile& f, const std::string& name, std::uint64_t decisions = kDecisions,
                       bool periodic_wrapper = true) {
-  const fs::path d = scratch(name);
+  const fs::path d = test::empty_dir("CExport", name);
   Compiled c(f, name, d, periodic_wrapper);
   const Lockstep r = lockstep(f, c, decisions);
   EXPECT_EQ(r.mismatch, "") << name;
@@ -209,7 +203,7 @@ TEST(CExport, MemoryOnWithoutMemoryOps) {
 // TPGd (atomic actions) with registers zeroed per decision, and TPGr on a Discrete space (the action
 // program's register 0 through floor and modulo) with persistent registers.
 TEST(CExport, CartPoleTpgdAndTpgr) {
-  const fs::path d = scratch("cartpole");
+  const fs::path d = test::empty_dir("CExport", "cartpole");
   expect_identical(train(kCartPole + "action = \"discrete\"\nregisters = \"decision\"\n", d / "d"), "tpgd");
   expect_identical(train(kCartPole + "action = \"program\"\nregisters = \"episode\"\n", d / "r"), "tpgr_discrete");
   fs::remove_all(d);
@@ -218,7 +212,7 @@ TEST(CExport, CartPoleTpgdAndTpgr) {
 // The indexed memory under both write rules and two profiles: the C's PCG64 and SeedSequence must
 // reproduce the write stream, or the cells read differ.
 TEST(CExport, MemoryAgents) {
-  const fs::path d = scratch("memory");
+  const fs::path d = test::empty_dir("CExport", "memory");
   const std::string mem = "ops = \"memory\"\nmemory_scope = \"population\"\nmemory_columns = 10\n";
   const AgentFile cell = train(kCartPole + mem + "action = \"discrete\"\nmemory_write = \"cell\"\n", d / "cell");
   const AgentFile column = train(kCartPole + mem + "action = \"program\"\nmemory_write = \"column\"\n"
@@ -227,7 +221,7 @@ TEST(CExport, MemoryAgents) {
   for (const auto& [f, name] : {std::pair{&cell, "cell"}, std::pair{&column, "column"}}) {
     expect_identical(*f, name);
     // The memory is really used: the interpreter's cells are written during the episodes checked.
-    const fs::path dd = scratch(std::string(name) + "_used");
+    const fs::path dd = test::empty_dir("CExport", std::string(name) + "_used");
     Compiled c(*f, name, dd);
     const Lockstep r = lockstep(*f, c, 2000);
     std::size_t written = 0;
@@ -241,7 +235,7 @@ TEST(CExport, MemoryAgents) {
 // ViZDoom: buttons from atomic actions (TPGd) and from action programs (TPGr), a two-task curriculum
 // (the tasks share the spaces) and the population memory of the chapter 5 configs.
 TEST(CExport, VizdoomTpgdAndTpgrWithMemory) {
-  const fs::path d = scratch("vizdoom");
+  const fs::path d = test::empty_dir("CExport", "vizdoom");
   const std::string base =
       "N = 10\nG = 3\ne = 1\ntau = 1\nR = 2\nteam_min = 6\nteam_max = 6\nteam_maxInit = 6\nrampancy = [1, 2, 2]\n"
       "lrnr_del = 0.7\nlrnr_add = 0.7\nprog_maxInit = 48\nactProg_maxInit = 48\nactProg_regs = 7\n"
@@ -304,7 +298,7 @@ TEST(CExport, SharedLearnersEveryOpAndNonFiniteInputs) {
   g.set_learner_team(to2, t2);
   ASSERT_EQ(g.check_invariants(), "");
 
-  const fs::path d = scratch("hand");
+  const fs::path d = test::empty_dir("CExport", "hand");
   Compiled c(f, "hand", d);
   const Policy policy = agent_policy(f.graph, f.root, f.config);
   const EvalMemory memory(f.config);

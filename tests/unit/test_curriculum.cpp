@@ -31,8 +31,6 @@ namespace {
 
 using test::read_text;
 
-fs::path fresh_dir(const std::string& name) { return test::fresh_dir("curriculum", name); }
-
 // A hand-built population of roots (one atomic learner each); `scores[r]` = {window: f} of root r.
 struct Population {
   Graph g;
@@ -240,7 +238,8 @@ TEST(Curriculum, ConfigKeysRoundTripAndRefusals) {
 TEST(Curriculum, TrainingIsIdenticalAcrossThreadsAndResumeMidWindow) {
   RunConfig cfg = parse(pendulum_curriculum());
   cfg.top_k = 7;
-  const fs::path a = fresh_dir("a"), b = fresh_dir("b"), c = fresh_dir("c");
+  const fs::path a = test::fresh_dir("curriculum", "a"), b = test::fresh_dir("curriculum", "b"),
+                 c = test::fresh_dir("curriculum", "c");
   {
     Trainer t(cfg, a, 1);
     t.run();
@@ -302,7 +301,7 @@ TEST(Curriculum, TrainingIsIdenticalAcrossThreadsAndResumeMidWindow) {
 // A checkpoint whose task scores name a task the config does not have is refused.
 TEST(Curriculum, CheckpointTaskIdsAreChecked) {
   RunConfig cfg = parse(pendulum_curriculum(2));
-  const fs::path a = fresh_dir("bad");
+  const fs::path a = test::fresh_dir("curriculum", "bad");
   {
     Trainer t(cfg, a, 1);
     t.run();
@@ -337,7 +336,7 @@ TEST(Curriculum, TwoVizdoomTasksTrainEndToEnd) {
                              "[[tasks]]\nenv = \"VizdoomDefendCenter-v0\"\nenv_params = { timeout = 40 }\n";
     const RunConfig cfg = parse_config(text, "vizdoom.toml");
     check_env_params(cfg, "vizdoom.toml");
-    const fs::path a = fresh_dir("vizdoom_" + action);
+    const fs::path a = test::fresh_dir("curriculum", "vizdoom_" + action);
     {
       Trainer t(cfg, a, 2);
       t.run();

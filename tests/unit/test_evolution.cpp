@@ -8,6 +8,7 @@
 #include <limits>
 #include <set>
 
+#include "test_util.hpp"
 #include "tpg/envs/registry.hpp"
 #include "tpg/eval/episode.hpp"
 #include "tpg/eval/job_json.hpp"
@@ -30,12 +31,6 @@ std::size_t atomic_learners(const Graph& g, TeamId t) {
   std::size_t n = 0;
   for (LearnerId l : g.team(t).learners) n += g.learner(l).is_atomic();
   return n;
-}
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("tpg_evo_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  return d;
 }
 
 }  // namespace
@@ -140,7 +135,7 @@ TEST(Trainer, RampancyGivesMoreVariationInRampantGenerations) {
   auto changed_children = [](const char* ramp) {
     RunConfig cfg = config(std::string("rampancy = ") + ramp + "\nG = 2\ne = 1\nframes = 5\nlrnr_mut = 0.3\n");
     cfg.checkpoint_every = 0;
-    const fs::path dir = fresh_dir(std::string("ramp") + ramp[1]);
+    const fs::path dir = test::fresh_dir("evolution", std::string("ramp") + ramp[1]);
     Trainer t(cfg, dir, 1);
     t.run_generation();
     t.run_generation();  // generation 1 is rampant for freq = 1
@@ -160,7 +155,7 @@ TEST(Hitchhikers, TracedEpisodesAreBitIdenticalAfterRemoval) {
                                      regs + "\"\n",
                                  "test.toml");
     cfg.checkpoint_every = 0;
-    const fs::path dir = fresh_dir(std::string("hh_") + regs);
+    const fs::path dir = test::fresh_dir("evolution", std::string("hh_") + regs);
     Trainer t(cfg, dir, 1);
     for (int g = 0; g < 25; ++g) t.run_generation();
     // Removing a learner that was a team's only incoming pointer makes that team a root, so compare
@@ -327,7 +322,7 @@ TEST(Hitchhikers, SharedLearnerWithPersistentRegistersIsKeptWhereItNeverWon) {
   // rule must keep it; the traced episode must be bit-identical after removal.
   RunConfig cfg = config("G = 1\ne = 1\nregisters = \"episode\"\n");
   cfg.checkpoint_every = 0;
-  const fs::path dir = fresh_dir("hh_shared");
+  const fs::path dir = test::fresh_dir("evolution", "hh_shared");
   Trainer t(cfg, dir, 1);
   Graph& g = t.graph();
   for (TeamId r : g.roots()) g.remove_team(r);
@@ -471,7 +466,7 @@ g_fail = 2
 n_sbb = 4
 )";
   const RunConfig cfg = parse_config(text, "t.toml");
-  const fs::path dir = fresh_dir("ramp_pop");
+  const fs::path dir = test::fresh_dir("evolution", "ramp_pop");
   Trainer t(cfg, dir, 1);
   auto chained = [](const Graph& g, std::uint32_t gen) {
     std::set<std::uint64_t> alive;
@@ -641,7 +636,7 @@ TEST(Variation, DistinctActionsAreKeptUnderTheThesisTextProfile) {
                                  "test.toml");
     const bool kept = std::string(profile) == "thesis-text";
     EXPECT_EQ(cfg.evo.distinct_actions, kept ? DistinctActions::kKept : DistinctActions::kInitial);
-    const fs::path dir = fresh_dir(std::string("distinct_") + profile);
+    const fs::path dir = test::fresh_dir("evolution", std::string("distinct_") + profile);
     Trainer t(cfg, dir, 1);
     std::uint32_t below = 0;
     while (t.generation() < cfg.evo.G) {

@@ -2,7 +2,6 @@
 // files still read back to the bytes they were written as, a memory agent's restated fields, the
 // byte offset of a byte that is not UTF-8, and the command-line message for too few action registers.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdio>
@@ -20,17 +19,6 @@ namespace fs = std::filesystem;
 namespace {
 
 const fs::path kData = fs::path(TPG_TEST_DATA_DIR);
-
-// The message of the FileError `f` throws, or "" if it throws none.
-template <class F>
-std::string refusal(F&& f) {
-  try {
-    f();
-  } catch (const tpg::FileError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 bool ascii(const std::string& s) {
   for (const char c : s)
@@ -82,7 +70,7 @@ TEST(FileChecks, MemoryAgentRestatesItsMemoryAndRunsItsMemoryOps) {
   const std::size_t columns = other.find("\"columns\": 100", memory);
   ASSERT_NE(columns, std::string::npos);
   other.replace(columns, 14, "\"columns\": 50");
-  const std::string msg = refusal([&] { tpg::parse_agent_file(other, "memory.json"); });
+  const std::string msg = tpg::test::thrown<tpg::FileError>([&] { tpg::parse_agent_file(other, "memory.json"); });
   EXPECT_NE(msg.find("memory.json: field 'memory' = {"), std::string::npos) << msg;
   EXPECT_NE(msg.find("disagrees with config_toml (expected {"), std::string::npos) << msg;
   EXPECT_NE(msg.find("\"columns\":100"), std::string::npos) << msg;
@@ -90,7 +78,7 @@ TEST(FileChecks, MemoryAgentRestatesItsMemoryAndRunsItsMemoryOps) {
   // With the memory on but write left out of the op set, a write is outside the op set.
   f.config.ops.pop_back();
   const std::string no_write = tpg::agent_file_json(f, env);
-  const std::string msg2 = refusal([&] { tpg::parse_agent_file(no_write, "memory.json"); });
+  const std::string msg2 = tpg::test::thrown<tpg::FileError>([&] { tpg::parse_agent_file(no_write, "memory.json"); });
   EXPECT_NE(msg2.find("= 11 (write) is not in the run's op set (config_toml's ops); expected one of 0 (add), 1 "
                       "(sub), 2 (mul), 3 (div), 5 (neg_if_less), 7 (cos), 10 (read)"),
             std::string::npos)
@@ -102,7 +90,7 @@ TEST(FileChecks, BytesThatAreNotUtf8AreNamedByTheirOffset) {
   // cut off by the end of the file, each after 13 valid bytes.
   for (const std::string bad : {"\x80", "\xFF", "\xC0\x80", "\xED\xA0\x80", "\xE2\x82"}) {
     const std::string text = "{\"a\": \"\xC3\xA9\", \"" + bad;
-    const std::string msg = refusal([&] { tpg::parse_agent_file(text, "x.json"); });
+    const std::string msg = tpg::test::thrown<tpg::FileError>([&] { tpg::parse_agent_file(text, "x.json"); });
     const std::string expected =
         fmt::format("x.json: not valid JSON: byte offset 13 holds 0x{:02X}, which is not UTF-8; expected a UTF-8 text "
                     "file",
@@ -111,7 +99,8 @@ TEST(FileChecks, BytesThatAreNotUtf8AreNamedByTheirOffset) {
   }
   // A syntax error next to valid UTF-8: nlohmann quotes the bytes it read, shown escaped, so every
   // message is ASCII (Python raised an empty RuntimeError for a message that was not UTF-8).
-  const std::string msg = refusal([] { tpg::parse_checkpoint("{\"a\": \xC3\xA9}", "y.json"); });
+  const std::string msg =
+      tpg::test::thrown<tpg::FileError>([] { tpg::parse_checkpoint("{\"a\": \xC3\xA9}", "y.json"); });
   EXPECT_NE(msg.find("y.json: not valid JSON (truncated or corrupt?)"), std::string::npos) << msg;
   EXPECT_NE(msg.find("last read: '\"a\": \\xC3'"), std::string::npos) << msg;
   EXPECT_TRUE(ascii(msg)) << msg;
@@ -124,18 +113,12 @@ TEST(FileChecks, ExportAndInspectNameTheFileAndActProgRegs) {
   const fs::path out = tpg::test::fresh_dir("FileChecks", "export");
   for (const std::string& args :
        {"export " + agent.string() + " -o " + (out / "policy.c").string(), "inspect " + agent.string()}) {
-    const std::string cmd = std::string(TPG_BINARY) + " " + args + " 2>&1";
-    FILE* p = ::popen(cmd.c_str(), "r");
-    ASSERT_NE(p, nullptr);
-    std::string text;
-    char buf[4096];
-    while (const std::size_t n = std::fread(buf, 1, sizeof buf, p)) text.append(buf, n);
-    const int status = ::pclose(p);
-    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) != 0) << args;
-    EXPECT_NE(text.find(agent.string() + ": field 'actProg_regs' = 2 is smaller than the action size of "
-                                         "BipedalWalker-v3"),
+    const tpg::test::CliOutput o = tpg::test::run_tpg(args);
+    EXPECT_GT(o.status, 0) << args;  // exited, refusing
+    EXPECT_NE(o.text.find(agent.string() + ": field 'actProg_regs' = 2 is smaller than the action size of "
+                                           "BipedalWalker-v3"),
               std::string::npos)
-        << text;
+        << o.text;
   }
   EXPECT_FALSE(fs::exists(out / "policy.c"));
 }

@@ -30,8 +30,6 @@ namespace {
 
 using test::read_text;
 
-fs::path fresh_dir(const std::string& name) { return test::fresh_dir("memory", name); }
-
 // Chi-square statistic of per-unit write counts against n trials of probability p[k] each.
 double chi_square(const std::vector<double>& counts, const std::vector<double>& p, double n) {
   double x2 = 0;
@@ -304,7 +302,8 @@ std::string memory_run(const std::string& scope) {
 TEST(IndexedMemory, TrainingIsIdenticalAcrossThreadsAndResumeInEveryScope) {
   for (const std::string scope : {"population", "agent", "episode"}) {
     const RunConfig cfg = parse_config(memory_run(scope), "t.toml");
-    const fs::path a = fresh_dir(scope + "_1"), b = fresh_dir(scope + "_2"), c = fresh_dir(scope + "_r");
+    const fs::path a = test::fresh_dir("memory", scope + "_1"), b = test::fresh_dir("memory", scope + "_2"),
+                   c = test::fresh_dir("memory", scope + "_r");
     {
       Trainer t(cfg, a, 1);
       t.run();
@@ -374,14 +373,14 @@ TEST(IndexedMemory, TrainingIsIdenticalAcrossThreadsAndResumeInEveryScope) {
 // leave registers unchanged) gives different results, so the memory is really read.
 TEST(IndexedMemory, MemoryIsReadDuringTraining) {
   const RunConfig with = parse_config(memory_run("population"), "t.toml");
-  const fs::path a = fresh_dir("with");
+  const fs::path a = test::fresh_dir("memory", "with");
   {
     Trainer t(with, a, 2);
     t.run();
   }
   RunConfig episode = with;
   episode.memory.scope = MemoryScope::kEpisode;
-  const fs::path b = fresh_dir("episode_cmp");
+  const fs::path b = test::fresh_dir("memory", "episode_cmp");
   {
     Trainer t(episode, b, 2);
     t.run();

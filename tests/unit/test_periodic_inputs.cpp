@@ -10,6 +10,7 @@
 #include <sstream>
 #include <vector>
 
+#include "test_util.hpp"
 #include "tpg/envs/bipedal/bipedal_walker.hpp"
 #include "tpg/envs/periodic_inputs.hpp"
 #include "tpg/envs/registry.hpp"
@@ -232,8 +233,7 @@ TEST(PeriodicInputs, ChampionFilesRecordAndCheckTheWrapper) {
   EXPECT_EQ(doc.at("env").at("observation_wrappers"),
             json::parse(R"([{"name": "periodic_inputs", "form": "harness", "values": 6}])"));
 
-  const fs::path dir = fs::temp_directory_path() / "tpg_test_periodic_inputs";
-  fs::create_directories(dir);
+  const fs::path dir = test::empty_dir("periodic_inputs", "champion");
   write_file_atomic(dir / "champion.json", text);
   const AgentFile back = read_agent_file(dir / "champion.json");
   EXPECT_EQ(back.config.env.periodic_inputs, PeriodicInputs::kHarness);

@@ -8,11 +8,11 @@
 #include <array>
 #include <cmath>
 #include <cstdlib>
-#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
+#include "test_util.hpp"
 #include "tpg/envs/bipedal/bipedal_walker.hpp"
 #include "tpg/render/bipedal_render.hpp"
 
@@ -45,12 +45,6 @@ struct Png {
   }
 };
 
-fs::path temp_dir(const char* name) {
-  fs::path d = fs::temp_directory_path() / (std::string("tpg_render_") + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  return d;
-}
-
 // Renders reset + `steps` steps of seed 0 with a fixed gait-ish action.
 std::uint32_t render_episode(const fs::path& dir, bool hardcore, int steps) {
   tpg::BipedalWalkerBase env(hardcore ? "BipedalWalkerHardcore-v3" : "BipedalWalker-v3", hardcore,
@@ -75,7 +69,7 @@ std::uint32_t render_episode(const fs::path& dir, bool hardcore, int steps) {
 }
 
 TEST(Render, BipedalFramesStripAndGif) {
-  const fs::path dir = temp_dir("normal");
+  const fs::path dir = tpg::test::fresh_dir("render", "normal");
   const std::uint32_t frames = render_episode(dir, false, 20);
   ASSERT_EQ(frames, 21u);
   for (std::uint32_t k = 0; k < frames; ++k) {
@@ -148,7 +142,7 @@ TEST(Render, BipedalCloudsFromDraws) {
 }
 
 TEST(Render, HardcoreObstaclesDrawn) {
-  const fs::path dir = temp_dir("hardcore");
+  const fs::path dir = tpg::test::fresh_dir("render", "hardcore");
   render_episode(dir, true, 4);
   Png f0(dir / "frame_00000.png");
   ASSERT_TRUE(f0.ok());

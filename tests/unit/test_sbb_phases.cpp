@@ -28,12 +28,6 @@ using namespace tpg;
 
 namespace {
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("tpg_test_sbb_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  return d;
-}
-
 // A cheap TPGr+SBBr run: Pendulum-v1 (Box(1) actions) capped at 40 frames.
 const char* kTpgrSbb = R"(
 algorithm = "tpg"
@@ -111,7 +105,7 @@ TEST(SbbPhases, ConfigKeysAreValidated) {
 // stops after more than g_fail generations without improvement; the TPG stall restarts after it.
 TEST(SbbPhases, TriggeringCounterResetAndEarlyStopFollowAlgorithms8And9) {
   const RunConfig cfg = parse_config(kTpgrSbb, "t.toml");
-  const fs::path dir = fresh_dir("trigger");
+  const fs::path dir = test::fresh_dir("sbb", "trigger");
   {
     Trainer t(cfg, dir, 2);
     t.run();
@@ -178,7 +172,7 @@ TEST(SbbPhases, TriggeringCounterResetAndEarlyStopFollowAlgorithms8And9) {
 // learners absorbed into TPG teams are counted in the log (Figure 6.5).
 TEST(SbbPhases, InjectionReplacementAndAbsorptionKeepProvenance) {
   const RunConfig cfg = parse_config(kTpgrSbb, "t.toml");
-  const fs::path dir = fresh_dir("inject");
+  const fs::path dir = test::fresh_dir("sbb", "inject");
   Trainer t(cfg, dir, 1);
   std::uint32_t ended = 0;
   Graph before;  // the SBBr population before the generation that ended the phase
@@ -325,7 +319,8 @@ TEST(SbbPhases, StateAtHandOverEqualsTheReplayedChampionsState) {
 TEST(SbbPhases, SameFilesWithOneAndTwoThreadsAndAcrossAResumeInsideAPhase) {
   RunConfig cfg = parse_config(kTpgrSbb, "t.toml");
   cfg.evo.G = 24;
-  const fs::path a = fresh_dir("thr1"), b = fresh_dir("thr2"), c = fresh_dir("resume");
+  const fs::path a = test::fresh_dir("sbb", "thr1"), b = test::fresh_dir("sbb", "thr2"),
+                 c = test::fresh_dir("sbb", "resume");
   {
     Trainer t(cfg, a, 1);
     t.run();
@@ -420,7 +415,7 @@ TeamId best_root(const Graph& g) {
 // for the champion's episode length L on that seed; the first phase (no champion) starts at step 0.
 TEST(SbbPhases, HandOverJobsCarryTheChampionsPrefixFromInsideItsEpisode) {
   const RunConfig cfg = parse_config(kTpgrSbb, "t.toml");
-  const fs::path dir = fresh_dir("handover_jobs");
+  const fs::path dir = test::fresh_dir("sbb", "handover_jobs");
   Trainer t(cfg, dir, 1);
   auto owned = std::make_unique<RecordingBackend>();
   RecordingBackend* rec = owned.get();
@@ -488,7 +483,7 @@ TEST(SbbPhases, HandOverJobsCarryTheChampionsPrefixFromInsideItsEpisode) {
 // the last generation and the fitness the survivors kept.
 TEST(SbbPhases, InjectedTeamsAreThePhasesBestByFitness) {
   const RunConfig cfg = parse_config(kTpgrSbb, "t.toml");
-  const fs::path dir = fresh_dir("inject_best");
+  const fs::path dir = test::fresh_dir("sbb", "inject_best");
   Trainer t(cfg, dir, 1);
   auto owned = std::make_unique<RecordingBackend>();
   RecordingBackend* rec = owned.get();
@@ -577,7 +572,7 @@ TEST(SbbPhases, SharedPhaseLearnersAreInjectedOnce) {
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     RunConfig cfg = parse_config(kTpgrSbb, "t.toml");
     cfg.seed = seed;
-    const fs::path dir = fresh_dir("shared_" + std::to_string(seed));
+    const fs::path dir = test::fresh_dir("sbb", "shared_" + std::to_string(seed));
     Trainer t(cfg, dir, 1);
     // Until the first phase has ended.
     while (t.generation() < cfg.evo.G && (t.sbb_phase().phase == 0 || t.sbb_phase().active)) t.run_generation();

@@ -10,10 +10,10 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <string>
 #include <vector>
 
+#include "test_util.hpp"
 #include "tpg/envs/vizdoom/art.hpp"
 #include "tpg/envs/vizdoom/renderer.hpp"
 #include "tpg/envs/vizdoom/wad.hpp"
@@ -95,15 +95,6 @@ struct TempFile {
   ~TempFile() { fs::remove(path); }
 };
 
-std::string thrown_message(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  return "";
-}
-
 TEST(VizdoomWad, SyntheticWadReadsBackExactly) {
   std::vector<std::uint8_t> playpal(768 * 14), colormap(256 * 34), flat(4096);
   for (std::size_t i = 0; i < playpal.size(); ++i) playpal[i] = static_cast<std::uint8_t>(i * 7);
@@ -182,30 +173,36 @@ TEST(VizdoomWad, TextureComposedFromPatches) {
 }
 
 TEST(VizdoomWad, BadInputNamesFileAndLump) {
-  EXPECT_NE(thrown_message([] { Wad::open("/nonexistent/dir/x.wad"); }).find("/nonexistent/dir/x.wad"), std::string::npos);
+  EXPECT_NE(
+      tpg::test::thrown<std::runtime_error>([] { Wad::open("/nonexistent/dir/x.wad"); }).find("/nonexistent/dir/x.wad"),
+      std::string::npos);
 
   std::vector<std::uint8_t> bad = make_wad({{"PLAYPAL", std::vector<std::uint8_t>(100)}});
   bad[0] = 'X';
-  EXPECT_NE(thrown_message([&] { Wad::from_bytes(bad, "bad.wad"); }).find("IWAD"), std::string::npos);
+  EXPECT_NE(tpg::test::thrown<std::runtime_error>([&] { Wad::from_bytes(bad, "bad.wad"); }).find("IWAD"),
+            std::string::npos);
 
   std::vector<std::uint8_t> truncated = make_wad({{"LUMP", std::vector<std::uint8_t>(64)}});
   truncated.resize(truncated.size() - 4);
-  EXPECT_NE(thrown_message([&] { Wad::from_bytes(truncated, "trunc.wad"); }).find("trunc.wad"), std::string::npos);
+  EXPECT_NE(tpg::test::thrown<std::runtime_error>([&] { Wad::from_bytes(truncated, "trunc.wad"); }).find("trunc.wad"),
+            std::string::npos);
 
   std::vector<std::uint8_t> pic = make_picture();
   pic.resize(pic.size() - 3);  // the last column's posts run past the end
   const Wad wad = Wad::from_bytes(make_wad({{"PLAYPAL", std::vector<std::uint8_t>(100)}, {"BADPIC", pic}}), "corrupt.wad");
-  const std::string m = thrown_message([&] { decode_picture(wad.lump("BADPIC"), wad.source(), "BADPIC"); });
+  const std::string m =
+      tpg::test::thrown<std::runtime_error>([&] { decode_picture(wad.lump("BADPIC"), wad.source(), "BADPIC"); });
   EXPECT_NE(m.find("corrupt.wad"), std::string::npos) << m;
   EXPECT_NE(m.find("BADPIC"), std::string::npos) << m;
-  const std::string pal = thrown_message([&] { decode_playpal(wad.lump("PLAYPAL"), wad.source()); });
+  const std::string pal =
+      tpg::test::thrown<std::runtime_error>([&] { decode_playpal(wad.lump("PLAYPAL"), wad.source()); });
   EXPECT_NE(pal.find("PLAYPAL"), std::string::npos) << pal;
-  const std::string missing = thrown_message([&] { wad.lump("COLORMAP"); });
+  const std::string missing = tpg::test::thrown<std::runtime_error>([&] { wad.lump("COLORMAP"); });
   EXPECT_NE(missing.find("COLORMAP"), std::string::npos) << missing;
   EXPECT_NE(missing.find("corrupt.wad"), std::string::npos) << missing;
 
   const TempFile f("nopal", make_wad({{"COLORMAP", std::vector<std::uint8_t>(256 * 34)}}));
-  const std::string art = thrown_message([&] { load_art(f.path.string()); });
+  const std::string art = tpg::test::thrown<std::runtime_error>([&] { load_art(f.path.string()); });
   EXPECT_NE(art.find(f.path.string()), std::string::npos) << art;
   EXPECT_NE(art.find("PLAYPAL"), std::string::npos) << art;
 }
