@@ -1,3 +1,6 @@
+// An agent as standalone C99 (docs/export.md). Over 600 lines because it is one generator of one C
+// file: the program bodies, the traversal, the output mapping, periodic inputs and the memory's PCG64
+// are written in the order the C file needs them, and splitting them would scatter that order.
 #include "tpg/export/c_export.hpp"
 
 #include <fmt/format.h>
