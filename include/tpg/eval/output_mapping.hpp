@@ -27,16 +27,7 @@ class OutputMapping {
   /// std::invalid_argument for n < 1 (never taken through a checked space).
   static std::int64_t discrete_from_register(double r, std::int64_t n) {
     if (n < 1) throw std::invalid_argument("discrete_from_register: n = " + std::to_string(n) + "; expected n >= 1");
-    if (!std::isfinite(r)) return 0;
-    const double f = std::floor(r);
-    std::int64_t a;
-    if (f >= 9.2233720368547758e18)
-      a = std::numeric_limits<std::int64_t>::max();
-    else if (f <= -9.2233720368547758e18)
-      a = std::numeric_limits<std::int64_t>::min();
-    else
-      a = static_cast<std::int64_t>(f);
-    return ((a % n) + n) % n;
+    return discrete_index(r, n);
   }
 
   Action map(const Decision& d) {
@@ -48,7 +39,7 @@ class OutputMapping {
         a.continuous = buffer_;
         break;
       case SpaceKind::kDiscrete:
-        a.discrete = d.action_registers ? discrete_from_register(d.action_registers[0], space_.n) : d.atomic;
+        a.discrete = d.action_registers ? discrete_index(d.action_registers[0], space_.n) : d.atomic;
         break;
       case SpaceKind::kMultiButton: {
         std::uint64_t b = 0;
@@ -68,6 +59,20 @@ class OutputMapping {
   }
 
  private:
+  // discrete_from_register for an n >= 1 the constructor has checked: the per-decision path.
+  static std::int64_t discrete_index(double r, std::int64_t n) {
+    if (!std::isfinite(r)) return 0;
+    const double f = std::floor(r);
+    std::int64_t a;
+    if (f >= 9.2233720368547758e18)
+      a = std::numeric_limits<std::int64_t>::max();
+    else if (f <= -9.2233720368547758e18)
+      a = std::numeric_limits<std::int64_t>::min();
+    else
+      a = static_cast<std::int64_t>(f);
+    return ((a % n) + n) % n;
+  }
+
   static const ActionSpace& checked(const ActionSpace& space) {
     check_action_space(space);
     return space;
