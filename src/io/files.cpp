@@ -550,7 +550,7 @@ RunConfig embedded_config(const Field& doc) {
 // environment: each must be what agent_file_json derives from them, compared as written (the same
 // JSON text), so that a field that says otherwise cannot mislead whoever reads the file.
 void check_restated(const Field& f, const json& expected, std::string_view source) {
-  if (f.v.dump() != json::parse(expected.dump()).dump())
+  if (f.v.dump() != expected.dump())
     f.fail(fmt::format("= {} disagrees with {}", f.shown(), source));
 }
 
@@ -646,7 +646,7 @@ AgentFile parse_agent_file(const std::string& text, const std::string& file) {
   if (dim.integer(0, std::numeric_limits<std::uint64_t>::max()) != env.observation.dim)
     dim.fail(fmt::format("= {} does not match {} ({})", dim.shown(), f.config.env.id, env.observation.dim));
   check_restated(env_field.at("action_space"), action_space_json(env.action),
-                 fmt::format("{} (expected {})", c.env.id, json::parse(action_space_json(env.action).dump()).dump()));
+                 fmt::format("{} (expected {})", c.env.id, action_space_json(env.action).dump()));
   // A Python environment's time limit is the object's own (given with env= when the agent is loaded,
   // and a file of an older module recorded `frames` where the env had none): it is not the file's to
   // restate. A built-in environment's is fixed by its id.
