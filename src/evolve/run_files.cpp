@@ -28,9 +28,17 @@ std::string log_header(bool curriculum, bool steps) {
          (curriculum ? ",task,window,task_best,task_mean" : "") + (steps ? ",env_steps" : "");
 }
 
+namespace {
+// The schema a run's log.csv has: 4 with env_steps, 3 with a curriculum, else 2 (docs/files.md), and
+// the comment line that states it.
+int log_schema(bool curriculum, bool steps) {
+  return steps ? kStepsLogSchemaVersion : curriculum ? kCurriculumLogSchemaVersion : kLogSchemaVersion;
+}
+constexpr std::string_view kSchemaLine = "# tpg log.csv schema ";
+}  // namespace
+
 std::string log_preamble(bool curriculum, bool steps) {
-  const int schema = steps ? kStepsLogSchemaVersion : curriculum ? kCurriculumLogSchemaVersion : kLogSchemaVersion;
-  return fmt::format("# tpg log.csv schema {}\n{}\n", schema, log_header(curriculum, steps));
+  return fmt::format("{}{}\n{}\n", kSchemaLine, log_schema(curriculum, steps), log_header(curriculum, steps));
 }
 
 std::string log_before(const std::filesystem::path& path, std::uint32_t generation, bool curriculum, bool steps) {
@@ -41,9 +49,8 @@ std::string log_before(const std::filesystem::path& path, std::uint32_t generati
   std::size_t columns = 0;  // of the header line, once read
   // The resumed run appends its own rows: a log of another schema (an older run, another kind of
   // run, a hand-edited header) would end up with rows that do not fit its header.
-  const int schema = steps ? kStepsLogSchemaVersion : curriculum ? kCurriculumLogSchemaVersion : kLogSchemaVersion;
+  const int schema = log_schema(curriculum, steps);
   const std::string expected = log_header(curriculum, steps);
-  constexpr std::string_view kSchemaLine = "# tpg log.csv schema ";
   std::optional<std::uint32_t> next;
   std::size_t begin = 0;
   for (std::size_t line_no = 1; begin < text.size(); ++line_no) {
