@@ -122,3 +122,27 @@ TEST(FileChecks, ExportAndInspectNameTheFileAndActProgRegs) {
   }
   EXPECT_FALSE(fs::exists(out / "policy.c"));
 }
+
+// The nesting limit at its boundary (kMaxJsonDepth = 32, checked while parsing: a container may open
+// at depth 32, nothing may sit at depth 33), for arrays, objects and values: the limit the parse
+// callback had before the loader moved to a SAX handler (issue 31, docs/benchmarks.md 18).
+TEST(FileChecks, JsonNestingLimitHoldsAtItsBoundary) {
+  auto message = [](const std::string& text) {
+    return tpg::test::thrown<tpg::FileError>([&] { tpg::parse_agent_file(text, "deep.json"); });
+  };
+  const std::string deeper = "nested deeper than 32 levels";
+  auto arrays = [](int n, const std::string& inner) { return std::string(n, '[') + inner + std::string(n, ']'); };
+  auto objects = [](int n, const std::string& inner) {
+    std::string s;
+    for (int k = 0; k < n; ++k) s += "{\"a\":";
+    return s + inner + std::string(n, '}');
+  };
+  // 33 containers, the innermost empty: parsed (and then refused as no tpg file, for another reason).
+  EXPECT_EQ(message(arrays(33, "")).find(deeper), std::string::npos) << message(arrays(33, ""));
+  EXPECT_EQ(message(objects(32, "{}")).find(deeper), std::string::npos) << message(objects(32, "{}"));
+  // A value, key or container one level further down is refused by the limit.
+  EXPECT_NE(message(arrays(33, "1")).find(deeper), std::string::npos) << message(arrays(33, "1"));
+  EXPECT_NE(message(arrays(34, "")).find(deeper), std::string::npos) << message(arrays(34, ""));
+  EXPECT_NE(message(objects(33, "{}")).find(deeper), std::string::npos) << message(objects(33, "{}"));
+  EXPECT_NE(message(objects(33, "1")).find(deeper), std::string::npos) << message(objects(33, "1"));
+}
