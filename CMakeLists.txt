@@ -81,7 +81,7 @@ else()
 endif()
 
 add_executable(tpg apps/main.cpp apps/cli_common.cpp apps/train.cpp apps/eval.cpp apps/play.cpp apps/inspect.cpp apps/export.cpp
-               apps/analyze.cpp apps/generalize.cpp apps/bipedal_fidelity.cpp)
+               apps/analyze.cpp apps/generalize.cpp apps/bipedal_fidelity.cpp apps/keys.cpp)
 # Distributed evaluation (issue 18; docs/distributed.md): Debian's OpenMPI when found, else a stub
 # that says how to get it. Only the tpg command links it, so the library and the Python module do
 # not depend on MPI.

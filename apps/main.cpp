@@ -17,6 +17,7 @@
 #include "export.hpp"
 #include "generalize.hpp"
 #include "inspect.hpp"
+#include "keys.hpp"
 #include "play.hpp"
 #include "tpg/version.hpp"
 #include "train.hpp"
@@ -43,6 +44,8 @@ int main(int argc, char** argv) {
   auto* generalize = tpg_app::add_generalize_subcommand(app, generalize_args);
   tpg_app::BipedalFidelityArgs fidelity_args;
   const auto [bipedal_replay, bipedal_champions] = tpg_app::add_bipedal_fidelity_subcommands(app, fidelity_args);
+  tpg_app::KeysArgs keys_args;
+  auto* keys = tpg_app::add_keys_subcommand(app, keys_args);
 
   // CLI11 answers an unknown subcommand ("tpg trian") with "A subcommand is required": name it, list
   // the subcommands and suggest the closest. The first word that is not an option is the subcommand
@@ -74,6 +77,7 @@ int main(int argc, char** argv) {
     if (*generalize) return tpg_app::cmd_generalize(generalize_args);
     if (*bipedal_replay) return tpg_app::cmd_bipedal_replay(fidelity_args);
     if (*bipedal_champions) return tpg_app::cmd_bipedal_champions(fidelity_args);
+    if (*keys) return tpg_app::cmd_keys(keys_args);
   } catch (const std::filesystem::filesystem_error& e) {
     // "filesystem error: cannot create directories: Not a directory [afile]" -> "afile: cannot ...".
     std::string what = e.what();

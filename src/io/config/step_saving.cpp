@@ -1,0 +1,137 @@
+// The config's opt-in ways to spend fewer training steps (issue 19; docs/semantics.md): the
+// no-progress early end, racing and the step budget; shared episodes (exact); restarts; progress
+// elites. All are off in every thesis config; to_toml writes their keys only when they are on.
+#include <cmath>
+
+#include "config_internal.hpp"
+
+namespace tpg::config_detail {
+namespace {
+
+// The environments a run trains on: the curriculum's tasks, or its one env.
+std::vector<EnvSpec> run_envs(const RunConfig& c) {
+  return c.curriculum.on() ? c.curriculum.tasks : std::vector<EnvSpec>{c.env};
+}
+
+}  // namespace
+
+void read_step_saving(const KeyReader& r, RunConfig& c) {
+  StepSavingConfig& sv = c.saving;
+  r.get("no_progress_steps", sv.no_progress_steps);
+  r.get("no_progress_distance", sv.no_progress_distance);
+  r.get("no_progress_reward", sv.no_progress_reward);
+  r.get("racing_episodes", sv.racing_episodes);
+  r.get("max_env_steps", sv.max_env_steps);
+  r.get("share_episodes", sv.share_episodes);
+  r.get("restart_steps", c.restart.restart_steps);
+  r.get("restart_below", c.restart.restart_below);
+  r.get("progress_elites", c.niche.progress_elites);
+  r.get("progress_elites_no_falls", c.niche.progress_elites_no_falls);
+}
+
+void check_step_saving(const KeyReader& r, const RunConfig& c) {
+  const EvolutionParams& p = c.evo;
+  const StepSavingConfig& sv = c.saving;
+  for (std::string_view key : {"no_progress_distance", "no_progress_reward"})
+    if (sv.no_progress_steps == 0 && r.has(key))
+      r.fail(fmt::format("key '{}' is set but no_progress_steps is 0; expected no_progress_steps >= 1 (the k of the "
+                         "no-progress early end) or no {}",
+                         key, key));
+  if (sv.no_progress_steps != 0)
+    for (const EnvSpec& e : run_envs(c))
+      if (!env_reports_progress(e.id))
+        r.fail(fmt::format("key 'no_progress_steps' = {} needs an environment that reports progress; \"{}\" does "
+                           "not (those that do: BipedalWalker-v3, BipedalWalkerHardcore-v3)",
+                           sv.no_progress_steps, e.id));
+  if (c.niche.progress_elites != 0) {
+    const std::uint32_t kept = p.N - static_cast<std::uint32_t>(std::floor(p.N * p.gap));
+    if (c.niche.progress_elites > kept)
+      r.out_of_range("progress_elites", std::to_string(c.niche.progress_elites),
+                     fmt::format("0 (off) or an integer in [1, N - floor(N * gap)] (= {}: the roots that survive "
+                                 "a truncation)",
+                                 kept));
+    for (const EnvSpec& e : run_envs(c))
+      if (!env_reports_progress(e.id))
+        r.fail(fmt::format("key 'progress_elites' = {} needs an environment that reports progress; \"{}\" does "
+                           "not (those that do: BipedalWalker-v3, BipedalWalkerHardcore-v3)",
+                           c.niche.progress_elites, e.id));
+  }
+  if (c.niche.progress_elites_no_falls) {
+    if (c.niche.progress_elites == 0)
+      r.fail("key 'progress_elites_no_falls' = true needs progress_elites >= 1 (it changes what the progress "
+             "elites count)");
+    for (const EnvSpec& e : run_envs(c))
+      if (!env_reports_falls(e.id))
+        r.fail(fmt::format("key 'progress_elites_no_falls' = true needs an environment that reports falls; \"{}\" "
+                           "does not (those that do: BipedalWalker-v3, BipedalWalkerHardcore-v3)",
+                           e.id));
+  }
+  const RestartConfig& rs = c.restart;
+  if (rs.on() != r.has("restart_below"))
+    r.fail(rs.on() ? fmt::format("key 'restart_steps' = {} needs restart_below (the fitness a population must reach "
+                                 "within restart_steps environment steps)",
+                                 rs.restart_steps)
+                   : std::string("key 'restart_below' is set but restart_steps is 0; expected restart_steps >= 1 (the "
+                                 "environment steps a population gets to reach restart_below) or no restart_below"));
+  if (rs.on()) {
+    const std::string v = std::to_string(rs.restart_steps);
+    if (p.G_sbb > 0)
+      r.fail(fmt::format("key 'restart_steps' = {} is not allowed with SBBr phases (G_sbb = {}); expected G_sbb = 0", v,
+                         p.G_sbb));
+    if (c.curriculum.on()) r.fail(fmt::format("key 'restart_steps' = {} is not allowed in a curriculum run; expected 0", v));
+    if (c.memory.on())
+      r.fail(fmt::format("key 'restart_steps' = {} is not allowed with the indexed memory on; expected 0", v));
+  }
+  if (sv.share_episodes && c.memory.on())
+    r.fail("key 'share_episodes' = true is not allowed with the indexed memory on; expected false (an "
+           "agent's episodes then depend on the memory the agents before it wrote, so agents that choose the same "
+           "actions need not see the same observations)");
+  if (sv.racing_episodes != 0) {
+    const std::string v = std::to_string(sv.racing_episodes);
+    if (sv.racing_episodes >= p.e)
+      r.out_of_range("racing_episodes", v, fmt::format("0 (off) or an integer in [1, e - 1] (e = {})", p.e));
+    if (c.curriculum.on())
+      r.fail(fmt::format("key 'racing_episodes' = {} is not allowed in a curriculum run; expected 0 (every root "
+                         "replays every generation there, so no survivor's fitness bounds a new agent's)",
+                         v));
+    if (c.memory.on())
+      r.fail(fmt::format("key 'racing_episodes' = {} is not allowed with the indexed memory on; expected 0 (the "
+                         "memory's order of episodes would depend on who is raced out)",
+                         v));
+    if (p.reevaluate_survivors)
+      r.fail(fmt::format("key 'racing_episodes' = {} is not allowed with reevaluate_survivors = true; expected 0 "
+                         "(survivors' fitness is then not known before the new agents play)",
+                         v));
+  }
+}
+
+void write_step_saving(TomlWriter& w, const RunConfig& c) {
+  // Written only when on (or set away from the defaults), so other runs keep their files.
+  StepSavingConfig by_choice = c.saving;
+  by_choice.share_episodes = false;
+  if (!(by_choice == StepSavingConfig{})) {
+    const StepSavingConfig& sv = c.saving;
+    w.heading("Fewer training steps (opt-in; they change results): no-progress early end, racing");
+    w.line("no_progress_steps", w.u(sv.no_progress_steps));
+    if (sv.no_progress_steps) w.line("no_progress_distance", w.d(sv.no_progress_distance));
+    if (sv.no_progress_reward != 0) w.line("no_progress_reward", w.d(sv.no_progress_reward));
+    w.line("racing_episodes", w.u(sv.racing_episodes));
+    if (sv.max_env_steps != 0) w.line("max_env_steps", w.u(sv.max_env_steps));
+  }
+  if (c.saving.share_episodes) {
+    w.heading("Shared episodes (exact: every result as if each agent played alone; fewer env steps)");
+    w.line("share_episodes", "true");
+  }
+  if (c.restart.on()) {
+    w.heading("Restarts (opt-in; they change results): a fresh population when one stays below restart_below");
+    w.line("restart_steps", w.u(c.restart.restart_steps));
+    w.line("restart_below", w.d(c.restart.restart_below));
+  }
+  if (c.niche.on()) {
+    w.heading("Progress elites (opt-in; they change results): the furthest-moving roots survive truncation");
+    w.line("progress_elites", w.u(c.niche.progress_elites));
+    if (c.niche.progress_elites_no_falls) w.line("progress_elites_no_falls", "true");
+  }
+}
+
+}  // namespace tpg::config_detail
