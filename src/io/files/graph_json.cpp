@@ -1,0 +1,382 @@
+// The graph of agent files and checkpoints as JSON (instructions as compact [mode, op, dest, src]
+// arrays, tpg-semantics.md section 8), the envelope of every tpg file, and the checks of a file's
+// graph against its config_toml (issue 31) that both formats make.
+#include "graph_json.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "tpg/core/mutation.hpp"
+#include "tpg/io/config.hpp"
+
+namespace tpg::file_detail {
+
+using json_io::first_non_utf8;
+using json_io::number;
+using json_io::parse_json_text;
+using json_io::plain;
+
+namespace {
+
+json program_json(const Program& p) {
+  json a = json::array();
+  for (const Instruction& i : p.instructions)
+    a.push_back({static_cast<int>(i.mode), static_cast<int>(i.op), static_cast<int>(i.dest), i.src});
+  return a;
+}
+
+}  // namespace
+
+InstructionRules instruction_rules(const RunConfig& c) {
+  InstructionRules r{c.evo.prog_regs, c.evo.actProg_regs, 0, c.memory.on(), ""};
+  for (const std::string& name : c.ops)
+    if (const auto op = op_from_name(name)) {
+      r.ops |= 1u << static_cast<unsigned>(*op);
+      r.allowed += fmt::format("{}{} ({})", r.allowed.empty() ? "" : ", ", static_cast<unsigned>(*op), name);
+    }
+  return r;
+}
+
+namespace {
+
+Program program_from(const Field& a, const InstructionRules& rules, bool action_program) {
+  const std::size_t n = a.array("a non-empty array of [mode, op, dest, src]");
+  if (n == 0) a.wrong_type("a non-empty array of [mode, op, dest, src]");
+  const std::uint32_t regs = action_program ? rules.actProg_regs : rules.prog_regs;
+  Program p;
+  p.instructions.reserve(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Field i = a[k];
+    i.array("an instruction [mode, op, dest, src]", 4);
+    const auto mode = i[0].u32(0, 1);
+    const auto op = i[1].u32(0, kOpCount - 1);
+    if (!(rules.ops >> op & 1u)) {
+      const std::string_view name = op_name(static_cast<Op>(op));
+      if ((op == static_cast<unsigned>(Op::kRead) || op == static_cast<unsigned>(Op::kWrite)) && !rules.memory)
+        i[1].fail(fmt::format("= {} ({}) is a memory op, but the run has no memory (memory_scope = \"off\"); "
+                              "expected an op of its op set: {}",
+                              op, name, rules.allowed));
+      i[1].fail(fmt::format("= {} ({}) is not in the run's op set (config_toml's ops); expected one of {}", op, name,
+                            rules.allowed));
+    }
+    const auto dest = i[2].u32(0, 255);
+    if (dest >= regs)
+      i[2].out_of_range(fmt::format("an integer in [0, {}] (a register of the {} program: {} = {})", regs - 1,
+                                    action_program ? "action" : "bid", action_program ? "actProg_regs" : "prog_regs",
+                                    regs));
+    const auto src = i[3].u32();
+    p.instructions.push_back(
+        Instruction{src, static_cast<std::uint8_t>(dest), static_cast<Op>(op), static_cast<Mode>(mode), 0});
+  }
+  return p;
+}
+
+json meta_json(const GenomeMeta& m) {
+  return {m.uid, m.created_gen, m.parent_uid, m.provenance.origin, m.provenance.phase};
+}
+
+GenomeMeta meta_from(const Field& a) {
+  a.array("[uid, created_gen, parent_uid, origin, phase]", 5);
+  GenomeMeta m;
+  m.uid = a[0].u64();
+  m.created_gen = a[1].u32();
+  m.parent_uid = a[2].u64();
+  m.provenance.origin = static_cast<std::uint8_t>(a[3].u32(0, 1));
+  m.provenance.phase = a[4].u32();
+  return m;
+}
+
+}  // namespace
+
+json teams_json(const Graph& g) {
+  json teams = json::array();
+  for (TeamId t : g.team_ids()) {
+    const Team& T = g.team(t);
+    json eps = json::array();
+    for (const auto& e : T.episodes) eps.push_back({e.task, e.seed, number(e.episode_return), e.length});
+    teams.push_back({{"id", t},
+                     {"learners", T.learners},
+                     {"meta", meta_json(T.meta)},
+                     {"fitness", T.fitness ? number(*T.fitness) : json(nullptr)},
+                     {"episodes", eps},
+                     {"external", T.external}});
+    // Runs with progress elites only, so other runs' files stay as they were.
+    if (T.progress) teams.back()["progress"] = number(*T.progress);
+    // Curriculum runs only, so other runs' files stay as they were.
+    if (!T.task_scores.empty()) {
+      json scores = json::array();
+      for (const TaskScore& s : T.task_scores) scores.push_back({s.window, s.task, number(s.sum), s.count});
+      teams.back()["task_scores"] = scores;
+    }
+  }
+  return teams;
+}
+
+json learners_json(const Graph& g) {
+  json learners = json::array();
+  for (LearnerId l : g.learner_ids()) {
+    const Learner& L = g.learner(l);
+    json action;
+    switch (L.action_type) {
+      case ActionType::kAtomic:
+        action = {{"atomic", L.atomic}};
+        break;
+      case ActionType::kTeam:
+        action = {{"team", L.team}};
+        break;
+      case ActionType::kProgram:
+        action = {{"program", program_json(L.action_program)}};
+        break;
+    }
+    json j = {{"id", l}, {"meta", meta_json(L.meta)}, {"action", action}};
+    j["bid"] = L.bid.instructions.empty() ? json::array() : program_json(L.bid);
+    learners.push_back(j);
+  }
+  return learners;
+}
+
+// `sbb`: an SBBr sub-population, whose learners never point at teams (act_atom = 1, section 5).
+// `rules`: what the run's programs may hold (its op set and register counts).
+void graph_from(const Field& doc, Graph& g, bool gp, bool sbb, const InstructionRules& rules) {
+  const std::string& file = doc.file;
+  g.set_gp(gp);
+  const Field learners = doc.at("learners");
+  const std::size_t nl = learners.array("an array of learners");
+  for (std::size_t k = 0; k < nl; ++k) {
+    const Field j = learners[k];
+    const std::uint32_t id = j.at("id").u32(0, kMaxFileId - 1);
+    Learner L;
+    L.meta = meta_from(j.at("meta"));
+    const Field bid = j.at("bid");
+    if (bid.array("an array of instructions") > 0) L.bid = program_from(bid, rules, false);
+    const Field a = j.at("action");
+    // One kind of action: with two, which one the learner takes would depend on the reader.
+    if (int{a.has("atomic")} + int{a.has("team")} + int{a.has("program")} > 1)
+      a.fail(fmt::format("= {} holds more than one of \"atomic\", \"team\" and \"program\"; expected exactly one",
+                         a.shown()));
+    if (a.has("atomic")) {
+      L.action_type = ActionType::kAtomic;
+      L.atomic = a.at("atomic").i64(std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::max());
+    } else if (a.has("team")) {
+      if (sbb)
+        throw FileError(fmt::format("{}: field '{}' points learner {} at a team; an SBBr learner's action is atomic "
+                                    "(act_atom = 1)",
+                                    file, a.child("team"), id));
+      L.action_type = ActionType::kTeam;
+      L.team = a.at("team").u32(0, kMaxFileId - 1);
+    } else if (a.has("program")) {
+      L.action_type = ActionType::kProgram;
+      L.action_program = program_from(a.at("program"), rules, true);
+    } else {
+      a.fail("must hold \"atomic\", \"team\" or \"program\"");
+    }
+    try {
+      g.place_learner(id, std::move(L));
+    } catch (const std::invalid_argument& e) {
+      throw FileError(fmt::format("{}: field '{}': {}", file, j.child("id"), e.what()));
+    }
+  }
+  const Field teams = doc.at("teams");
+  const std::size_t nt = teams.array("an array of teams");
+  for (std::size_t k = 0; k < nt; ++k) {
+    const Field j = teams[k];
+    const std::uint32_t id = j.at("id").u32(0, kMaxFileId - 1);
+    Team T;
+    const Field ls = j.at("learners");
+    const std::size_t n = ls.array("an array of learner ids");
+    // A GP agent is one action program: its "team" holds exactly one learner.
+    if (gp && n != 1)
+      ls.fail(
+          fmt::format("holds {} learners; expected 1 (algorithm = \"gp\": an agent is a single action program)", n));
+    for (std::size_t i = 0; i < n; ++i) {
+      const LearnerId l = ls[i].u32(0, kMaxFileId - 1);
+      if (!g.learner_alive(l))
+        throw FileError(fmt::format("{}: field '{}[{}]': team {} holds unknown learner {}", file, ls.path, i, id, l));
+      T.learners.push_back(l);
+    }
+    T.meta = meta_from(j.at("meta"));
+    if (const Field fit = j.at("fitness"); !fit.v.is_null()) {
+      T.fitness = fit.number();
+      // Selection ranks teams by fitness: a NaN has no place in that order.
+      if (std::isnan(*T.fitness)) fit.fail("= \"nan\" is not a fitness; expected a number, \"inf\"/\"-inf\" or null");
+    }
+    const Field eps = j.at("episodes");
+    const std::size_t ne = eps.array("an array of [task, seed, return, length]");
+    for (std::size_t i = 0; i < ne; ++i) {
+      const Field e = eps[i];
+      e.array("an episode [task, seed, return, length]", 4);
+      T.episodes.push_back(EpisodeRecord{e[0].u32(), e[1].u64(), e[2].number(), e[3].u32()});
+    }
+    T.external = j.at("external").boolean();
+    if (j.has("progress")) T.progress = j.at("progress").number();
+    if (j.has("task_scores")) {
+      const Field ts = j.at("task_scores");
+      const std::size_t n_ts = ts.array("an array of [window, task, sum, count]");
+      for (std::size_t i = 0; i < n_ts; ++i) {
+        const Field e = ts[i];
+        e.array("a task score [window, task, sum, count]", 4);
+        TaskScore s{e[0].u32(), e[1].u32(0, CurriculumConfig::kMaxTasks - 1), e[2].number(), e[3].u32()};
+        if (i > 0 && s.window <= T.task_scores.back().window)
+          e.fail(fmt::format("has window {} after window {}; expected windows in increasing order", s.window,
+                             T.task_scores.back().window));
+        T.task_scores.push_back(s);
+      }
+    }
+    try {
+      g.place_team(id, std::move(T));
+    } catch (const std::invalid_argument& e) {
+      throw FileError(fmt::format("{}: field '{}': {}", file, j.child("id"), e.what()));
+    }
+  }
+  for (LearnerId l : g.learner_ids()) {
+    const Learner& L = g.learner(l);
+    if (L.action_type == ActionType::kTeam && !g.team_alive(L.team))
+      throw FileError(fmt::format("{}: learner {} points at unknown team {}", file, l, L.team));
+  }
+  g.rebuild_counts();
+  const std::string bad = g.check_invariants();
+  if (!bad.empty()) throw FileError(file + ": inconsistent graph: " + bad);
+}
+
+json parse_json(const std::string& text, const std::string& file, const char* format, int version) {
+  json doc = parse_json_text(text, file);
+  if (!doc.is_object() || !doc.contains("format") || doc["format"] != format)
+    throw FileError(fmt::format("{}: not a {} file (field \"format\" must be \"{}\")", file, format, format));
+  const Field root{doc, file, ""};
+  const Field v = root.at("version");
+  if (!v.v.is_number_integer() || v.v != version)
+    throw FileError(fmt::format("{}: {} version {} is not supported (this build reads version {})", file, format,
+                                v.shown(), version));
+  return doc;
+}
+
+json action_space_json(const ActionSpace& a) {
+  switch (a.kind) {
+    case SpaceKind::kBox:
+      return {{"kind", "box"}, {"dim", a.dim}, {"low", a.low}, {"high", a.high}};
+    case SpaceKind::kDiscrete:
+      return {{"kind", "discrete"}, {"n", a.n}};
+    case SpaceKind::kMultiButton:
+      return {{"kind", "multi_button"}, {"buttons", a.dim}};
+  }
+  return {};
+}
+
+// Every learner's action must be one the run's action kind and the environment allow, or playing the
+// agent would read an action program that is not there or step the env with an illegal action.
+void check_actions(const Graph& g, const RunConfig& config, const EnvInfo& env, const std::string& file) {
+  const bool programs = config.algorithm == Algorithm::kGp || config.action == ActionKind::kProgram;
+  for (LearnerId l : g.learner_ids()) {
+    const Learner& L = g.learner(l);
+    if (L.action_type == ActionType::kProgram && !programs)
+      throw FileError(
+          fmt::format("{}: learner {} has an action program, but the run uses action = \"discrete\"", file, l));
+    if (L.action_type == ActionType::kAtomic) {
+      if (programs)
+        throw FileError(fmt::format("{}: learner {} has an atomic action, but the run uses action programs", file, l));
+      if (L.atomic < 0 || L.atomic >= env.action.n)
+        throw FileError(fmt::format("{}: learner {} has atomic action {}, outside {}'s {}", file, l, L.atomic,
+                                    config.env.id, env.action.describe()));
+    }
+  }
+}
+
+// Task ids in task scores and episode records index the config's tasks (a run without a curriculum
+// has task 0 only).
+void check_task_ids(const Graph& g, const RunConfig& config, const std::string& file) {
+  const std::size_t tasks = std::max<std::size_t>(1, config.curriculum.tasks.size());
+  for (TeamId t : g.team_ids()) {
+    const Team& T = g.team(t);
+    for (const TaskScore& s : T.task_scores)
+      if (s.task >= tasks)
+        throw FileError(fmt::format("{}: team {} has a task score of task {}, but the config has {} task(s)", file, t,
+                                    s.task, tasks));
+    for (const EpisodeRecord& e : T.episodes)
+      if (e.task >= tasks)
+        throw FileError(fmt::format("{}: team {} has an episode of task {}, but the config has {} task(s)", file, t,
+                                    e.task, tasks));
+  }
+}
+RunConfig embedded_config(const Field& doc) {
+  const Field t = doc.at("config_toml");
+  const std::string text = t.string();
+  if (text.empty()) throw FileError(fmt::format("{}: config_toml is empty; expected the run's config", doc.file));
+  if (text.size() > kMaxConfigBytes)
+    t.fail(fmt::format("holds {} bytes; expected a config of at most {} bytes", text.size(), kMaxConfigBytes));
+  try {
+    RunConfig c = parse_config(text, doc.file + " (config_toml)", ConfigOrigin::kRecorded);
+    check_env_params(c, doc.file + " (config_toml)");
+    return c;
+  } catch (const ConfigError& e) {
+    throw FileError(e.what());
+  }
+}
+
+// A run with action programs needs a register per action dimension (the first |A| registers are the
+// action): with fewer, playing the agent reads past its registers. make_variation_context refuses the
+// same config for training; here it is refused on load, for every command that plays a file.
+void check_action_registers(const RunConfig& c, const EnvInfo& env, const std::string& where) {
+  if (c.algorithm != Algorithm::kGp && c.action != ActionKind::kProgram) return;
+  const std::size_t outputs = env.action.kind == SpaceKind::kDiscrete ? 1 : env.action.dim;
+  if (c.evo.actProg_regs < outputs)
+    throw FileError(fmt::format("{} = {} is smaller than the action size of {} ({}, {} values); expected "
+                                "actProg_regs >= {} (an action program's first |A| registers are its action)",
+                                where, c.evo.actProg_regs, c.env.id, env.action.describe(), outputs, outputs));
+}
+
+// The largest uid of the population's teams and learners (0 for an empty one).
+std::uint64_t largest_uid(const Graph& g) {
+  std::uint64_t top = 0;
+  for (TeamId t : g.team_ids()) top = std::max(top, g.team(t).meta.uid);
+  for (LearnerId l : g.learner_ids()) top = std::max(top, g.learner(l).meta.uid);
+  return top;
+}
+
+// uid_counter is the last uid given out (Graph::next_uid returns ++uid_counter): at least every uid of
+// the population, or the next genome would repeat one, and below the top of its range, or it would
+// wrap to 0.
+std::uint64_t uid_counter_from(const Field& f, const Graph& g) {
+  const std::uint64_t counter = f.u64(), top = largest_uid(g);
+  const std::uint64_t hi = std::numeric_limits<std::uint64_t>::max() - 1;
+  if (counter < top || counter > hi)
+    f.out_of_range(fmt::format("an integer in [{}, {}] (the last uid given out: at least the largest uid of its "
+                               "population, {}, and below the top of the range)",
+                               top, hi, top));
+  return counter;
+}
+}  // namespace tpg::file_detail
+
+namespace tpg {
+
+Graph extract_agent(const Graph& g, TeamId root) {
+  std::vector<TeamId> teams;
+  std::vector<LearnerId> learners;
+  reachable(g, root, teams, learners);
+  Graph out;
+  out.set_gp(g.gp());
+  for (LearnerId l : learners) out.place_learner(l, g.learner(l));
+  for (TeamId t : teams) out.place_team(t, g.team(t));
+  out.rebuild_counts();
+  out.set_uid_counter(g.uid_counter());
+  return out;
+}
+
+void compile_all(Graph& g, const RunConfig& config, const EnvInfo& env) {
+  const std::uint32_t inputs = static_cast<std::uint32_t>(env.observation.dim);
+  const std::uint32_t outputs =
+      static_cast<std::uint32_t>(env.action.kind == SpaceKind::kDiscrete ? 1 : env.action.dim);
+  const std::uint32_t cells = config.memory.on() ? config.memory.columns * config.evo.prog_regs : 0;
+  const ProgramShape bid{inputs, config.evo.prog_regs, 1, config.registers, cells};
+  const ProgramShape act{inputs, config.evo.actProg_regs, outputs, config.registers, cells};
+  for (LearnerId l : g.learner_ids()) {
+    Learner& L = g.learner(l);
+    if (!L.bid.instructions.empty()) compile(L.bid, bid);
+    if (L.action_type == ActionType::kProgram) compile(L.action_program, act);
+  }
+}
+
+}  // namespace tpg
