@@ -1,6 +1,6 @@
 #pragma once
-// Checks shared by the tests of training options (step saving, progress elites): a walker's hull x
-// replayed from recorded actions, and the determinism every run must keep.
+// Checks shared by the tests of training: a walker's hull x replayed from recorded actions, and the
+// determinism every run must keep (the same files with 1 and 2 threads and across a resume).
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -36,36 +36,79 @@ inline std::vector<double> walker_hull_x(std::uint64_t seed, const std::vector<d
   return x;
 }
 
-/// Trains `cfg` with 1 and with 2 threads, and to generation 2 then resumed with 1 thread to its G:
-/// champion, checkpoint and log (timing aside) must be byte-identical. `more` sees the 1-thread run's
-/// folder before the folders are removed.
-inline void expect_thread_and_resume_identical(RunConfig cfg, const std::string& suite,
-                                               const std::function<void(const std::filesystem::path&)>& more = {}) {
-  namespace fs = std::filesystem;
-  const fs::path a = fresh_dir(suite, "thr1"), b = fresh_dir(suite, "thr2"), part = fresh_dir(suite, "part");
-  auto run_to_end = [](const RunConfig& c, const fs::path& dir, int threads) {
-    Trainer t(c, dir, threads);
-    t.run();
-  };
-  run_to_end(cfg, a, 1);
-  run_to_end(cfg, b, 2);
-  EXPECT_EQ(read_file(a / "champion.json"), read_file(b / "champion.json"));
-  EXPECT_EQ(read_file(a / "checkpoint.json"), read_file(b / "checkpoint.json"));
-  EXPECT_EQ(log_without_timing(a / "log.csv"), log_without_timing(b / "log.csv"));
-  EXPECT_EQ(read_file(a / "config.toml"), read_file(b / "config.toml"));
-  const std::uint32_t G = cfg.evo.G;
-  cfg.evo.G = 2;
-  run_to_end(cfg, part, 2);
+/// The files two runs that must be the same run wrote: champion, checkpoint and log (timing aside);
+/// with `top`, also top/agent_<k>.json for k = 1..top.
+inline void expect_same_run_files(const std::filesystem::path& a, const std::filesystem::path& b,
+                                  std::uint32_t top = 0) {
+  EXPECT_EQ(read_file(a / "champion.json"), read_file(b / "champion.json")) << b;
+  EXPECT_EQ(read_file(a / "checkpoint.json"), read_file(b / "checkpoint.json")) << b;
+  EXPECT_EQ(log_without_timing(a / "log.csv"), log_without_timing(b / "log.csv")) << b;
+  for (std::uint32_t k = 1; k <= top; ++k) {
+    const std::string agent = "agent_" + std::to_string(k) + ".json";
+    EXPECT_EQ(read_file(a / "top" / agent), read_file(b / "top" / agent)) << b << " top/" << agent;
+  }
+}
+
+/// Trains `cfg` to `stop` generations with `part_threads` threads in a fresh folder, resumes it with
+/// `resume_threads` threads to cfg's G, and compares its files with those of `whole`, the run
+/// uninterrupted. `on_resume` sees the resumed trainer before it runs.
+inline void expect_resume_identical(const RunConfig& cfg, const std::filesystem::path& whole, const std::string& suite,
+                                    std::uint32_t stop, int part_threads = 2, int resume_threads = 1,
+                                    const std::function<void(Trainer&)>& on_resume = {}) {
+  const std::filesystem::path part = fresh_dir(suite, "part");
   {
-    auto t = Trainer::resume(part, 1);
-    t->set_total_generations(G);
+    RunConfig c = cfg;
+    c.evo.G = stop;
+    Trainer t(c, part, part_threads);
+    t.run();
+  }
+  {
+    auto t = Trainer::resume(part, resume_threads);
+    EXPECT_EQ(t->generation(), stop);
+    if (on_resume) on_resume(*t);
+    t->set_total_generations(cfg.evo.G);
     t->run();
   }
-  EXPECT_EQ(read_file(a / "champion.json"), read_file(part / "champion.json"));
-  EXPECT_EQ(read_file(a / "checkpoint.json"), read_file(part / "checkpoint.json"));
-  EXPECT_EQ(log_without_timing(a / "log.csv"), log_without_timing(part / "log.csv"));
+  expect_same_run_files(whole, part);
+  std::filesystem::remove_all(part);
+}
+
+/// What expect_thread_and_resume_identical does besides its comparisons.
+struct RunIdentity {
+  /// Where the interrupted run stops: `stop`, or what stop_from reads from the 1-thread run's folder.
+  std::uint32_t stop = 2;
+  std::function<std::uint32_t(const std::filesystem::path&)> stop_from;
+  /// The 1-thread run's trainer once it has run, with its folder.
+  std::function<void(Trainer&, const std::filesystem::path&)> after_first;
+  std::function<void(Trainer&)> on_resume;
+  /// top/agent_1..top of the 1- and 2-thread runs are compared too.
+  std::uint32_t top = 0;
+};
+
+/// Trains `cfg` with 1 and with 2 threads, and to generation `opt.stop` with 2 threads then resumed
+/// with 1 to its G: champion, checkpoint and log (timing aside) must be byte-identical, and the
+/// config.toml of the 1- and 2-thread runs. `more` sees the 1-thread run's folder before the folders
+/// are removed.
+inline void expect_thread_and_resume_identical(RunConfig cfg, const std::string& suite,
+                                               const std::function<void(const std::filesystem::path&)>& more = {},
+                                               const RunIdentity& opt = {}) {
+  namespace fs = std::filesystem;
+  const fs::path a = fresh_dir(suite, "thr1"), b = fresh_dir(suite, "thr2");
+  {
+    Trainer t(cfg, a, 1);
+    t.run();
+    if (opt.after_first) opt.after_first(t, a);
+  }
+  {
+    Trainer t(cfg, b, 2);
+    t.run();
+  }
+  expect_same_run_files(a, b, opt.top);
+  EXPECT_EQ(read_file(a / "config.toml"), read_file(b / "config.toml"));
+  const std::uint32_t stop = opt.stop_from ? opt.stop_from(a) : opt.stop;
+  expect_resume_identical(cfg, a, suite, stop, 2, 1, opt.on_resume);
   if (more) more(a);
-  for (const fs::path& d : {a, b, part}) fs::remove_all(d);
+  for (const fs::path& d : {a, b}) fs::remove_all(d);
 }
 
 }  // namespace tpg::test

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "run_checks.hpp"
 #include "test_util.hpp"
 #include "tpg/analysis/log_table.hpp"
 #include "tpg/evolve/curriculum.hpp"
@@ -54,8 +55,9 @@ Population population(const std::vector<std::map<std::uint32_t, double>>& scores
 }
 
 std::string pendulum_curriculum(std::uint32_t G = 9) {
-  return std::string("algorithm = \"tpg\"\naction = \"program\"\nseed = 7\nframes = 40\ncheckpoint_every = 2\n"
-         "N = 12\nG = ") +
+  return std::string(
+             "algorithm = \"tpg\"\naction = \"program\"\nseed = 7\nframes = 40\ncheckpoint_every = 2\n"
+             "N = 12\nG = ") +
          std::to_string(G) +
          "\ne = 2\ntau = 2\nR = 3\nteam_maxInit = 2\nprog_maxInit = 8\nactProg_maxInit = 8\n"
          "[[tasks]]\nenv = \"Pendulum-v1\"\nenv_params = { g = 10.0 }\n"
@@ -101,10 +103,8 @@ TEST(Curriculum, NormalisedScoreHandlesEveryMaximum) {
 // d played window 5 only, with f = -1 -> 0.75: kMean 2.25, kZero 0.75.
 TEST(Curriculum, FitnessIsEquation43OverTheLastRWindows) {
   for (const CurriculumMissing missing : {CurriculumMissing::kMean, CurriculumMissing::kZero}) {
-    Population p = population({{{2, 100.0}, {3, 8.0}, {4, -2.0}, {5, -3.0}},
-                               {{3, 4.0}, {4, -6.0}, {5, 0.0}},
-                               {{5, -4.0}},
-                               {{5, -1.0}}});
+    Population p = population(
+        {{{2, 100.0}, {3, 8.0}, {4, -2.0}, {5, -3.0}}, {{3, 4.0}, {4, -6.0}, {5, 0.0}}, {{5, -4.0}}, {{5, -1.0}}});
     CurriculumConfig c;
     c.tasks.resize(2);
     c.R = 3;
@@ -238,64 +238,45 @@ TEST(Curriculum, ConfigKeysRoundTripAndRefusals) {
 TEST(Curriculum, TrainingIsIdenticalAcrossThreadsAndResumeMidWindow) {
   RunConfig cfg = parse(pendulum_curriculum());
   cfg.top_k = 7;
-  const fs::path a = test::fresh_dir("curriculum", "a"), b = test::fresh_dir("curriculum", "b"),
-                 c = test::fresh_dir("curriculum", "c");
-  {
-    Trainer t(cfg, a, 1);
-    t.run();
-  }
-  {
-    Trainer t(cfg, b, 2);
-    t.run();
-  }
-  {
-    RunConfig part = cfg;
-    part.evo.G = 5;  // generation 5 is the second of window 2 (tau = 2): a resume inside a window
-    Trainer t(part, c, 2);
-    t.run();
-  }
-  {
-    auto t = Trainer::resume(c, 1);
-    t->set_total_generations(cfg.evo.G);
-    t->run();
-  }
-  for (const fs::path& d : {b, c}) {
-    EXPECT_EQ(read_text(a / "checkpoint.json"), read_text(d / "checkpoint.json")) << d;
-    EXPECT_EQ(read_text(a / "champion.json"), read_text(d / "champion.json")) << d;
-    EXPECT_EQ(test::log_without_timing(a / "log.csv"), test::log_without_timing(d / "log.csv")) << d;
-  }
-  const LogTable log = read_log_csv(a / "log.csv");
-  EXPECT_EQ(log.schema, kCurriculumLogSchemaVersion);
-  ASSERT_EQ(log.rows.size(), 9u);
-  std::set<std::uint32_t> seen;
-  for (std::size_t g = 0; g < log.rows.size(); ++g) {
-    const auto window = static_cast<std::uint32_t>(log.number(g, "window"));
-    const auto task = static_cast<std::uint32_t>(log.number(g, "task"));
-    EXPECT_EQ(window, g / 2);
-    EXPECT_EQ(task, curriculum_task(cfg.seed, 3, window));
-    seen.insert(task);
-    // Every root plays: evaluated = the roots at the start of the generation (N = 12 in roots mode).
-    EXPECT_EQ(log.number(g, "evaluated"), 12.0) << g;
-    EXPECT_LT(log.number(g, "task_best"), 0.0) << "Pendulum returns are negative";
-    EXPECT_LE(log.number(g, "task_mean"), log.number(g, "task_best") + 1e-9);
-    // Eq. 4.3's fitness is at most the number of windows summed (each F <= 1).
-    EXPECT_LE(log.number(g, "fit_max"), std::min<double>(3, window + 1) + 1e-12);
-  }
-  EXPECT_EQ(seen.size(), 3u);
-  // top_k agents; the champion is agent 1 and names the tasks.
-  for (int i = 1; i <= 7; ++i) EXPECT_TRUE(fs::exists(a / "top" / ("agent_" + std::to_string(i) + ".json"))) << i;
-  EXPECT_FALSE(fs::exists(a / "top" / "agent_8.json"));
-  EXPECT_EQ(read_text(a / "champion.json"), read_text(a / "top" / "agent_1.json"));
-  const AgentFile f = read_agent_file(a / "champion.json");
-  EXPECT_EQ(f.config.curriculum, cfg.curriculum);
-  EXPECT_NE(read_text(a / "champion.json").find("\"tasks\": [\n  \"Pendulum-v1\""), std::string::npos);
-  // The checkpoint holds each root's windows (at most R, of the curriculum's tasks).
-  const CheckpointData ck = read_checkpoint(a / "checkpoint.json");
-  for (TeamId r : ck.graph.roots()) {
-    EXPECT_LE(ck.graph.team(r).task_scores.size(), 3u);
-    for (const TaskScore& s : ck.graph.team(r).task_scores) EXPECT_LT(s.task, 3u);
-  }
-  for (const fs::path& d : {a, b, c}) fs::remove_all(d);
+  test::RunIdentity opt;
+  opt.stop = 5;  // generation 5 is the second of window 2 (tau = 2): a resume inside a window
+  opt.top = 7;
+  test::expect_thread_and_resume_identical(
+      cfg, "curriculum",
+      [&](const fs::path& a) {
+        const LogTable log = read_log_csv(a / "log.csv");
+        EXPECT_EQ(log.schema, kCurriculumLogSchemaVersion);
+        ASSERT_EQ(log.rows.size(), 9u);
+        std::set<std::uint32_t> seen;
+        for (std::size_t g = 0; g < log.rows.size(); ++g) {
+          const auto window = static_cast<std::uint32_t>(log.number(g, "window"));
+          const auto task = static_cast<std::uint32_t>(log.number(g, "task"));
+          EXPECT_EQ(window, g / 2);
+          EXPECT_EQ(task, curriculum_task(cfg.seed, 3, window));
+          seen.insert(task);
+          // Every root plays: evaluated = the roots at the start of the generation (N = 12 in roots mode).
+          EXPECT_EQ(log.number(g, "evaluated"), 12.0) << g;
+          EXPECT_LT(log.number(g, "task_best"), 0.0) << "Pendulum returns are negative";
+          EXPECT_LE(log.number(g, "task_mean"), log.number(g, "task_best") + 1e-9);
+          // Eq. 4.3's fitness is at most the number of windows summed (each F <= 1).
+          EXPECT_LE(log.number(g, "fit_max"), std::min<double>(3, window + 1) + 1e-12);
+        }
+        EXPECT_EQ(seen.size(), 3u);
+        // top_k agents; the champion is agent 1 and names the tasks.
+        for (int i = 1; i <= 7; ++i) EXPECT_TRUE(fs::exists(a / "top" / ("agent_" + std::to_string(i) + ".json"))) << i;
+        EXPECT_FALSE(fs::exists(a / "top" / "agent_8.json"));
+        EXPECT_EQ(read_text(a / "champion.json"), read_text(a / "top" / "agent_1.json"));
+        const AgentFile f = read_agent_file(a / "champion.json");
+        EXPECT_EQ(f.config.curriculum, cfg.curriculum);
+        EXPECT_NE(read_text(a / "champion.json").find("\"tasks\": [\n  \"Pendulum-v1\""), std::string::npos);
+        // The checkpoint holds each root's windows (at most R, of the curriculum's tasks).
+        const CheckpointData ck = read_checkpoint(a / "checkpoint.json");
+        for (TeamId r : ck.graph.roots()) {
+          EXPECT_LE(ck.graph.team(r).task_scores.size(), 3u);
+          for (const TaskScore& s : ck.graph.team(r).task_scores) EXPECT_LT(s.task, 3u);
+        }
+      },
+      opt);
 }
 
 // A checkpoint whose task scores name a task the config does not have is refused.

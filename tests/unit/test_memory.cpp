@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "run_checks.hpp"
 #include "test_util.hpp"
 #include "tpg/core/interpreter.hpp"
 #include "tpg/core/memory.hpp"
@@ -162,7 +163,8 @@ TEST(IndexedMemory, SkipAndPeekMatchDrawing) {
         skipped.next_uint32();
       }
       const NumpyGenerator::Position start = skipped.position();
-      for (std::uint64_t k = 0; k < n; ++k) EXPECT_EQ(skipped.peek_uint32(start, k), drawn.next_uint32()) << n << " " << k;
+      for (std::uint64_t k = 0; k < n; ++k)
+        EXPECT_EQ(skipped.peek_uint32(start, k), drawn.next_uint32()) << n << " " << k;
       skipped.skip_uint32(n);
       EXPECT_EQ(skipped, drawn) << n << (buffered ? " buffered" : "");
       EXPECT_EQ(skipped.next_uint32(), drawn.next_uint32());
@@ -196,8 +198,8 @@ TEST(IndexedMemory, ReadsReachEveryCell) {
   }
   EXPECT_EQ(std::count(reached.begin(), reached.end(), true), static_cast<long>(L.cells()));
   // Variation draws src over the cells when the memory is on (CartPole: 4 inputs, 8 registers).
-  const RunConfig cfg = parse_config("env = \"CartPole-v1\"\naction = \"discrete\"\nops = \"memory\"\nmemory_scope = \"episode\"\n",
-                                     "t.toml");
+  const RunConfig cfg = parse_config(
+      "env = \"CartPole-v1\"\naction = \"discrete\"\nops = \"memory\"\nmemory_scope = \"episode\"\n", "t.toml");
   const VariationContext vc = make_variation_context(cfg, env_info(cfg.env));
   EXPECT_EQ(vc.bid_variation.src_range, 800u);
   EXPECT_EQ(vc.bid_shape.memory_cells, 800u);
@@ -255,15 +257,17 @@ TEST(IndexedMemory, ConfigKeysAndRefusals) {
   EXPECT_FALSE(off.memory.on());
   EXPECT_EQ(to_toml(off).find("memory_"), std::string::npos);
   const RunConfig on = parse_config(
-      "ops = \"memory\"\nmemory_scope = \"population\"\nmemory_chains = 4\nmemory_columns = 20\nprofile = \"thesis-text\"\n",
+      "ops = \"memory\"\nmemory_scope = \"population\"\nmemory_chains = 4\nmemory_columns = 20\nprofile = "
+      "\"thesis-text\"\n",
       "t.toml");
   EXPECT_EQ(on.memory.write, MemoryWrite::kColumn);  // the thesis: whole columns
   EXPECT_EQ(parse_config("ops = \"memory\"\nmemory_scope = \"agent\"\n", "t.toml").memory.write, MemoryWrite::kCell);
   EXPECT_EQ(parse_config(to_toml(on), "round.toml"), on);
   // A memory key set while the memory is off still round-trips (found by fuzz_config), and so does
   // distinct_actions set away from its profile default on a TPGr run.
-  for (const char* text : {"memory_beta = 0", "memory_chains = 3", "profile = \"thesis-text\"\nmemory_write = \"cell\"",
-                           "distinct_actions = \"kept\"", "profile = \"thesis-text\"\ndistinct_actions = \"initial\""}) {
+  for (const char* text :
+       {"memory_beta = 0", "memory_chains = 3", "profile = \"thesis-text\"\nmemory_write = \"cell\"",
+        "distinct_actions = \"kept\"", "profile = \"thesis-text\"\ndistinct_actions = \"initial\""}) {
     const RunConfig c = parse_config(text, "t.toml");
     EXPECT_EQ(parse_config(to_toml(c), "round.toml"), c) << text;
   }
@@ -302,11 +306,9 @@ std::string memory_run(const std::string& scope) {
 TEST(IndexedMemory, TrainingIsIdenticalAcrossThreadsAndResumeInEveryScope) {
   for (const std::string scope : {"population", "agent", "episode"}) {
     const RunConfig cfg = parse_config(memory_run(scope), "t.toml");
-    const fs::path a = test::fresh_dir("memory", scope + "_1"), b = test::fresh_dir("memory", scope + "_2"),
-                   c = test::fresh_dir("memory", scope + "_r");
-    {
-      Trainer t(cfg, a, 1);
-      t.run();
+    test::RunIdentity opt;
+    opt.stop = 4;
+    opt.after_first = [&](Trainer& t, const fs::path& a) {
       if (scope == "population") {
         ASSERT_EQ(t.memory_chains().size(), 3u);
         std::size_t nonzero = 0;
@@ -334,38 +336,20 @@ TEST(IndexedMemory, TrainingIsIdenticalAcrossThreadsAndResumeInEveryScope) {
         EXPECT_EQ(c2, t.memory_chains()[0]);
         EXPECT_EQ(v1.rng.next_uint64(), v2.rng.next_uint64());
       }
-    }
-    {
-      Trainer t(cfg, b, 2);
-      t.run();
-    }
-    {
-      RunConfig part = cfg;
-      part.evo.G = 4;
-      Trainer t(part, c, 2);
-      t.run();
-    }
-    {
-      auto t = Trainer::resume(c, 1);
-      t->set_total_generations(cfg.evo.G);
-      t->run();
-    }
-    for (const fs::path& d : {b, c}) {
-      EXPECT_EQ(read_text(a / "checkpoint.json"), read_text(d / "checkpoint.json")) << scope << " " << d;
-      EXPECT_EQ(read_text(a / "champion.json"), read_text(d / "champion.json")) << scope;
-      EXPECT_EQ(test::log_without_timing(a / "log.csv"), test::log_without_timing(d / "log.csv")) << scope;
-    }
-    const std::string ck = read_text(a / "checkpoint.json");
-    EXPECT_EQ(ck.find("\"memory_chains\"") != std::string::npos, scope == "population") << scope;
-    EXPECT_EQ(fs::exists(a / "memory.json"), scope == "population") << scope;
-    const std::string champ = read_text(a / "champion.json");
-    EXPECT_NE(champ.find("\"scope\": \"" + scope + "\""), std::string::npos) << scope;
-    // The champion file reloads and plays (from a cold memory).
-    const AgentFile f = read_agent_file(a / "champion.json");
-    EXPECT_EQ(f.config.memory, cfg.memory);
-    fs::remove_all(a);
-    fs::remove_all(b);
-    fs::remove_all(c);
+    };
+    test::expect_thread_and_resume_identical(
+        cfg, "memory_" + scope,
+        [&](const fs::path& a) {
+          const std::string ck = read_text(a / "checkpoint.json");
+          EXPECT_EQ(ck.find("\"memory_chains\"") != std::string::npos, scope == "population") << scope;
+          EXPECT_EQ(fs::exists(a / "memory.json"), scope == "population") << scope;
+          const std::string champ = read_text(a / "champion.json");
+          EXPECT_NE(champ.find("\"scope\": \"" + scope + "\""), std::string::npos) << scope;
+          // The champion file reloads and plays (from a cold memory).
+          const AgentFile f = read_agent_file(a / "champion.json");
+          EXPECT_EQ(f.config.memory, cfg.memory);
+        },
+        opt);
   }
 }
 

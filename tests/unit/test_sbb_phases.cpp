@@ -14,6 +14,7 @@
 #include <set>
 #include <sstream>
 
+#include "run_checks.hpp"
 #include "test_util.hpp"
 #include "tpg/envs/bipedal/bipedal_walker.hpp"
 #include "tpg/envs/periodic_inputs.hpp"
@@ -319,50 +320,24 @@ TEST(SbbPhases, StateAtHandOverEqualsTheReplayedChampionsState) {
 TEST(SbbPhases, SameFilesWithOneAndTwoThreadsAndAcrossAResumeInsideAPhase) {
   RunConfig cfg = parse_config(kTpgrSbb, "t.toml");
   cfg.evo.G = 24;
-  const fs::path a = test::fresh_dir("sbb", "thr1"), b = test::fresh_dir("sbb", "thr2"),
-                 c = test::fresh_dir("sbb", "resume");
-  {
-    Trainer t(cfg, a, 1);
-    t.run();
-  }
-  {
-    Trainer t(cfg, b, 2);
-    t.run();
-  }
-  EXPECT_EQ(read_file(a / "champion.json"), read_file(b / "champion.json"));
-  EXPECT_EQ(read_file(a / "checkpoint.json"), read_file(b / "checkpoint.json"));
-  EXPECT_EQ(log_without_timing(a / "log.csv"), log_without_timing(b / "log.csv"));
-  for (int k = 1; k <= 5; ++k)
-    EXPECT_EQ(read_file(a / "top" / ("agent_" + std::to_string(k) + ".json")),
-              read_file(b / "top" / ("agent_" + std::to_string(k) + ".json")));
+  test::RunIdentity opt;
+  opt.top = 5;
   // Stop inside a phase (a later one, whose SBBr agents start mid-episode), resume, finish.
-  const std::vector<Row> rows = read_log(a / "log.csv");
-  std::uint32_t stop = 0;
-  for (const Row& r : rows)
-    if (r.at("population") == "sbbr" && num(r, "phase") >= 2 && num(r, "phase_generation") >= 1) {
-      stop = static_cast<std::uint32_t>(num(r, "generation"));
-      break;
-    }
-  ASSERT_GT(stop, 0u) << "no second phase lasting two generations in this run";
-  {
-    RunConfig part = cfg;
-    part.evo.G = stop;
-    Trainer t(part, c, 2);
-    t.run();
-  }
-  {
-    auto t = Trainer::resume(c, 1);
-    EXPECT_TRUE(t->sbb_phase().active);
-    EXPECT_NE(t->sbb_phase().champion, kNoId);
-    t->set_total_generations(cfg.evo.G);
-    t->run();
-  }
-  EXPECT_EQ(read_file(a / "champion.json"), read_file(c / "champion.json"));
-  EXPECT_EQ(read_file(a / "checkpoint.json"), read_file(c / "checkpoint.json"));
-  EXPECT_EQ(log_without_timing(a / "log.csv"), log_without_timing(c / "log.csv"));
-  fs::remove_all(a);
-  fs::remove_all(b);
-  fs::remove_all(c);
+  opt.stop_from = [](const fs::path& a) {
+    std::uint32_t stop = 0;
+    for (const Row& r : read_log(a / "log.csv"))
+      if (r.at("population") == "sbbr" && num(r, "phase") >= 2 && num(r, "phase_generation") >= 1) {
+        stop = static_cast<std::uint32_t>(num(r, "generation"));
+        break;
+      }
+    EXPECT_GT(stop, 0u) << "no second phase lasting two generations in this run";
+    return stop;
+  };
+  opt.on_resume = [](Trainer& t) {
+    EXPECT_TRUE(t.sbb_phase().active);
+    EXPECT_NE(t.sbb_phase().champion, kNoId);
+  };
+  test::expect_thread_and_resume_identical(cfg, "sbb", {}, opt);
 }
 
 namespace {

@@ -63,10 +63,10 @@ std::vector<std::string> log_column(const fs::path& log, const std::string& name
 TEST(NoProgress, EndsEpisodesExactlyWhereTheRuleSaysAndKeepsTheirPrefix) {
   for (const char* periodic : {"none", "harness"}) {
     SCOPED_TRACE(periodic);
-    const RunConfig cfg = parse_config(std::string("env = \"BipedalWalker-v3\"\naction = \"program\"\nN = 40\n") +
-                                           "prog_maxInit = 24\nactProg_maxInit = 24\nperiodic_inputs = \"" + periodic +
-                                           "\"\n",
-                                       "t.toml");
+    const RunConfig cfg =
+        parse_config(std::string("env = \"BipedalWalker-v3\"\naction = \"program\"\nN = 40\n") +
+                         "prog_maxInit = 24\nactProg_maxInit = 24\nperiodic_inputs = \"" + periodic + "\"\n",
+                     "t.toml");
     const VariationContext v = make_variation_context(cfg, env_info(cfg.env));
     Graph g;
     initial_population(g, v, 11);
@@ -286,21 +286,7 @@ TEST(StepSaving, StepBudgetStopsAfterTheGenerationThatSpendsItAndResumes) {
     EXPECT_NE(read_file(dir / "config.toml").find("\nmax_env_steps = " + std::to_string(budget) + "\n"),
               std::string::npos);
     // Stopped after two generations and resumed: the same run.
-    if (rows == 4) {
-      RunConfig part = b;
-      part.evo.G = 2;
-      const fs::path p = test::fresh_dir("saving", "budget_part");
-      run_to_end(part, p, 2);
-      {
-        auto t = Trainer::resume(p, 1);
-        t->set_total_generations(50);
-        t->run();
-      }
-      EXPECT_EQ(read_file(dir / "champion.json"), read_file(p / "champion.json"));
-      EXPECT_EQ(read_file(dir / "checkpoint.json"), read_file(p / "checkpoint.json"));
-      EXPECT_EQ(test::log_without_timing(dir / "log.csv"), test::log_without_timing(p / "log.csv"));
-      fs::remove_all(p);
-    }
+    if (rows == 4) test::expect_resume_identical(b, dir, "saving", 2);
     fs::remove_all(dir);
   }
   // Without a budget the checkpoint has no env_steps (other runs keep their files).
@@ -339,7 +325,8 @@ TEST(StepSaving, SharedEpisodesChangeNothingButTheSteps) {
       return rows;
     };
     EXPECT_EQ(rows_without_steps(a / "log.csv"), rows_without_steps(b / "log.csv")) << text;
-    const std::vector<std::string> sa = log_column(a / "log.csv", "env_steps"), sb = log_column(b / "log.csv", "env_steps");
+    const std::vector<std::string> sa = log_column(a / "log.csv", "env_steps"),
+                                   sb = log_column(b / "log.csv", "env_steps");
     ASSERT_EQ(sa.size(), sb.size());
     ASSERT_GE(sa.size(), all.evo.G);
     std::uint64_t ta = 0, tb = 0;
@@ -473,8 +460,8 @@ TEST(Restarts, AStuckPopulationIsReplacedAndOthersAreNotTouched) {
     while (tb.env_steps() < budgeted.saving.max_env_steps) {
       const std::uint64_t before = tb.env_steps();
       const GenerationStats st = tb.run_generation();
-      const bool room = budgeted.saving.max_env_steps > tb.env_steps() &&
-                        budgeted.saving.max_env_steps - tb.env_steps() >= 3000;
+      const bool room =
+          budgeted.saving.max_env_steps > tb.env_steps() && budgeted.saving.max_env_steps - tb.env_steps() >= 3000;
       if (st.restarted) ++n;
       if (!room) {
         EXPECT_FALSE(st.restarted) << "restart with " << before << " + " << st.env_steps << " steps spent";

@@ -113,21 +113,11 @@ TEST(Trainer, SameResultsWithOneAndTwoThreads) {
 TEST(Trainer, ResumeContinuesByteIdentically) {
   for (const char* text : {kCartPoleTpgd, kPendulumTpgr}) {
     RunConfig cfg = small_config(text);
-    const fs::path whole = fresh_dir("whole"), part = fresh_dir("part");
+    const fs::path whole = fresh_dir("whole");
     run_to_end(cfg, whole, 2);
-    cfg.evo.G = 4;  // stop early (like an interrupted run), then resume to G = 6
-    run_to_end(cfg, part, 1);
-    {
-      auto t = Trainer::resume(part, 2);
-      EXPECT_EQ(t->generation(), 4u);
-      t->set_total_generations(6);
-      t->run();
-    }
-    EXPECT_EQ(read_file(whole / "champion.json"), read_file(part / "champion.json"));
-    EXPECT_EQ(read_file(whole / "checkpoint.json"), read_file(part / "checkpoint.json"));
-    EXPECT_EQ(log_without_timing(whole / "log.csv"), log_without_timing(part / "log.csv"));
+    // Stopped early (like an interrupted run) with 1 thread, then resumed with 2 to G = 6.
+    test::expect_resume_identical(cfg, whole, "trainer", 4, 1, 2);
     fs::remove_all(whole);
-    fs::remove_all(part);
   }
 }
 
