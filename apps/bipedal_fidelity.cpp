@@ -167,9 +167,12 @@ int cmd_bipedal_champions(const BipedalFidelityArgs& args) {
       for (const tpg::BipedalTraceEpisode& e : traces.episodes)
         if (e.run == name && e.seed == s) orig3 += fmt::format(" {:>7.1f}", e.episode_return);
     }
-    const double orig = a.at("mean_return_seeds_0_99").at("original").get<double>();
-    // The original's SD is not recorded: the combined standard error is taken as sqrt(2) x the port's.
-    const double tol = std::max({10.0, 0.1 * std::fabs(orig), 2.0 * std::sqrt(2.0) * se});
+    const nlohmann::json& means = a.at("mean_return_seeds_0_99");
+    const double orig = means.at("original").get<double>();
+    // The combined standard error: with the original's (`original_se`) where the index records it,
+    // otherwise sqrt(2) x the port's.
+    const double orig_se = means.contains("original_se") ? means.at("original_se").get<double>() : se;
+    const double tol = std::max({10.0, 0.1 * std::fabs(orig), 2.0 * std::sqrt(se * se + orig_se * orig_se)});
     const bool ok = std::fabs(sum.mean - orig) <= tol;
     within += ok;
     ++count;

@@ -18,8 +18,9 @@ struct NamedValue {
   std::string_view key, name;
   double code;
 };
-constexpr std::array<NamedValue, 2> kNamedValues{
-    {{"physics", "2.3", kBipedalPhysics23}, {"physics", "2.4.1", kBipedalPhysics241}}};
+constexpr std::array<NamedValue, 3> kNamedValues{{{"physics", "2.3", kBipedalPhysics23},
+                                                  {"physics", "2.4.1", kBipedalPhysics241},
+                                                  {"physics", "2.3.10", kBipedalPhysics2310}}};
 
 struct Entry {
   const char* id;
@@ -176,7 +177,7 @@ std::string named_env_param_choices(std::string_view key) {
 
 void fill_env_param_defaults(EnvSpec& spec, bool legacy) {
   if (spec.id == BipedalWalker::kId || spec.id == BipedalWalkerHardcore::kId)
-    spec.params.try_emplace("physics", legacy ? kBipedalPhysics241 : kBipedalPhysics23);
+    spec.params.try_emplace("physics", legacy ? kBipedalPhysics241 : kBipedalPhysics2310);
 }
 
 std::string env_param_text(const std::string& key, double value) {

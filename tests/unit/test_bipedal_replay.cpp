@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -119,19 +120,25 @@ const BipedalTraces& champion_traces() {
   return t;
 }
 
+// Four main-job champions' episodes in the original (seeds 0, 1, 2; issue 33), first 300 steps.
+const BipedalTraces& main_job_traces() {
+  static const BipedalTraces t = read_bipedal_traces(std::string(TPG_TEST_DATA_DIR) + "/bipedal/main_job_replay.json");
+  return t;
+}
+
 struct DriftSummary {
-  std::vector<std::uint32_t> first_1cm, first_10cm;
+  std::vector<std::uint32_t> first_1cm, first_10cm, first_divergence;
   double mean_1cm = 0, mean_10cm = 0;
 };
 
-DriftSummary replay_all(double physics) {
+DriftSummary replay_all(double physics, const BipedalTraces& t = champion_traces()) {
   DriftSummary s;
-  const BipedalTraces& t = champion_traces();
   for (const BipedalTraceEpisode& e : t.episodes) {
     const BipedalReplayDrift d = replay_open_loop(t, e, {{"physics", physics}});
     const std::uint32_t a = d.first_1cm ? d.first_1cm : d.steps + 1, b = d.first_10cm ? d.first_10cm : d.steps + 1;
     s.first_1cm.push_back(a);
     s.first_10cm.push_back(b);
+    s.first_divergence.push_back(d.first_divergence);
     s.mean_1cm += static_cast<double>(a) / t.episodes.size();
     s.mean_10cm += static_cast<double>(b) / t.episodes.size();
     std::printf("[bipedal] replay physics %g %s seed %llu: 1 cm at %u, 10 cm at %u, first divergence %u (%s %+.4f)\n",
@@ -168,7 +175,7 @@ TEST(BipedalReplay, OpenLoopDriftUnder241IsPinned) {
   EXPECT_EQ(s.first_10cm, first_10cm);
 }
 
-// Physics "2.3" (the default): pinned as bounds, so it cannot get worse. Measured: mean first step off
+// Physics "2.3" (the default before "2.3.10"): pinned as bounds, so it cannot get worse. Measured: mean first step off
 // by 1 cm 22.8 (2.4.1: 12.2), by 10 cm 59.0 (37.3); no episode diverges at step 1 any more (first
 // pose difference above 1e-3 at steps 2..24, mean 11.5; 2.4.1: all at step 1), and the joint angles there are
 // within 0.11 rad of the recording (2.4.1: up to 1.62, the knees at step 1).
@@ -189,6 +196,70 @@ TEST(BipedalReplay, OpenLoopDriftUnder23IsPinned) {
               mean_div, worst_joint);
   EXPECT_GE(mean_div, 11.5);
   EXPECT_LE(worst_joint, 0.11);
+}
+
+// Physics "2.3.10" (the default; docs/fidelity.md, mechanism 4: 2.3's end of the position iterations
+// on top of "2.3"): pinned as bounds. Measured: mean first step off by 1 cm 31.7 ("2.3": 22.8), by
+// 10 cm 66.5 (59.0) on these 300-step episodes; still no episode diverges at step 1.
+TEST(BipedalReplay, OpenLoopDriftUnder2310IsPinned) {
+  const DriftSummary s = replay_all(kBipedalPhysics2310);
+  EXPECT_GE(s.mean_1cm, 31.5);
+  EXPECT_GE(s.mean_10cm, 66.0);
+  for (std::uint32_t d : s.first_divergence) EXPECT_GE(d, 2u);
+}
+
+// The four main-job champions of issue 33 (trained under "2.3"). Under "2.3" the first pose
+// difference above 1e-3 comes at step 8 (main_seed1: the knee that overshot its upper limit in the air
+// is put back to exactly upper + b2_angularSlop = -0.0651 in the original, short of it by 2.4.1's test
+// in ours), 21-28 (main_seed2, a knee at rest at lower - slop) and 15 (main_seed15, the same); "2.3"
+// is frozen, so these are exact. Under "2.3.10" those come at the next mechanism (main_seed1: the
+// landing at step 32; main_seed2: 44-56; main_seed15: 32-52), pinned as bounds so they cannot get
+// worse. main_seed12 still parts at step 3 (a knee 0.0014 rad off, no limit near: not mechanism 4).
+TEST(BipedalReplay, MainJobChampionsFirstDivergencesArePinned) {
+  const BipedalTraces& t = main_job_traces();
+  ASSERT_EQ(t.episodes.size(), 12u);
+  const DriftSummary v23 = replay_all(kBipedalPhysics23, t);
+  EXPECT_EQ(v23.first_divergence, (std::vector<std::uint32_t>{8, 8, 8, 21, 28, 28, 3, 3, 3, 15, 15, 15}));
+  EXPECT_EQ(v23.first_1cm, (std::vector<std::uint32_t>{49, 37, 38, 81, 57, 37, 42, 43, 43, 45, 45, 48}));
+  const DriftSummary v2310 = replay_all(kBipedalPhysics2310, t);
+  const std::vector<std::uint32_t> divergence{32, 37, 36, 56, 44, 47, 3, 3, 3, 52, 50, 32};
+  const std::vector<std::uint32_t> off_1cm{49, 37, 38, 83, 71, 83, 45, 48, 46, 53, 52, 47};
+  for (std::size_t i = 0; i < t.episodes.size(); ++i) {
+    EXPECT_GE(v2310.first_divergence[i], divergence[i]) << t.episodes[i].run << " seed " << t.episodes[i].seed;
+    EXPECT_GE(v2310.first_1cm[i], off_1cm[i]) << t.episodes[i].run << " seed " << t.episodes[i].seed;
+  }
+}
+
+// Mechanism 4 itself: main_seed1's knee 0 overshoots its upper limit (-0.1) in the air at step 7 and
+// at step 8 the original puts it at exactly upper + b2_angularSlop; "2.3.10" does too, "2.3" stops
+// short (2.4.1's test: within 2 b2_angularSlop).
+TEST(BipedalReplay, KneeAtItsLimitComesToRestAtTheSlopAsIn23) {
+  const BipedalTraces& t = main_job_traces();
+  const BipedalTraceEpisode& e = t.episodes.front();
+  ASSERT_EQ(e.run, "main_seed1");
+  const std::size_t knee0 = static_cast<std::size_t>(
+      std::find(t.internal_names.begin(), t.internal_names.end(), "knee0_angle") - t.internal_names.begin());
+  ASSERT_LT(knee0, t.internal_names.size());
+  const float recorded = e.internals[7 * t.internal_names.size() + knee0];  // after step 8
+  const double slop = 2.0 / 180.0 * 3.14159265359;  // Box2D's b2_angularSlop
+  EXPECT_NEAR(recorded, -0.1 + slop, 1e-6);
+  for (const double physics : {kBipedalPhysics23, kBipedalPhysics2310}) {
+    BipedalWalker env({{"physics", physics}});
+    std::vector<double> obs(24);
+    env.reset(e.seed, obs);
+    for (std::size_t k = 0; k < 8; ++k) {
+      std::array<double, 4> act{};
+      for (std::size_t i = 0; i < 4; ++i) act[i] = static_cast<double>(e.commands[k][i]) / 80.0;
+      Action a;
+      a.continuous = std::span<const double>(act.data(), 4);
+      env.step(a, obs);
+    }
+    const double knee = env.joint_state(1)[0];
+    if (physics == kBipedalPhysics2310)
+      EXPECT_NEAR(knee, recorded, 1e-5);
+    else
+      EXPECT_GT(std::fabs(knee - recorded), 4e-4) << "2.3 is frozen: it stops short of the slop";
+  }
 }
 
 // Champion files written before the physics parameter existed (no `physics` in their config) load as

@@ -562,8 +562,9 @@ TEST(BipedalWalker, InfoTimeLimitsAndParams) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("hardcore"), std::string::npos);
   }
-  // physics: "2.3" (code 23, the default) or "2.4.1" (code 241); nothing else.
-  EXPECT_EQ(normal.physics(), tpg::BipedalPhysics::k23);
+  // physics: "2.3.10" (code 2310, the default), "2.3" (code 23) or "2.4.1" (code 241); nothing else.
+  EXPECT_EQ(normal.physics(), tpg::BipedalPhysics::k2310);
+  EXPECT_EQ(tpg::BipedalWalker({{"physics", tpg::kBipedalPhysics2310}}).physics(), tpg::BipedalPhysics::k2310);
   EXPECT_EQ(tpg::BipedalWalker({{"physics", tpg::kBipedalPhysics241}}).physics(), tpg::BipedalPhysics::k241);
   EXPECT_EQ(tpg::BipedalWalkerHardcore({{"physics", tpg::kBipedalPhysics23}}).physics(), tpg::BipedalPhysics::k23);
   EXPECT_THROW(tpg::BipedalWalker({{"physics", 2.4}}), std::invalid_argument);

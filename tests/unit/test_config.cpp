@@ -646,12 +646,14 @@ TEST(Config, VizdoomQuickConfigsDifferFromTable51OnlyInScale) {
   EXPECT_EQ(tpg::to_toml(off), tpg::to_toml(quick));
 }
 
-// BipedalWalker's `physics` takes a name: a user's config without it gets "2.3" (written out, so
+// BipedalWalker's `physics` takes a name: a user's config without it gets "2.3.10" (written out, so
 // champion files record it); a config recorded in a file written before the key existed gets
 // "2.4.1"; the value round-trips as a string.
 TEST(Config, BipedalPhysicsIsANamedEnvParameter) {
   const std::string walker = "env = \"BipedalWalker-v3\"\n";
-  EXPECT_EQ(parse(walker).env.params.at("physics"), tpg::kBipedalPhysics23);
+  EXPECT_EQ(parse(walker).env.params.at("physics"), tpg::kBipedalPhysics2310);
+  EXPECT_NE(tpg::to_toml(parse(walker)).find("physics = \"2.3.10\""), std::string::npos);
+  EXPECT_EQ(parse(walker + "[env_params]\nphysics = \"2.3\"\n").env.params.at("physics"), tpg::kBipedalPhysics23);
   EXPECT_EQ(parse_config(walker, "f.json (config_toml)", tpg::ConfigOrigin::kRecorded).env.params.at("physics"),
             tpg::kBipedalPhysics241);
   const RunConfig c = parse(walker + "[env_params]\nphysics = \"2.4.1\"\n");

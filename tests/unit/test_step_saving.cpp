@@ -122,7 +122,9 @@ TEST(NoProgress, EndsEpisodesExactlyWhereTheRuleSaysAndKeepsTheirPrefix) {
 
 TEST(NoProgress, OffMeansTheWholeEpisodeAndCountsFromTheHandOver) {
   const RunConfig cfg =
-      parse_config("env = \"BipedalWalker-v3\"\naction = \"program\"\nN = 6\nregisters = \"decision\"\n", "t.toml");
+      parse_config("env = \"BipedalWalker-v3\"\naction = \"program\"\nN = 6\nregisters = \"decision\"\n"
+                   "[env_params]\nphysics = \"2.3\"\n",  // an agent of this population that walks 120 steps there
+                   "t.toml");
   const VariationContext v = make_variation_context(cfg, env_info(cfg.env));
   Graph g;
   initial_population(g, v, 3);

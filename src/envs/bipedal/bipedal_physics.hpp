@@ -5,8 +5,8 @@
 // * WalkerPhysics, one env step's physics for either profile (bipedal_physics.cpp). Profile "2.4.1"
 //   is that step alone, plain Box2D 2.4.1 (Debian's libbox2d), with the joints' limits enabled at
 //   creation;
-// * Physics23, what profile "2.3" adds around b2World::Step so that the walker behaves like pybox2d
-//   2.3.10's Box2D 2.3, the original's (bipedal_physics_2_3.cpp).
+// * Physics23, what profiles "2.3" and "2.3.10" add around b2World::Step so that the walker behaves
+//   like pybox2d 2.3.10's Box2D 2.3, the original's (bipedal_physics_2_3.cpp).
 // Section numbers refer to the bipedal-walker.md spec.
 
 #include <box2d/box2d.h>
@@ -61,7 +61,7 @@ struct WalkerParts {
 
 /// Physics "2.3": the mechanisms by which Box2D 2.3 differs from 2.4.1 where the walker lives,
 /// emulated in our own code around b2World::Step (docs/fidelity.md, mechanisms 1 and 2; 3 is
-/// presolve_edge_manifold_23). Allocates nothing per step: its buffers are reserved at construction.
+/// presolve_edge_manifold_23; "2.3.10" adds 4, continue_positions_23). Allocates nothing per step: its buffers are reserved at construction.
 class Physics23 {
  public:
   Physics23();
@@ -70,6 +70,11 @@ class Physics23 {
   void attach(const WalkerParts& parts);
   /// Sets the joints' limits by 2.3's rule and puts the walker's contacts in 2.3's order.
   void before_step();
+  /// Physics "2.3.10" (docs/fidelity.md, mechanism 4): after b2World::Step, goes on with the step's
+  /// position iterations, at most `more` of them, where 2.4.1 stopped them by its test of when they
+  /// are done and 2.3's stricter test would not have. Before after_step: the island is rebuilt from
+  /// the contact lists in the order the step saw them.
+  void continue_positions_23(int more);
   /// Puts back the contact list nodes that before_step moved.
   void after_step();
 
@@ -83,10 +88,43 @@ class Physics23 {
     b2Body* other;
   };
 
+  /// One body of the island in the position iterations: Box2D's b2Position plus what the
+  /// constraints read of the body (zero masses for static bodies).
+  struct IslandBody {
+    b2Body* body;
+    b2Vec2 c;
+    float a;
+    float inv_mass, inv_i;
+    b2Vec2 local_center;
+  };
+  /// A contact's b2ContactPositionConstraint.
+  struct PositionContact {
+    std::array<b2Vec2, b2_maxManifoldPoints> local_points;
+    b2Vec2 local_normal, local_point;
+    std::size_t a, b;  ///< island body indices
+    float radius_a, radius_b;
+    b2Manifold::Type type;
+    int point_count;
+  };
+
+  /// Which version's test of a solved joint limit solve_joint_position applies.
+  enum class Version : std::uint8_t { k23, k241 };
+
   void apply_limit_rule();
   void order_contacts();
+  void build_island();
+  std::size_t island_index(b2Body* body);
+  bool solve_contact_positions();
+  bool solve_joint_position(std::size_t j, Version v);
+  bool solve_positions_once(Version v);
 
   WalkerParts parts_;
+  std::array<float, 5> inv_mass_{}, inv_i_{};  ///< the walker bodies', as b2Body::ResetMassData computes them
+  std::vector<IslandBody> island_bodies_, island_saved_;
+  std::vector<PositionContact> island_contacts_;
+  std::vector<std::size_t> island_joints_;  ///< indices into parts_.joints, in island order
+  std::vector<b2Body*> island_stack_;
+  std::vector<b2Contact*> island_seen_;
   std::array<float, 4> lower_limit_{}, upper_limit_{};
   std::array<LimitState, 4> limit_state_{};
   std::vector<EdgeRecord> edge_records_;
@@ -95,7 +133,8 @@ class Physics23 {
 };
 
 /// One env step's physics (section 6): wakes the walker, then b2World::Step(1/50, 180, 60), with
-/// profile "2.3"'s hooks before and after it.
+/// profile "2.3"'s hooks before and after it, and under "2.3.10" Physics23::continue_positions_23
+/// after it.
 class WalkerPhysics {
  public:
   explicit WalkerPhysics(BipedalPhysics profile) : profile_(profile) {}
@@ -103,6 +142,8 @@ class WalkerPhysics {
   /// Whether the joints are created with Box2D's own limits enabled ("2.4.1"); under "2.3" the limits
   /// are decided before each step.
   bool native_limits() const { return profile_ == BipedalPhysics::k241; }
+  /// Whether Box2D 2.3's edge-polygon manifolds replace 2.4.1's (every profile but "2.4.1").
+  bool manifolds_23() const { return profile_ != BipedalPhysics::k241; }
   /// After the walker is built in a fresh world (every reset).
   void attach(const WalkerParts& parts);
   void step(b2World& world);

@@ -179,6 +179,12 @@ Physics23::Physics23() {
   edge_records_.reserve(256);  // no allocation per step
   order_nodes_.reserve(64);
   order_items_.reserve(64);
+  island_bodies_.reserve(64);
+  island_saved_.reserve(64);
+  island_contacts_.reserve(64);
+  island_joints_.reserve(8);
+  island_stack_.reserve(64);
+  island_seen_.reserve(64);
 }
 
 void Physics23::attach(const WalkerParts& parts) {
@@ -188,6 +194,30 @@ void Physics23::attach(const WalkerParts& parts) {
     upper_limit_[j] = parts.joints[j]->GetUpperLimit();
   }
   limit_state_.fill(LimitState::kInactive);
+  // The inverse mass and rotational inertia the solver uses (b2Body's m_invMass, m_invI, which the
+  // API does not give), by b2Body::ResetMassData's own operations.
+  for (std::size_t i = 0; i < 5; ++i) {
+    float mass = 0, inertia = 0;
+    b2Vec2 center(0, 0);
+    for (const b2Fixture* f = parts.bodies[i]->GetFixtureList(); f; f = f->GetNext()) {
+      if (f->GetDensity() == 0.0f) continue;
+      b2MassData md;
+      f->GetMassData(&md);
+      mass += md.mass;
+      center += md.mass * md.center;
+      inertia += md.I;
+    }
+    inv_mass_[i] = 0;
+    inv_i_[i] = 0;
+    if (mass > 0.0f) {
+      inv_mass_[i] = 1.0f / mass;
+      center *= inv_mass_[i];
+    }
+    if (inertia > 0.0f && !parts.bodies[i]->IsFixedRotation()) {
+      inertia -= mass * b2Dot(center, center);
+      inv_i_[i] = 1.0f / inertia;
+    }
+  }
 }
 
 void Physics23::before_step() {
@@ -273,6 +303,261 @@ void Physics23::order_contacts() {
       order_nodes_[k]->other = order_items_[k].other;
     }
   }
+}
+
+/// The body's index in the island being built, adding it (with its position and masses) if new.
+std::size_t Physics23::island_index(b2Body* body) {
+  for (std::size_t i = 0; i < island_bodies_.size(); ++i)
+    if (island_bodies_[i].body == body) return i;
+  float inv_mass = 0, inv_i = 0;
+  for (std::size_t i = 0; i < 5; ++i)
+    if (parts_.bodies[i] == body) {
+      inv_mass = inv_mass_[i];
+      inv_i = inv_i_[i];
+    }
+  island_bodies_.push_back({body, body->GetWorldCenter(), body->GetAngle(), inv_mass, inv_i, body->GetLocalCenter()});
+  return island_bodies_.size() - 1;
+}
+
+/// The island the step solved, as b2World::Solve builds it: a depth-first search from the first awake
+/// dynamic body of the world's body list through each body's contact list (touching, enabled,
+/// non-sensor contacts) and joint list, in their order, not through static bodies. The contacts
+/// become b2ContactPositionConstraints (from their manifolds, which PreSolve made 2.3's).
+void Physics23::build_island() {
+  island_bodies_.clear();
+  island_contacts_.clear();
+  island_joints_.clear();
+  island_stack_.clear();
+  island_seen_.clear();
+  b2Body* seed = nullptr;
+  for (b2Body* b = parts_.bodies[0]->GetWorld()->GetBodyList(); b && !seed; b = b->GetNext())
+    if (b->GetType() != b2_staticBody && b->IsAwake() && b->IsEnabled()) seed = b;
+  if (!seed) return;
+  island_index(seed);
+  island_stack_.push_back(seed);
+  std::array<bool, 4> joint_seen{};
+  while (!island_stack_.empty()) {
+    b2Body* b = island_stack_.back();
+    island_stack_.pop_back();
+    if (b->GetType() == b2_staticBody) continue;
+    for (b2ContactEdge* ce = b->GetContactList(); ce; ce = ce->next) {
+      b2Contact* c = ce->contact;
+      if (std::find(island_seen_.begin(), island_seen_.end(), c) != island_seen_.end()) continue;
+      if (!c->IsEnabled() || !c->IsTouching()) continue;
+      if (c->GetFixtureA()->IsSensor() || c->GetFixtureB()->IsSensor()) continue;
+      island_seen_.push_back(c);
+      const std::size_t known = island_bodies_.size();
+      const b2Manifold* m = c->GetManifold();
+      PositionContact pc{};
+      for (int k = 0; k < m->pointCount; ++k) pc.local_points[static_cast<std::size_t>(k)] = m->points[k].localPoint;
+      pc.local_normal = m->localNormal;
+      pc.local_point = m->localPoint;
+      pc.a = island_index(c->GetFixtureA()->GetBody());
+      pc.b = island_index(c->GetFixtureB()->GetBody());
+      pc.radius_a = c->GetFixtureA()->GetShape()->m_radius;
+      pc.radius_b = c->GetFixtureB()->GetShape()->m_radius;
+      pc.type = m->type;
+      pc.point_count = m->pointCount;
+      island_contacts_.push_back(pc);
+      if (island_bodies_.size() > known) island_stack_.push_back(ce->other);
+    }
+    for (b2JointEdge* je = b->GetJointList(); je; je = je->next) {
+      std::size_t j = 0;
+      while (j < 4 && parts_.joints[j] != je->joint) ++j;
+      if (j == 4 || joint_seen[j]) continue;
+      joint_seen[j] = true;
+      island_joints_.push_back(j);
+      const std::size_t known = island_bodies_.size();
+      island_index(je->other);
+      if (island_bodies_.size() > known) island_stack_.push_back(je->other);
+    }
+  }
+}
+
+/// One of b2Island::Solve's position iterations: the contacts, then each joint, by version v's test.
+bool Physics23::solve_positions_once(Version v) {
+  const bool contacts_ok = solve_contact_positions();
+  bool joints_ok = true;
+  for (std::size_t j : island_joints_) {
+    const bool ok = solve_joint_position(j, v);
+    joints_ok = joints_ok && ok;
+  }
+  return contacts_ok && joints_ok;
+}
+
+/// Physics "2.3.10", the end of the position iterations (docs/fidelity.md, mechanism 4). Box2D stops a
+/// step's position iterations (60 here) once every contact and joint reports itself solved. A
+/// revolute joint at a limit is solved in 2.3 once its angle is within b2_angularSlop of the limit
+/// (where the limit's correction puts it), in 2.4.1 once the correction left after the slop is
+/// within b2_angularSlop, so up to 2 b2_angularSlop past the limit; 2.3 goes on iterating where 2.4.1
+/// stops (the recorded knees come to rest exactly at lower - b2_angularSlop, ours short of it). The
+/// formulas of an iteration are the same in both (b2ContactSolver::SolvePositionConstraints;
+/// b2RevoluteJoint::SolvePositionConstraints but for the test), so where 2.4.1 stopped by its test,
+/// the state is 2.3's at that iteration, and 2.3's further iterations can be run here: when one more
+/// iteration would find the island solved by 2.4.1's test (it stopped early, rather than running out
+/// of iterations) but not by 2.3's, the iterations go on by 2.3's test, at most `more` of them, and
+/// the bodies are moved to the result. The velocities are not changed, as in Box2D. Not the same as
+/// 2.3: how many iterations 2.4.1 did is not known (so 2.3's cap of 60 in all is `more`, an upper
+/// bound), and the step has already moved the fixtures in the broad phase and run its continuous
+/// collision from the positions before these iterations, where 2.3 did both after them.
+void Physics23::continue_positions_23(int more) {
+  build_island();
+  if (island_bodies_.empty()) return;
+  // Whether 2.4.1's test and 2.3's would find the island solved now, without moving anything.
+  island_saved_.assign(island_bodies_.begin(), island_bodies_.end());
+  const bool solved_241 = solve_positions_once(Version::k241);
+  std::copy(island_saved_.begin(), island_saved_.end(), island_bodies_.begin());
+  const bool solved_23 = solve_positions_once(Version::k23);
+  std::copy(island_saved_.begin(), island_saved_.end(), island_bodies_.begin());
+  if (solved_23 || !solved_241) return;
+  for (int i = 0; i < more; ++i)
+    if (solve_positions_once(Version::k23)) break;
+  for (const IslandBody& ib : island_bodies_) {
+    if (ib.body->GetType() == b2_staticBody) continue;
+    const b2Rot q(ib.a);
+    ib.body->SetTransform(ib.c - b2Mul(q, ib.local_center), ib.a);
+  }
+}
+
+/// b2ContactSolver::SolvePositionConstraints (Box2D 2.3 and 2.4.1 alike), with
+/// b2PositionSolverManifold::Initialize inline.
+bool Physics23::solve_contact_positions() {
+  float min_separation = 0.0f;
+  for (const PositionContact& pc : island_contacts_) {
+    IslandBody& A = island_bodies_[pc.a];
+    IslandBody& B = island_bodies_[pc.b];
+    const float mA = A.inv_mass, iA = A.inv_i, mB = B.inv_mass, iB = B.inv_i;
+    b2Vec2 cA = A.c, cB = B.c;
+    float aA = A.a, aB = B.a;
+    for (int j = 0; j < pc.point_count; ++j) {
+      b2Transform xfA, xfB;
+      xfA.q.Set(aA);
+      xfB.q.Set(aB);
+      xfA.p = cA - b2Mul(xfA.q, A.local_center);
+      xfB.p = cB - b2Mul(xfB.q, B.local_center);
+      b2Vec2 normal, point;
+      float separation = 0;
+      const b2Vec2 local = pc.local_points[static_cast<std::size_t>(j)];
+      switch (pc.type) {
+        case b2Manifold::e_circles: {
+          const b2Vec2 pointA = b2Mul(xfA, pc.local_point);
+          const b2Vec2 pointB = b2Mul(xfB, local);
+          normal = pointB - pointA;
+          normal.Normalize();
+          point = 0.5f * (pointA + pointB);
+          separation = b2Dot(pointB - pointA, normal) - pc.radius_a - pc.radius_b;
+          break;
+        }
+        case b2Manifold::e_faceA: {
+          normal = b2Mul(xfA.q, pc.local_normal);
+          const b2Vec2 plane = b2Mul(xfA, pc.local_point);
+          const b2Vec2 clip = b2Mul(xfB, local);
+          separation = b2Dot(clip - plane, normal) - pc.radius_a - pc.radius_b;
+          point = clip;
+          break;
+        }
+        case b2Manifold::e_faceB: {
+          normal = b2Mul(xfB.q, pc.local_normal);
+          const b2Vec2 plane = b2Mul(xfB, pc.local_point);
+          const b2Vec2 clip = b2Mul(xfA, local);
+          separation = b2Dot(clip - plane, normal) - pc.radius_a - pc.radius_b;
+          point = clip;
+          normal = -normal;
+          break;
+        }
+      }
+      const b2Vec2 rA = point - cA;
+      const b2Vec2 rB = point - cB;
+      min_separation = b2Min(min_separation, separation);
+      const float C = b2Clamp(b2_baumgarte * (separation + b2_linearSlop), -b2_maxLinearCorrection, 0.0f);
+      const float rnA = b2Cross(rA, normal);
+      const float rnB = b2Cross(rB, normal);
+      const float K = mA + mB + iA * rnA * rnA + iB * rnB * rnB;
+      const float impulse = K > 0.0f ? -C / K : 0.0f;
+      const b2Vec2 P = impulse * normal;
+      cA -= mA * P;
+      aA -= iA * b2Cross(rA, P);
+      cB += mB * P;
+      aB += iB * b2Cross(rB, P);
+    }
+    A.c = cA;
+    A.a = aA;
+    B.c = cB;
+    B.a = aB;
+  }
+  return min_separation >= -3.0f * b2_linearSlop;
+}
+
+/// b2RevoluteJoint::SolvePositionConstraints: the limit, then the point constraint. Version k23 is
+/// Box2D 2.3's (the limit in the state decided at the step's start, solved within b2_angularSlop of
+/// the limit); k241 is 2.4.1's, on the limits the joint has in this step (apply_limit_rule).
+bool Physics23::solve_joint_position(std::size_t j, Version v) {
+  b2RevoluteJoint* joint = parts_.joints[j];
+  IslandBody& A = island_bodies_[island_index(joint->GetBodyA())];
+  IslandBody& B = island_bodies_[island_index(joint->GetBodyB())];
+  b2Vec2 cA = A.c, cB = B.c;
+  float aA = A.a, aB = B.a;
+  const float mA = A.inv_mass, mB = B.inv_mass, iA = A.inv_i, iB = B.inv_i;
+  float angular_error = 0.0f, position_error = 0.0f;
+  const bool fixed_rotation = iA + iB == 0.0f;
+  float axial_mass = iA + iB;  // 2.3's m_motorMass, 2.4.1's m_axialMass
+  if (axial_mass > 0.0f) axial_mass = 1.0f / axial_mass;
+  const float angle = aB - aA - joint->GetReferenceAngle();
+  if (v == Version::k241 && joint->IsLimitEnabled() && !fixed_rotation) {
+    const float lo = joint->GetLowerLimit(), hi = joint->GetUpperLimit();
+    float C = 0.0f;
+    if (b2Abs(hi - lo) < 2.0f * b2_angularSlop)
+      C = b2Clamp(angle - lo, -b2_maxAngularCorrection, b2_maxAngularCorrection);
+    else if (angle <= lo)
+      C = b2Clamp(angle - lo + b2_angularSlop, -b2_maxAngularCorrection, 0.0f);
+    else if (angle >= hi)
+      C = b2Clamp(angle - hi - b2_angularSlop, 0.0f, b2_maxAngularCorrection);
+    const float limit_impulse = -axial_mass * C;
+    aA -= iA * limit_impulse;
+    aB += iB * limit_impulse;
+    angular_error = b2Abs(C);
+  } else if (v == Version::k23 && limit_state_[j] != LimitState::kInactive && !fixed_rotation) {
+    float limit_impulse = 0.0f;
+    if (limit_state_[j] == LimitState::kEqual) {
+      const float C = b2Clamp(angle - lower_limit_[j], -b2_maxAngularCorrection, b2_maxAngularCorrection);
+      limit_impulse = -axial_mass * C;
+      angular_error = b2Abs(C);
+    } else if (limit_state_[j] == LimitState::kAtLower) {
+      float C = angle - lower_limit_[j];
+      angular_error = -C;
+      C = b2Clamp(C + b2_angularSlop, -b2_maxAngularCorrection, 0.0f);
+      limit_impulse = -axial_mass * C;
+    } else {
+      float C = angle - upper_limit_[j];
+      angular_error = C;
+      C = b2Clamp(C - b2_angularSlop, 0.0f, b2_maxAngularCorrection);
+      limit_impulse = -axial_mass * C;
+    }
+    aA -= iA * limit_impulse;
+    aB += iB * limit_impulse;
+  }
+  {
+    const b2Rot qA(aA), qB(aB);
+    const b2Vec2 rA = b2Mul(qA, joint->GetLocalAnchorA() - A.local_center);
+    const b2Vec2 rB = b2Mul(qB, joint->GetLocalAnchorB() - B.local_center);
+    const b2Vec2 C = cB + rB - cA - rA;
+    position_error = C.Length();
+    b2Mat22 K;
+    K.ex.x = mA + mB + iA * rA.y * rA.y + iB * rB.y * rB.y;
+    K.ex.y = -iA * rA.x * rA.y - iB * rB.x * rB.y;
+    K.ey.x = K.ex.y;
+    K.ey.y = mA + mB + iA * rA.x * rA.x + iB * rB.x * rB.x;
+    const b2Vec2 impulse = -K.Solve(C);
+    cA -= mA * impulse;
+    aA -= iA * b2Cross(rA, impulse);
+    cB += mB * impulse;
+    aB += iB * b2Cross(rB, impulse);
+  }
+  A.c = cA;
+  A.a = aA;
+  B.c = cB;
+  B.a = aB;
+  return position_error <= b2_linearSlop && angular_error <= b2_angularSlop;
 }
 
 /// Puts back what order_contacts moved. The moved nodes' contacts survive the step (see above),

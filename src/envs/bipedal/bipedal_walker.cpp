@@ -412,9 +412,11 @@ BipedalWalkerBase::BipedalWalkerBase(const char* id, bool hardcore, std::uint32_
       physics_ = BipedalPhysics::k23;
     else if (it->second == kBipedalPhysics241)
       physics_ = BipedalPhysics::k241;
+    else if (it->second == kBipedalPhysics2310)
+      physics_ = BipedalPhysics::k2310;
     else
       throw std::invalid_argument(std::string(id) +
-                                  ": parameter 'physics' is \"2.3\" or \"2.4.1\" (codes 23, 241), not " +
+                                  ": parameter 'physics' is \"2.3\", \"2.3.10\" or \"2.4.1\" (codes 23, 2310, 241), not " +
                                   std::to_string(it->second));
   }
   impl_ = std::make_unique<Impl>(physics_);
@@ -449,7 +451,7 @@ void BipedalWalkerBase::reset(std::uint64_t seed, std::span<double> obs) {
   m.obstacles.clear();
   m.world = std::make_unique<b2World>(b2Vec2(0.0f, -10.0f));  // fresh world (section 11.1)
   m.contacts = bipedal_detail::ContactDetector{};
-  m.contacts.edge_manifold_23 = physics_ == BipedalPhysics::k23;
+  m.contacts.edge_manifold_23 = m.physics.manifolds_23();
   m.world->SetContactListener(&m.contacts);
   m.has_prev_shaping = false;
   m.prev_shaping = 0.0;

@@ -93,9 +93,11 @@ struct BipedalScene {
 /// pybox2d's Box2D 2.3 (the original's) differs where the walker lives; k241 is plain 2.4.1, the
 /// port before issue 12, bit for bit. In EnvSpec::params the value is the code below; configs,
 /// champion files and the command line write the name ("2.3", "2.4.1"; tpg/envs/registry.hpp).
-enum class BipedalPhysics : std::uint8_t { k23, k241 };
+/// k2310 is k23 with Box2D 2.3's position iterations as well (docs/fidelity.md, mechanism 4).
+enum class BipedalPhysics : std::uint8_t { k23, k241, k2310 };
 inline constexpr double kBipedalPhysics23 = 23;
 inline constexpr double kBipedalPhysics241 = 241;
+inline constexpr double kBipedalPhysics2310 = 2310;
 
 /// The environment, normal or hardcore terrain. Use it through the two registered types below.
 class BipedalWalkerBase {
@@ -162,7 +164,7 @@ class BipedalWalkerBase {
   struct Impl;
   EnvInfo info_;
   bool hardcore_ = false;
-  BipedalPhysics physics_ = BipedalPhysics::k23;
+  BipedalPhysics physics_ = BipedalPhysics::k2310;
   std::uint32_t elapsed_ = 0;
   std::unique_ptr<Impl> impl_;
 };
