@@ -17,6 +17,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "tpg/envs/bipedal/bipedal_gait.hpp"
 #include "tpg/eval/episode.hpp"
 #include "tpg/eval/summary.hpp"
 
@@ -24,15 +25,18 @@ namespace tpg_app {
 namespace {
 
 // The returns and lengths of `episodes` episodes of the agent on `env`, seeds seed..seed+episodes-1.
+// On a BipedalWalker, `gaits` (if given) receives each episode's gait figures, measured by replaying
+// its recorded actions (tpg/envs/bipedal/bipedal_gait.hpp); not with `backend`.
 void play_episodes(const tpg::AgentFile& f, const tpg::EnvSpec& env, std::uint32_t episodes, std::uint64_t seed,
                    tpg::EvalMemory& memory, std::vector<double>& returns, std::vector<std::uint32_t>& lengths,
-                   tpg::EvaluationBackend* backend) {
+                   tpg::EvaluationBackend* backend, std::vector<tpg::BipedalGait>* gaits = nullptr) {
   if (backend) {  // one batch: the same episodes (cold memory keyed by seed), played where the backend plays
     tpg::AgentFile task = f;
     task.config.env = env;
     returns = tpg::evaluate_returns(task, tpg::SeedRange{seed, episodes}, *backend, &lengths);
     return;
   }
+  const bool gait = gaits && tpg::has_bipedal_gait(env.id);
   const tpg::Policy p = tpg::agent_policy(f.graph, f.root, f.config);
   auto runner = tpg::make_runner(env);
   std::vector<double> cells;
@@ -41,11 +45,18 @@ void play_episodes(const tpg::AgentFile& f, const tpg::EnvSpec& env, std::uint32
     job.env = env;
     job.seed = seed + k;
     job.max_steps = f.config.frames;
+    job.record_actions = gait;
     tpg::MemoryView view;
     const tpg::EvalResult r = runner->run(p, job, memory.cold(job.seed, cells, view));
     returns.push_back(r.episode_return);
     lengths.push_back(r.length);
+    if (gait) gaits->push_back(tpg::bipedal_gait(env, job.seed, r.actions));
   }
+}
+
+nlohmann::json gait_json(const tpg::BipedalGait& g) {
+  return {{"hull_height", g.hull_height}, {"hull_angle", g.hull_angle}, {"shin_flat", g.shin_flat},
+          {"shin_ground", g.shin_ground}, {"fell", g.fell},             {"distance", g.distance}};
 }
 
 }  // namespace
@@ -105,16 +116,46 @@ std::string env_text(const tpg::EnvSpec& e) {
   return params.empty() ? e.id : fmt::format("{} ({})", e.id, params);
 }
 
-void print_summary(const std::vector<double>& returns, const std::vector<std::uint32_t>& lengths, bool json) {
+tpg::BipedalGait mean_gait(const std::vector<tpg::BipedalGait>& gaits) {
+  tpg::BipedalGait m;
+  for (const tpg::BipedalGait& g : gaits) {
+    const double w = 1.0 / static_cast<double>(gaits.size());
+    m.steps += g.steps;
+    m.hull_height += w * g.hull_height;
+    m.hull_angle += w * g.hull_angle;
+    for (std::size_t k = 0; k < 2; ++k) {
+      m.shin_flat[k] += w * g.shin_flat[k];
+      m.shin_ground[k] += w * g.shin_ground[k];
+    }
+    m.distance += w * g.distance;
+  }
+  return m;
+}
+
+void print_summary(const std::vector<double>& returns, const std::vector<std::uint32_t>& lengths, bool json,
+                   const std::vector<tpg::BipedalGait>& gaits) {
   const tpg::ReturnSummary s = tpg::summarize(returns);
+  const auto falls = std::count_if(gaits.begin(), gaits.end(), [](const tpg::BipedalGait& g) { return g.fell; });
   if (json) {
     nlohmann::json j = {{"returns", returns}, {"lengths", lengths}, {"mean", s.mean}, {"std", s.std},
                         {"median", s.median}, {"min", s.min},       {"max", s.max}};
+    if (!gaits.empty()) {
+      nlohmann::json per = nlohmann::json::array();
+      for (const tpg::BipedalGait& g : gaits) per.push_back(gait_json(g));
+      j["gait"] = per;
+      nlohmann::json mean = gait_json(mean_gait(gaits));
+      mean.erase("fell");
+      mean["falls"] = falls;
+      j["gait_mean"] = mean;
+    }
     std::cout << j.dump() << "\n";
     return;
   }
   fmt::print("episodes {}\nmean     {:.4f}\nmedian   {:.4f}\nsd       {:.4f}\nmin      {:.4f}\nmax      {:.4f}\n",
              returns.size(), s.mean, s.median, s.std, s.min, s.max);
+  if (!gaits.empty())
+    fmt::print("gait     {}; falls {} of {} (means over the episodes)\n", tpg::gait_text(mean_gait(gaits)), falls,
+               gaits.size());
 }
 
 int play_agent(const tpg::AgentFile& f, std::uint32_t episodes, std::uint64_t seed, bool json,
@@ -136,8 +177,9 @@ int play_agent(const tpg::AgentFile& f, std::uint32_t episodes, std::uint64_t se
   if (!f.config.curriculum.on()) {
     std::vector<double> returns;
     std::vector<std::uint32_t> lengths;
-    play_episodes(f, f.config.env, episodes, seed, memory, returns, lengths, backend);
-    print_summary(returns, lengths, json);
+    std::vector<tpg::BipedalGait> gaits;
+    play_episodes(f, f.config.env, episodes, seed, memory, returns, lengths, backend, &gaits);
+    print_summary(returns, lengths, json, gaits);
     return 0;
   }
   // A multi-task agent (thesis 4.3) plays every task of its curriculum on the same seeds.

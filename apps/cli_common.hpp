@@ -10,6 +10,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "tpg/envs/bipedal/bipedal_gait.hpp"
 #include "tpg/envs/registry.hpp"
 #include "tpg/eval/backend.hpp"
 #include "tpg/io/files.hpp"
@@ -38,8 +39,11 @@ constexpr std::uint64_t kU32Max = std::numeric_limits<std::uint32_t>::max();
 /// An environment as a user reads it: "Pendulum-v1 (g=2)".
 std::string env_text(const tpg::EnvSpec& e);
 
-/// Prints the summary of episode returns (mean, median, sd, min, max), or one JSON object with `json`.
-void print_summary(const std::vector<double>& returns, const std::vector<std::uint32_t>& lengths, bool json);
+/// Prints the summary of episode returns (mean, median, sd, min, max), or one JSON object with `json`;
+/// with `gaits` (one per episode, BipedalWalker), also the gait figures: per episode and their means
+/// (`gait`, `gait_mean` in JSON), or their means as one line.
+void print_summary(const std::vector<double>& returns, const std::vector<std::uint32_t>& lengths, bool json,
+                   const std::vector<tpg::BipedalGait>& gaits = {});
 
 /// Plays `episodes` episodes of the agent on seeds seed..seed+episodes-1 (every task of a curriculum
 /// agent) and prints their summary; `memory_file`: start every episode from chain 0 of this snapshot.

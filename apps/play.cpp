@@ -19,6 +19,7 @@
 #include "tpg/eval/episode.hpp"
 #include "tpg/eval/summary.hpp"
 #include "tpg/io/files.hpp"
+#include "tpg/envs/bipedal/bipedal_gait.hpp"
 #include "tpg/render/bipedal_render.hpp"
 #include "tpg/render/vizdoom_render.hpp"
 #include "tpg/rng/streams.hpp"
@@ -56,13 +57,19 @@ int play_builtin(const tpg::EnvSpec& spec, std::uint32_t episodes, std::uint64_t
   std::vector<double> obs(info.observation.dim), act(info.action.dim);
   std::vector<double> returns;
   std::vector<std::uint32_t> lengths;
+  // On a walker, the gait of each episode from its actions replayed (bipedal_gait.hpp).
+  const bool gait = tpg::has_bipedal_gait(spec.id);
+  std::vector<tpg::BipedalGait> gaits;
+  std::vector<double> actions;
   for (std::uint32_t k = 0; k < episodes; ++k) {
     auto policy = make_policy(seed + k);
     env->reset(seed + k, obs);
+    actions.clear();
     double ret = 0;
     std::uint32_t len = 0;
     for (;;) {
       const tpg::Action a = policy(info, obs, act, len);
+      if (gait) actions.insert(actions.end(), a.continuous.begin(), a.continuous.end());
       const tpg::StepResult s = env->step(a, obs);
       ret += s.reward;
       ++len;
@@ -70,9 +77,19 @@ int play_builtin(const tpg::EnvSpec& spec, std::uint32_t episodes, std::uint64_t
     }
     returns.push_back(ret);
     lengths.push_back(len);
+    if (gait) gaits.push_back(tpg::bipedal_gait(spec, seed + k, actions));
   }
-  print_summary(returns, lengths, json);
+  print_summary(returns, lengths, json, gaits);
   return 0;
+}
+
+// The strip's caption: the return and the gait figures (bipedal_gait.hpp).
+std::vector<std::string> strip_caption(double episode_return, const tpg::BipedalGait& g) {
+  return {fmt::format("return {:.1f} in {} steps{}; {:.1f} m; hull {:.2f} above the terrain, |angle| {:.2f} rad",
+                      episode_return, g.steps, g.fell ? ", fell" : "", g.distance, g.hull_height, g.hull_angle),
+          fmt::format("shins within {:.0f} deg of horizontal {:.0f} % / {:.0f} % of steps, on the ground {:.0f} % / {:.0f} %",
+                      tpg::kShinFlatDegrees, 100 * g.shin_flat[0], 100 * g.shin_flat[1], 100 * g.shin_ground[0],
+                      100 * g.shin_ground[1])};
 }
 
 // play_builtin's loop on a BipedalWalker stepped directly, drawing every frame (after reset and after
@@ -93,13 +110,17 @@ int play_rendered(const tpg::EnvSpec& spec, std::uint32_t episodes, std::uint64_
   std::vector<double> obs(info.observation.dim), act(info.action.dim);
   std::vector<double> returns;
   std::vector<std::uint32_t> lengths;
+  std::vector<tpg::BipedalGait> gaits;
   for (std::uint32_t k = 0; k < episodes; ++k) {
     auto policy = make_policy(seed + k);
     env.reset(seed + k, obs);
     const std::string ep_dir =
         episodes == 1 ? dir : (std::filesystem::path(dir) / fmt::format("episode_{}", seed + k)).string();
     tpg::BipedalEpisodeRecorder rec(ep_dir, env);
-    rec.record(env.scene());
+    tpg::BipedalGaitMeter gait;
+    tpg::BipedalScene scene = env.scene();
+    rec.record(scene);
+    gait.reset(env, scene.ground_contact);
     double ret = 0;
     std::uint32_t len = 0;
     while (len < cap) {
@@ -107,15 +128,19 @@ int play_rendered(const tpg::EnvSpec& spec, std::uint32_t episodes, std::uint64_
       const tpg::StepResult s = env.step(a, obs);
       ret += s.reward;
       ++len;
-      rec.record(env.scene());
+      scene = env.scene();
+      rec.record(scene);
+      gait.step(env, scene.ground_contact);
       if (s.terminated || s.truncated) break;
     }
+    rec.set_caption(strip_caption(ret, gait.result()));
     rec.finish();
     fmt::print(stderr, "rendered {} frames into {}\n", rec.frames(), ep_dir);
     returns.push_back(ret);
     lengths.push_back(len);
+    gaits.push_back(gait.result());
   }
-  print_summary(returns, lengths, json);
+  print_summary(returns, lengths, json, gaits);
   return 0;
 }
 
@@ -128,16 +153,26 @@ const tpg::BipedalWalkerBase& walker_of(const E& env) {
     return env;
 }
 
-// Draws a BipedalWalker episode (after reset and after every step) into `dir`.
+// Draws a BipedalWalker episode (after reset and after every step) into `dir`, and measures its gait
+// for the strip's caption.
 class BipedalFrames {
  public:
   explicit BipedalFrames(std::string dir) : dir_(std::move(dir)) {}
   template <class E>
   void operator()(const E& env) {
-    if (!rec_) rec_ = std::make_unique<tpg::BipedalEpisodeRecorder>(dir_, walker_of(env));
-    rec_->record(walker_of(env).scene());
+    const tpg::BipedalWalkerBase& w = walker_of(env);
+    const tpg::BipedalScene scene = w.scene();
+    if (!rec_) {
+      rec_ = std::make_unique<tpg::BipedalEpisodeRecorder>(dir_, w);
+      gait_.reset(w, scene.ground_contact);
+    } else {
+      gait_.step(w, scene.ground_contact);
+    }
+    rec_->record(scene);
   }
-  void finish() {
+  tpg::BipedalGait gait() const { return gait_.result(); }
+  void finish(double episode_return) {
+    rec_->set_caption(strip_caption(episode_return, gait_.result()));
     rec_->finish();
     fmt::print(stderr, "rendered {} frames into {}\n", rec_->frames(), dir_);
   }
@@ -145,6 +180,7 @@ class BipedalFrames {
  private:
   std::string dir_;
   std::unique_ptr<tpg::BipedalEpisodeRecorder> rec_;
+  tpg::BipedalGaitMeter gait_;
 };
 
 // A champion's episodes, played by run_episode itself (so the rendered episode is the one `tpg eval`
@@ -158,6 +194,7 @@ int render_champion(E env, const tpg::AgentFile& f, std::uint32_t episodes, std:
   std::vector<double> obs(env.info().observation.dim);
   std::vector<double> returns;
   std::vector<std::uint32_t> lengths;
+  std::vector<tpg::BipedalGait> gaits;
   for (std::uint32_t k = 0; k < episodes; ++k) {
     tpg::EvalJob job;
     job.env = f.config.env;
@@ -166,11 +203,12 @@ int render_champion(E env, const tpg::AgentFile& f, std::uint32_t episodes, std:
     auto frames = make_frames(seed + k);
     tpg::NullTracer tracer;
     const tpg::EvalResult r = tpg::run_episode(env, p, ctx, obs, job, tracer, std::ref(frames));
-    frames.finish();
+    frames.finish(r.episode_return);
     returns.push_back(r.episode_return);
     lengths.push_back(r.length);
+    if constexpr (requires { frames.gait(); }) gaits.push_back(frames.gait());
   }
-  print_summary(returns, lengths, json);
+  print_summary(returns, lengths, json, gaits);
   return 0;
 }
 
@@ -217,7 +255,7 @@ class VizdoomFrames {
     r.rgb(rgb_.data());
     rec_->record(rgb_.data());
   }
-  void finish() {
+  void finish(double /*episode_return*/ = 0.0) {
     if (!rec_) return;
     rec_->finish();
     fmt::print(stderr, "rendered {} frames into {}\n", rec_->frames(), dir_);

@@ -281,7 +281,8 @@ void BipedalRenderer::frame(const BipedalScene& scene, const std::string& png_pa
   if (!png_path.empty()) check_png(cairo_surface_write_to_png(m.surface, png_path.c_str()), png_path);
 }
 
-void BipedalRenderer::write_strip(const std::string& png_path, std::uint32_t every) const {
+void BipedalRenderer::write_strip(const std::string& png_path, std::uint32_t every,
+                                  const std::vector<std::string>& caption) const {
   const Impl& m = *impl_;
   if (m.poses.empty()) throw std::logic_error("write_strip before any frame");
   double lo = m.poses.front()[0].x, hi = lo;
@@ -324,6 +325,14 @@ void BipedalRenderer::write_strip(const std::string& png_path, std::uint32_t eve
     draw_walker(cr, v, m.shapes, m.poses[picks[j]]);
     cairo_pop_group_to_source(cr);
     cairo_paint_with_alpha(cr, 0.2 + 0.8 * t * t);
+  }
+  // The caption, dark on the sky (cairo's toy text API: whatever sans font fontconfig finds).
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, 11.0);
+  cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+  for (std::size_t i = 0; i < caption.size(); ++i) {
+    cairo_move_to(cr, 6.0, 14.0 + 13.0 * static_cast<double>(i));
+    cairo_show_text(cr, caption[i].c_str());
   }
   cairo_destroy(cr);
   const cairo_status_t st = cairo_surface_write_to_png(s, png_path.c_str());
@@ -437,7 +446,7 @@ void BipedalEpisodeRecorder::finish() {
   finished_ = true;
   if (gif_) gif_->close();
   if (renderer_.frames() > 0)
-    renderer_.write_strip((std::filesystem::path(dir_) / "strip.png").string(), opt_.strip_every);
+    renderer_.write_strip((std::filesystem::path(dir_) / "strip.png").string(), opt_.strip_every, caption_);
 }
 
 }  // namespace tpg

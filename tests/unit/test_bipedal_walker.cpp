@@ -568,7 +568,8 @@ TEST(BipedalWalker, InfoTimeLimitsAndParams) {
   EXPECT_EQ(tpg::BipedalWalker({{"physics", tpg::kBipedalPhysics241}}).physics(), tpg::BipedalPhysics::k241);
   EXPECT_EQ(tpg::BipedalWalkerHardcore({{"physics", tpg::kBipedalPhysics23}}).physics(), tpg::BipedalPhysics::k23);
   EXPECT_THROW(tpg::BipedalWalker({{"physics", 2.4}}), std::invalid_argument);
-  // Truncation at the time limit (zero action: the walker stands or kneels, never terminates early).
+  // Truncation at the time limit, if the episode gets there (zero torque: the walker collapses, and its hull
+  // touches the ground after about 115 steps, BipedalGait.ZeroTorqueCollapsesIntoAFall).
   tpg::BipedalWalker w;
   std::vector<double> obs(24);
   w.reset(3, obs);

@@ -46,8 +46,10 @@ class BipedalRenderer {
   /// Frames drawn so far.
   std::uint32_t frames() const;
   /// Writes the overlay of the walk: the terrain once over the walked range and the walker every
-  /// `every` frames (0: chosen from the walked distance), older poses fainter, the last one opaque.
-  void write_strip(const std::string& png_path, std::uint32_t every = 0) const;
+  /// `every` frames (0: chosen from the walked distance), older poses fainter, the last one opaque;
+  /// `caption` lines (the episode's gait figures, say) in its top-left corner.
+  void write_strip(const std::string& png_path, std::uint32_t every = 0,
+                   const std::vector<std::string>& caption = {}) const;
 
  private:
   struct Impl;
@@ -90,6 +92,8 @@ class BipedalEpisodeRecorder {
                          BipedalRenderOptions opt = {});
   ~BipedalEpisodeRecorder();
   void record(const BipedalScene& scene);
+  /// Lines printed in the strip's corner (set before finish()).
+  void set_caption(std::vector<std::string> lines) { caption_ = std::move(lines); }
   void finish();
   std::uint32_t frames() const { return renderer_.frames(); }
 
@@ -98,6 +102,7 @@ class BipedalEpisodeRecorder {
   BipedalRenderOptions opt_;
   BipedalRenderer renderer_;
   std::unique_ptr<GifWriter> gif_;
+  std::vector<std::string> caption_;
   bool finished_ = false;
 };
 

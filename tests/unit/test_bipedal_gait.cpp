@@ -1,0 +1,146 @@
+// Gait figures of BipedalWalker episodes (tpg/envs/bipedal/bipedal_gait.hpp; issue 33, item 3): what
+// they say of known walkers, that the replay of recorded actions measures what was played, and that
+// `tpg eval --json` reports them per episode.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "test_util.hpp"
+#include "tpg/envs/bipedal/bipedal_gait.hpp"
+#include "tpg/envs/bipedal/heuristic.hpp"
+#include "tpg/envs/registry.hpp"
+#include "tpg/eval/episode.hpp"
+#include "tpg/eval/summary.hpp"
+#include "tpg/io/files.hpp"
+
+namespace {
+
+using tpg::BipedalGait;
+
+const std::string kAgents = std::string(TPG_TEST_DATA_DIR) + "/bipedal/main_job_agents/";
+
+// The agent's episode on `seed` under `physics`, and its gait from the replayed actions.
+BipedalGait agent_gait(const std::string& file, std::uint64_t seed, double physics, double* episode_return = nullptr) {
+  tpg::AgentFile f = tpg::read_agent_file(kAgents + file);
+  f.config.env.params["physics"] = physics;
+  const tpg::Policy p = tpg::agent_policy(f.graph, f.root, f.config);
+  auto runner = tpg::make_runner(f.config.env);
+  tpg::EvalJob job;
+  job.env = f.config.env;
+  job.seed = seed;
+  job.max_steps = f.config.frames;
+  job.record_actions = true;
+  const tpg::EvalResult r = runner->run(p, job);
+  if (episode_return) *episode_return = r.episode_return;
+  const BipedalGait g = tpg::bipedal_gait(f.config.env, seed, r.actions);
+  EXPECT_EQ(g.steps, r.length) << file << " seed " << seed;
+  return g;
+}
+
+}  // namespace
+
+// Zero torque: the walker collapses, and its hull touches the ground within a few seconds (a fall,
+// under every physics), about 2.4 m on, its shins on the ground most of the time.
+TEST(BipedalGait, ZeroTorqueCollapsesIntoAFall) {
+  const std::vector<double> actions(4 * 1600, 0.0);
+  const BipedalGait g = tpg::bipedal_gait({"BipedalWalker-v3", {}}, 3, actions);
+  EXPECT_TRUE(g.fell);
+  EXPECT_GT(g.steps, 50u);
+  EXPECT_LT(g.steps, 200u);
+  EXPECT_GT(g.distance, 1.0);
+  EXPECT_LT(g.distance, 4.0);
+  EXPECT_GT(g.shin_ground[0], 0.5);
+  EXPECT_GT(g.shin_ground[1], 0.5);
+}
+
+// The replay of the recorded actions measures what a meter beside the live episode measures.
+TEST(BipedalGait, ReplayMeasuresThePlayedEpisode) {
+  tpg::BipedalWalker env;
+  std::vector<double> obs(24);
+  env.reset(7, obs);
+  tpg::BipedalHeuristic heuristic;
+  tpg::BipedalGaitMeter live;
+  live.reset(env, tpg::BipedalGaitMeter::contacts_of(obs));
+  std::vector<double> actions;
+  for (int t = 0; t < 1600; ++t) {
+    const std::array<double, 4> a = heuristic(obs);
+    actions.insert(actions.end(), a.begin(), a.end());
+    tpg::Action act;
+    act.continuous = std::span<const double>(a.data(), 4);
+    const tpg::StepResult s = env.step(act, obs);
+    live.step(env, tpg::BipedalGaitMeter::contacts_of(obs));
+    if (s.terminated || s.truncated) break;
+  }
+  const BipedalGait a = live.result(), b = tpg::bipedal_gait({"BipedalWalker-v3", {}}, 7, actions);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.hull_height, b.hull_height);
+  EXPECT_EQ(a.hull_angle, b.hull_angle);
+  EXPECT_EQ(a.shin_flat, b.shin_flat);
+  EXPECT_EQ(a.shin_ground, b.shin_ground);
+  EXPECT_EQ(a.fell, b.fell);
+  EXPECT_EQ(a.distance, b.distance);
+  EXPECT_GT(a.distance, 5.0) << "the heuristic walks";
+}
+
+// What the figures are for: the main job's default-seed champion scoots on its rear shin (lying within
+// 20 degrees of horizontal most of the time) where the heuristic walks on its feet, hull higher.
+TEST(BipedalGait, TellsAScootFromAWalk) {
+  const double physics = tpg::kBipedalPhysics23;  // what main_seed1 was trained under
+  const BipedalGait scoot = agent_gait("main_seed1.json", 0, physics);
+  EXPECT_FALSE(scoot.fell);
+  EXPECT_GT(std::max(scoot.shin_flat[0], scoot.shin_flat[1]), 0.5);
+  tpg::BipedalWalker env({{"physics", physics}});
+  std::vector<double> obs(24);
+  env.reset(0, obs);
+  tpg::BipedalHeuristic heuristic;
+  std::vector<double> actions;
+  for (int t = 0; t < 1600; ++t) {
+    const std::array<double, 4> a = heuristic(obs);
+    actions.insert(actions.end(), a.begin(), a.end());
+    tpg::Action act;
+    act.continuous = std::span<const double>(a.data(), 4);
+    const tpg::StepResult s = env.step(act, obs);
+    if (s.terminated || s.truncated) break;
+  }
+  const BipedalGait walk = tpg::bipedal_gait({"BipedalWalker-v3", {{"physics", physics}}}, 0, actions);
+  EXPECT_LT(std::max(walk.shin_flat[0], walk.shin_flat[1]), 0.2);
+  EXPECT_GT(walk.hull_height, 1.2 * scoot.hull_height);
+  EXPECT_LT(walk.hull_angle, scoot.hull_angle);
+}
+
+// A fall is reported as one: main_seed1 falls early on seed 1 under "2.3.10" (as it does in the
+// original in about a quarter of its episodes), not under "2.3".
+TEST(BipedalGait, FallsAreFalls) {
+  double ret = 0;
+  const BipedalGait fell = agent_gait("main_seed1.json", 1, tpg::kBipedalPhysics2310, &ret);
+  EXPECT_TRUE(fell.fell);
+  EXPECT_LT(ret, -50.0);
+  EXPECT_LT(fell.steps, 200u);
+  const BipedalGait held = agent_gait("main_seed1.json", 1, tpg::kBipedalPhysics23, &ret);
+  EXPECT_FALSE(held.fell);
+  EXPECT_GT(ret, 50.0);
+}
+
+TEST(BipedalGait, EvalJsonReportsThemPerEpisode) {
+  const auto out = tpg::test::run_tpg("eval " + kAgents + "main_seed1.json --episodes 3 --seed 0 --json");
+  ASSERT_EQ(out.status, 0) << out.text;
+  const nlohmann::json j = nlohmann::json::parse(out.text);
+  ASSERT_EQ(j.at("gait").size(), 3u);
+  int falls = 0;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const nlohmann::json& g = j.at("gait")[i];
+    for (const char* key : {"hull_height", "hull_angle", "distance"}) EXPECT_TRUE(g.at(key).is_number()) << key;
+    EXPECT_EQ(g.at("shin_flat").size(), 2u);
+    EXPECT_EQ(g.at("shin_ground").size(), 2u);
+    falls += g.at("fell").get<bool>();
+    // A fall ends the episode early with the -100.
+    if (g.at("fell").get<bool>()) {
+      EXPECT_LT(j.at("lengths")[i].get<int>(), 1600);
+    }
+  }
+  EXPECT_EQ(j.at("gait_mean").at("falls").get<int>(), falls);
+}
