@@ -19,6 +19,10 @@ cp build/tpg "$tpg"  # a copy: rebuilding while this runs does not change the bi
 status=0
 
 strip_cv() { sed -E 's/"code_version": *"[^"]*"/"code_version": X/g' "$1"; }
+# What the rerun writes that the committed files predate ($recorded, a sed script: the vizdoom run's
+# sim = "1" in config.toml, and in the config_toml and env.params of every agent file).
+recorded=''
+unrecorded() { sed -e "$recorded" "$1"; }
 # compare NEW REF [SKIP_REGEX]: every file of REF must be in NEW with the same bytes (see above).
 compare() {
   local new=$1 ref=$2 skip=${3:-^$} f bad=0
@@ -27,8 +31,8 @@ compare() {
     if [ ! -f "$new/$f" ]; then echo "  MISSING $f"; bad=1; continue; fi
     case $f in
       ./log.csv) cmp -s <(cut -d, -f1,4- "$new/$f") <(cut -d, -f1,4- "$ref/$f") || { echo "  DIFF $f"; bad=1; } ;;
-      *.json) cmp -s <(strip_cv "$new/$f") <(strip_cv "$ref/$f") || { echo "  DIFF $f"; bad=1; } ;;
-      *) cmp -s "$new/$f" "$ref/$f" || { echo "  DIFF $f"; bad=1; } ;;
+      *.json) cmp -s <(strip_cv "$new/$f" | sed -e "$recorded") <(strip_cv "$ref/$f") || { echo "  DIFF $f"; bad=1; } ;;
+      *) cmp -s <(unrecorded "$new/$f") "$ref/$f" || { echo "  DIFF $f"; bad=1; } ;;
     esac
   done
   [ $bad -eq 0 ] && echo "  same: $(cd "$ref" && find . -type f ! -name done | grep -cvE "$skip") files" || status=1
@@ -48,11 +52,17 @@ for kind in "${kinds[@]}"; do
       train "$kind" "results/bipedal/runs/${kind}_seed1/config.toml"
       compare "$work/$kind" "results/bipedal/runs/${kind}_seed1" ;;
     vizdoom)
-      train vizdoom results/vizdoom/runs/tpgd_seed1/config.toml
+      # The run was made under the ViZDoom simulator "1" (docs/vizdoom.md, "Versions"), before its
+      # config.toml recorded the parameter; a config without it now gets "2".
+      sed 's/^\[tasks.env_params\]$/[tasks.env_params]\nsim = "1"/' results/vizdoom/runs/tpgd_seed1/config.toml \
+        > "$work/vizdoom_config.toml"
+      train vizdoom "$work/vizdoom_config.toml"
+      recorded='/^sim = "1"$/d; s/sim = \\"1\\"\\n//g; /^ *"sim": "1",$/d'
       ref="$work/vizdoom_ref"  # the committed run keeps its top agents packed
       rm -rf "$ref" && mkdir -p "$ref" && cp -r results/vizdoom/runs/tpgd_seed1/. "$ref/"
       tar -xJf "$ref/agents.tar.xz" -C "$ref" && rm "$ref/agents.tar.xz"
-      compare "$work/vizdoom" "$ref" ;;
+      compare "$work/vizdoom" "$ref"
+      recorded='' ;;
     main)
       train main results/main_job/seed1/config.toml
       # scripts/main_job.sh's selection; runs.csv / runs.json name the run's folder, which differs.

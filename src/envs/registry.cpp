@@ -18,9 +18,11 @@ struct NamedValue {
   std::string_view key, name;
   double code;
 };
-constexpr std::array<NamedValue, 3> kNamedValues{{{"physics", "2.3", kBipedalPhysics23},
+constexpr std::array<NamedValue, 5> kNamedValues{{{"physics", "2.3", kBipedalPhysics23},
                                                   {"physics", "2.4.1", kBipedalPhysics241},
-                                                  {"physics", "2.3.10", kBipedalPhysics2310}}};
+                                                  {"physics", "2.3.10", kBipedalPhysics2310},
+                                                  {"sim", "1", 1},
+                                                  {"sim", "2", 2}}};
 
 struct Entry {
   const char* id;
@@ -178,6 +180,7 @@ std::string named_env_param_choices(std::string_view key) {
 void fill_env_param_defaults(EnvSpec& spec, bool legacy) {
   if (spec.id == BipedalWalker::kId || spec.id == BipedalWalkerHardcore::kId)
     spec.params.try_emplace("physics", legacy ? kBipedalPhysics241 : kBipedalPhysics2310);
+  if (spec.id.rfind("Vizdoom", 0) == 0) spec.params.try_emplace("sim", legacy ? 1.0 : vizdoom::kSimLatest);
 }
 
 std::string env_param_text(const std::string& key, double value) {

@@ -630,6 +630,14 @@ TEST(Config, VizdoomQuickConfigsDifferFromTable51OnlyInScale) {
     thesis.evo.N = quick.evo.N;
     thesis.evo.G = quick.evo.G;
     thesis.evo.e = quick.evo.e;
+    // The quick configs also pin sim = "1", the simulator their committed runs were made under
+    // (docs/vizdoom.md, "Versions"); the thesis-scale ones take the default.
+    ASSERT_EQ(thesis.curriculum.tasks.size(), quick.curriculum.tasks.size());
+    for (std::size_t i = 0; i < quick.curriculum.tasks.size(); ++i) {
+      EXPECT_EQ(quick.curriculum.tasks[i].params.at("sim"), 1.0);
+      thesis.curriculum.tasks[i].params["sim"] = 1.0;
+    }
+    thesis.env = thesis.curriculum.tasks.front();
     EXPECT_EQ(tpg::to_toml(thesis), tpg::to_toml(quick));
   }
   const RunConfig quick = tpg::load_config(dir / "tpgr_quick.toml");

@@ -197,17 +197,26 @@ TEST(VizdoomEnv, GoldenFirstFramesInFallbackArt) {
   // The whole pipeline (map, spawns of seed 0, scene, renderer) pinned by the hash of the first
   // frame each scenario shows, drawn with the built-in flat colours so that the WAD does not matter.
   // A change of any rule that moves the start, or of the renderer, must update these on purpose.
-  const std::uint64_t golden[] = {0xdac37e31ac0b8643ull, 0xafcb546a222e8a71ull, 0x65ce0ae0368653d7ull,
-                                  0x03380cb7292f75feull, 0x72294fcd79800fadull};
-  for (const vizdoom::ScenarioConfig& c : vizdoom::kScenarioConfigs) {
-    vizdoom::DoomGame game(c.scenario);
-    game.new_episode(0);
-    vizdoom::DoomScene scene;
-    game.scene(scene);
-    vizdoom::DoomRenderer r(vizdoom::fallback_art(), 160, 120);
-    r.render(scene);
-    const std::uint64_t h = fnv1a(r.indexed(), 160 * 120);
-    EXPECT_EQ(h, golden[static_cast<int>(c.scenario)]) << c.id << ": 0x" << std::hex << h;
+  // Sim 1 (the committed study's simulator) and sim 2 differ only in Defend the Line's bullet count
+  // (80 / 79 on the HUD; docs/vizdoom.md, "Versions").
+  const std::uint64_t golden_sim1[] = {0xdac37e31ac0b8643ull, 0xafcb546a222e8a71ull, 0x65ce0ae0368653d7ull,
+                                       0x03380cb7292f75feull, 0x72294fcd79800fadull};
+  const std::uint64_t golden_sim2[] = {0xdac37e31ac0b8643ull, 0xafcb546a222e8a71ull, 0xa318488780503030ull,
+                                       0x03380cb7292f75feull, 0x72294fcd79800fadull};
+  for (const std::uint32_t sim : {1u, 2u}) {
+    for (const vizdoom::ScenarioConfig& c : vizdoom::kScenarioConfigs) {
+      vizdoom::GameOptions opt;
+      opt.sim = sim;
+      vizdoom::DoomGame game(c.scenario, opt);
+      game.new_episode(0);
+      vizdoom::DoomScene scene;
+      game.scene(scene);
+      vizdoom::DoomRenderer r(vizdoom::fallback_art(), 160, 120);
+      r.render(scene);
+      const std::uint64_t h = fnv1a(r.indexed(), 160 * 120);
+      EXPECT_EQ(h, (sim == 1 ? golden_sim1 : golden_sim2)[static_cast<int>(c.scenario)])
+          << c.id << " sim " << sim << ": 0x" << std::hex << h;
+    }
   }
 }
 

@@ -310,9 +310,41 @@ TEST(VizdoomRules, TurningRates) {
   EXPECT_EQ(n, 105);  // 5 x 1.76 + 100 x 3.52 = 360.35 degrees
 }
 
-TEST(VizdoomRules, StrafeDistancesAndTopSpeeds) {
-  // Take Cover's long strafing line (y in [16, 752], from 384).
+// Issue 34: in ZDoom every actor spawns with reactiontime 8, the player too, and P_PlayerThink does not
+// move or turn a player while it counts down (real ViZDoom: the Take Cover player is frozen for its
+// first 7 control tics; held MOVE_RIGHT lives 173.4 tics on seeds 0..999 there, 165.1 without the
+// freeze). The other scenarios' first state comes after tic 8, so the freeze has run out there.
+// Damage clears it. Sim 1 (the committed study's simulator) has no freeze.
+TEST(VizdoomRules, TakeCoverPlayerIsFrozenForSevenTics) {
   DoomGame g(Scenario::kTakeCover);
+  g.new_episode(2);
+  const double y0 = g.player().y;
+  for (int i = 1; i <= 7; ++i) {
+    g.tic(kR);
+    EXPECT_EQ(g.player().y, y0) << "tic " << i;
+    EXPECT_EQ(g.player().reactiontime, 7 - i) << "tic " << i;
+  }
+  g.tic(kR);
+  EXPECT_LT(g.player().y, y0) << "moves from tic 8";
+  vizdoom::GameOptions sim1;
+  sim1.sim = 1;
+  DoomGame old(Scenario::kTakeCover, sim1);
+  old.new_episode(2);
+  old.tic(kR);
+  EXPECT_LT(old.player().y, y0) << "sim 1 moves from tic 1";
+  for (const Scenario s : {Scenario::kBasic, Scenario::kDefendCenter, Scenario::kDefendLine, Scenario::kHealthGathering}) {
+    DoomGame other(s);
+    other.new_episode(2);
+    EXPECT_EQ(other.player().reactiontime, 0) << vizdoom::scenario_config(s).id;
+  }
+}
+
+TEST(VizdoomRules, StrafeDistancesAndTopSpeeds) {
+  // Take Cover's long strafing line (y in [16, 752], from 384), from the first tic: sim 1, without the
+  // start freeze of sim 2 (VizdoomRules.TakeCoverPlayerIsFrozenForSevenTics).
+  vizdoom::GameOptions sim1;
+  sim1.sim = 1;
+  DoomGame g(Scenario::kTakeCover, sim1);
   g.new_episode(2);
   const double y0 = g.player().y;
   const std::map<int, double> table{{4, 6.8}, {8, 21.9}, {12, 42.4}, {16, 66.7}, {20, 93.5}, {30, 166.7}, {40, 244}};
@@ -360,7 +392,7 @@ TEST(VizdoomRules, StrafeDistancesAndTopSpeeds) {
   }
   EXPECT_NEAR(step, 0.78125 / 0.09375 * (1 - std::pow(0.90625, 45)), 1e-9);
   EXPECT_NEAR(0.78125 / 0.09375, 8.333, 0.001);
-  DoomGame t(Scenario::kTakeCover);
+  DoomGame t(Scenario::kTakeCover, sim1);
   t.new_episode(2);
   double y = t.player().y;
   for (int i = 0; i < 45; ++i) {
@@ -649,7 +681,14 @@ TEST(VizdoomRules, DefendTheCenterSpawnsAndRespawns) {
 TEST(VizdoomRules, DefendTheLineRespawnsWithMoreHealth) {
   DoomGame g(Scenario::kDefendLine);
   g.new_episode(12);
-  EXPECT_EQ(g.ammo(), 80);  // 50 + 20, then +1 per tic since map tic 0
+  // 50 + 20, then +1 per tic from map tic 1: real ViZDoom's first frame shows 79 (issue 34); sim 1,
+  // the committed study's simulator, counted from map tic 0 (80).
+  EXPECT_EQ(g.ammo(), 79);
+  vizdoom::GameOptions sim1;
+  sim1.sim = 1;
+  DoomGame old(Scenario::kDefendLine, sim1);
+  old.new_episode(12);
+  EXPECT_EQ(old.ammo(), 80);
   const double slot_y[6] = {90, 200, 400, 150, 300, 450};
   std::map<int, std::vector<int>> spawn_hp;
   std::map<int, std::uint32_t> dead_since;
@@ -708,7 +747,7 @@ TEST(VizdoomRules, DefendTheLineAmmoCap) {
   g.new_episode(1);
   for (int k = 1; k <= 130 && !g.finished(); ++k) {
     g.tic(0);
-    EXPECT_EQ(g.ammo(), std::min(200, 80 + k));
+    EXPECT_EQ(g.ammo(), std::min(200, 79 + k));  // 79 on the first frame (sim 2)
   }
   EXPECT_EQ(g.ammo(), 200);
 }
@@ -1155,7 +1194,7 @@ TEST(VizdoomRules, SceneMatchesState) {
   EXPECT_EQ(sc.weapon.frame, 0);
   EXPECT_GT(sc.weapon.sy, 60.0);  // still rising
   EXPECT_TRUE(sc.hud.visible);
-  EXPECT_EQ(sc.hud.ammo, 80);
+  EXPECT_EQ(sc.hud.ammo, 79);  // sim 2: counted from map tic 1
   EXPECT_EQ(sc.hud.health, 100);
   EXPECT_EQ(sc.hud.face_pain, 0);
   EXPECT_TRUE(sc.hud.arms[0]);

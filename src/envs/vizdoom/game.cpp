@@ -40,6 +40,7 @@ double fine_cosine(std::uint32_t fine) {
 DoomGame::DoomGame(Scenario s, GameOptions opt)
     : scenario_(s), cfg_(scenario_config(s)), map_(build_map(s)), map_convex_(map_is_convex(map_)) {
   timeout_ = opt.timeout != 0 ? opt.timeout : cfg_.default_cap;
+  sim_ = opt.sim;
   new_episode(0);
 }
 
@@ -80,6 +81,10 @@ void DoomGame::new_episode(std::uint64_t seed) {
   p.ammo = scenario_ == Scenario::kBasic ? 50 : scenario_ == Scenario::kDefendCenter ? 26
            : scenario_ == Scenario::kDefendLine ? 70 : 0;
   p.damage_factor = scenario_ == Scenario::kTakeCover ? 7.0 : 1.0;
+  // sim 2 (issue 34): in ZDoom every actor spawns with reactiontime 8, the player too. It counts down
+  // during the engine's start tics, so only a scenario whose first state comes before tic 8 (Take
+  // Cover: the player is frozen for its first 7 control tics) sees it.
+  p.reactiontime = sim_ >= 2 ? 8 : 0;
   // The weapon rises from the bottom: A_Raise once per tic from the first tic, ready after 16.
   p.weapon.state = kSPistolUp;
   p.weapon.tics = 1;
@@ -133,20 +138,25 @@ void DoomGame::player_think(std::uint32_t buttons) {
   int side = 0;
   if (held(buttons, kMoveRight)) side += kSideMove;
   if (held(buttons, kMoveLeft)) side -= kSideMove;
-  // P_MovePlayer: turn, then thrust along the facing and facing - 90 degrees.
-  p.angle_bam += static_cast<std::uint32_t>(angleturn) << 16;
-  p.angle = bam_to_rad(p.angle_bam);
-  double c = 0.0;
-  double s = 0.0;
-  if (forward != 0) {
-    bam_cos_sin(p.angle_bam, c, s);
-    p.vx += forward * kMoveScale * c;
-    p.vy += forward * kMoveScale * s;
-  }
-  if (side != 0) {
-    bam_cos_sin(p.angle_bam - kAng90, c, s);
-    p.vx += side * kMoveScale * c;
-    p.vy += side * kMoveScale * s;
+  // P_PlayerThink: a player whose reactiontime runs (sim 2) is frozen; else P_MovePlayer: turn, then
+  // thrust along the facing and facing - 90 degrees.
+  if (p.reactiontime > 0) {
+    --p.reactiontime;
+  } else {
+    p.angle_bam += static_cast<std::uint32_t>(angleturn) << 16;
+    p.angle = bam_to_rad(p.angle_bam);
+    double c = 0.0;
+    double s = 0.0;
+    if (forward != 0) {
+      bam_cos_sin(p.angle_bam, c, s);
+      p.vx += forward * kMoveScale * c;
+      p.vy += forward * kMoveScale * s;
+    }
+    if (side != 0) {
+      bam_cos_sin(p.angle_bam - kAng90, c, s);
+      p.vx += side * kMoveScale * c;
+      p.vy += side * kMoveScale * s;
+    }
   }
   // P_CalcHeight: the view bob.
   p.bob = std::min((p.vx * p.vx + p.vy * p.vy) / 4.0, kMaxBob);
@@ -290,6 +300,7 @@ void DoomGame::damage_player(int damage, const Mobj* inflictor) {
   }
   p.health = std::max(0, p.health - damage);
   p.last_damage = damage;
+  p.reactiontime = 0;  // P_DamageMobj: "we're awake now"
   p.damagecount = std::min(100, p.damagecount + damage);
   if (p.health <= 0) p.dead = true;
 }
@@ -424,7 +435,10 @@ void DoomGame::run_scripts() {
     case Scenario::kDefendCenter: respawn_slots(); break;
     case Scenario::kDefendLine:
       respawn_slots();
-      player_.ammo = std::min(200, player_.ammo + 1);  // +1 bullet per tic, Clip's maxamount 200
+      // +1 bullet per tic, Clip's maxamount 200. sim 2: from map tic 1, as in real ViZDoom, whose first
+      // frame shows 79 bullets (the ENTER script starts a tic after the map; sim 1 shows 80).
+      if (sim_ >= 2 && level_tic_ == 0) break;
+      player_.ammo = std::min(200, player_.ammo + 1);
       break;
     case Scenario::kHealthGathering:
       if (level_tic_ > 0 && level_tic_ % 30 == 0) spawn_medikit();

@@ -35,9 +35,12 @@ VizdoomEnv::VizdoomEnv(vizdoom::Scenario scenario, const std::map<std::string, d
     : scenario_(scenario) {
   const vizdoom::ScenarioConfig& cfg = vizdoom::scenario_config(scenario);
   for (const auto& [key, value] : params)
-    if (key != "frame_skip" && key != "timeout" && key != "width")
+    if (key != "frame_skip" && key != "timeout" && key != "width" && key != "sim")
       throw std::invalid_argument(fmt::format(
-          "{}: unknown parameter '{}' (= {}); accepted: frame_skip, timeout, width", cfg.id, key, value));
+          "{}: unknown parameter '{}' (= {}); accepted: frame_skip, timeout, width, sim", cfg.id, key, value));
+  // sim (docs/vizdoom.md, "Versions"): "1" the simulator of the committed chapter 5 study, "2" with
+  // what real ViZDoom showed (issue 34). Configs get "2"; files recorded without it load as "1".
+  const std::uint32_t sim = integer_param(params, "sim", vizdoom::kSimLatest, 1, vizdoom::kSimLatest, cfg.id);
   frame_skip_ = integer_param(params, "frame_skip", kDefaultFrameSkip, 1, 1000, cfg.id);
   const std::uint32_t timeout = integer_param(params, "timeout", 0, 0, 1u << 30, cfg.id);
   const std::uint32_t width = integer_param(params, "width", 160, 160, 320, cfg.id);
@@ -47,6 +50,7 @@ VizdoomEnv::VizdoomEnv(vizdoom::Scenario scenario, const std::map<std::string, d
 
   vizdoom::GameOptions opt;
   opt.timeout = timeout;
+  opt.sim = sim;
   game_ = std::make_unique<vizdoom::DoomGame>(scenario, opt);
   renderer_ = std::make_unique<vizdoom::DoomRenderer>(vizdoom::default_art(), static_cast<int>(width),
                                                       static_cast<int>(height));

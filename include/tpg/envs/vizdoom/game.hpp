@@ -68,6 +68,7 @@ namespace tpg::vizdoom {
 struct GameOptions {
   /// Tics of control per episode; 0 = the scenario's default_cap (scenario.hpp).
   std::uint32_t timeout = 0;
+  std::uint32_t sim = kSimLatest;
 };
 
 enum class MobjKind : std::uint8_t { kCacodemon, kImp, kDemon, kMarine, kImpBall, kMedikit, kPuff, kBlood };
@@ -144,6 +145,9 @@ struct Player {
   int damagecount = 0;     ///< red screen flash (palettes 2..8)
   int bonuscount = 0;      ///< gold screen flash (palettes 10..12)
   int last_damage = 0;     ///< size of the last hit taken (HUD face)
+  /// sim >= 2: ZDoom's reactiontime, 8 at spawn like every actor's; while it counts down the player
+  /// neither moves nor turns (P_PlayerThink), and damage clears it (P_DamageMobj).
+  int reactiontime = 0;
   double damage_factor = 1.0;  ///< DamageFactor (7 in Take Cover)
   PlayerWeapon weapon;
 };
@@ -295,6 +299,7 @@ class DoomGame {
   DoomMap map_;
   bool map_convex_ = true;  ///< every wall pair convex: sight is never blocked inside the sector
   std::uint32_t timeout_ = 0;
+  std::uint32_t sim_ = kSimLatest;  ///< GameOptions::sim
 
   NumpyGenerator gen_;
   std::array<Mobj, kMaxMobjs> mobjs_{};
