@@ -267,3 +267,41 @@ TEST(VizdoomEnv, TpgdAndTpgrAgentsPlayTheScenarios) {
 
 }  // namespace
 }  // namespace tpg
+
+namespace tpg {
+namespace {
+
+// Issue 34, item 1: ViZDoom's screen buffer never carries the red damage or gold pickup flash (it
+// copies the frame with the unflashed palette). Under sim 2 an observation taken while Health
+// Gathering's acid has just hurt the player is the frame drawn with palette 0; under sim 1 (the
+// committed study's simulator) it is the flashed frame, as the game's scene says.
+TEST(VizdoomEnv, ObservationsCarryNoScreenFlashUnderSim2) {
+  for (const double sim : {1.0, 2.0}) {
+    VizdoomHealthGathering env({{"sim", sim}});
+    std::vector<double> obs(env.info().observation.dim);
+    env.reset(3, obs);
+    int flashed = 0;
+    for (int t = 0; t < 40 && flashed == 0; ++t) {
+      Action idle;
+      const StepResult r = env.step(idle, obs);
+      if (r.terminated || r.truncated) break;
+      vizdoom::DoomScene scene;
+      env.game().scene(scene);
+      if (scene.palette == 0) continue;
+      ++flashed;
+      vizdoom::DoomRenderer r0(vizdoom::default_art(), 160, 120), rf(vizdoom::default_art(), 160, 120);
+      std::vector<double> plain(obs.size()), flash(obs.size());
+      rf.render(scene);
+      rf.packed(flash);
+      scene.palette = 0;
+      r0.render(scene);
+      r0.packed(plain);
+      EXPECT_NE(plain, flash) << "the flash changes the frame";
+      EXPECT_EQ(obs, sim == 2.0 ? plain : flash) << "sim " << sim;
+    }
+    EXPECT_EQ(flashed, 1) << "the acid floor hurts within 40 decisions";
+  }
+}
+
+}  // namespace
+}  // namespace tpg

@@ -51,6 +51,7 @@ VizdoomEnv::VizdoomEnv(vizdoom::Scenario scenario, const std::map<std::string, d
   vizdoom::GameOptions opt;
   opt.timeout = timeout;
   opt.sim = sim;
+  sim_ = sim;
   game_ = std::make_unique<vizdoom::DoomGame>(scenario, opt);
   renderer_ = std::make_unique<vizdoom::DoomRenderer>(vizdoom::default_art(), static_cast<int>(width),
                                                       static_cast<int>(height));
@@ -71,6 +72,9 @@ VizdoomEnv& VizdoomEnv::operator=(VizdoomEnv&&) noexcept = default;
 
 void VizdoomEnv::observe(std::span<double> obs) {
   game_->scene(scene_);
+  // sim 2 (issue 34): ViZDoom's screen buffer is the frame drawn with the unflashed palette; the red
+  // damage and gold pickup flashes (PLAYPAL 1..12, which the game still computes) are not in it.
+  if (sim_ >= 2) scene_.palette = 0;
   // Timed only when a benchmark switches step_profile on (one predictable branch otherwise).
   const bool prof = step_profile::on();
   const std::uint64_t t0 = prof ? step_profile::now_ns() : 0;

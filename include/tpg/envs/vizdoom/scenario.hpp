@@ -26,8 +26,8 @@ constexpr std::uint32_t button_bit(Button b) { return std::uint32_t{1} << b; }
 
 /// Which simulator the env parameter `sim` asks for (docs/vizdoom.md, "Versions"): 1 is the simulator
 /// of the committed chapter 5 study (issues 14-33); 2 adds what real ViZDoom 1.2.5 showed (issue 34):
-/// the player's reactiontime at spawn (Take Cover's start freeze) and Defend the Line's bullets counted
-/// from map tic 1.
+/// the player's reactiontime at spawn (Take Cover's start freeze), Defend the Line's bullets counted
+/// from map tic 1, and observations without the damage and pickup flashes.
 inline constexpr std::uint32_t kSimLatest = 2;
 
 enum class Scenario : std::uint8_t { kBasic, kDefendCenter, kDefendLine, kHealthGathering, kTakeCover };

@@ -61,6 +61,7 @@ class VizdoomEnv {
   vizdoom::Scenario scenario_;
   EnvInfo info_;
   std::uint32_t frame_skip_ = kDefaultFrameSkip;
+  std::uint32_t sim_ = vizdoom::kSimLatest;  ///< env parameter `sim`
   std::unique_ptr<vizdoom::DoomGame> game_;
   std::unique_ptr<vizdoom::DoomRenderer> renderer_;
   vizdoom::DoomScene scene_;
