@@ -268,14 +268,38 @@ class VizdoomFrames {
   std::vector<std::uint8_t> rgb_;
 };
 
+// `hold:B1+B2...`: the mask of the named buttons (vizdoom::kButtonNames), held at every decision, as
+// the real-ViZDoom reference's held-button policies (docs/fidelity.md); 0 for any other policy.
+std::uint32_t held_buttons(const std::string& policy) {
+  if (policy.rfind("hold:", 0) != 0) return 0;
+  std::uint32_t mask = 0;
+  std::size_t p = 5;
+  while (p <= policy.size()) {
+    const std::size_t q = std::min(policy.find('+', p), policy.size());
+    const std::string name = policy.substr(p, q - p);
+    std::size_t i = 0;
+    while (i < tpg::vizdoom::kButtonCount && tpg::vizdoom::kButtonNames[i] != name) ++i;
+    if (i == tpg::vizdoom::kButtonCount) {
+      std::string names;
+      for (std::string_view n : tpg::vizdoom::kButtonNames) names += (names.empty() ? "" : ", ") + std::string(n);
+      throw std::invalid_argument("--policy " + policy + ": '" + name + "' is not a button; expected " + names);
+    }
+    mask |= 1u << i;
+    p = q + 1;
+  }
+  return mask;
+}
+
 // A ViZDoom scenario with a built-in policy: idle (no button), random (each of the task's buttons
 // pressed with probability 1/2 per step, from the stream (seed, kEnvAction)), scripted
 // (tpg/envs/vizdoom/scripted_policies.hpp). The summary adds the kill count and the final health.
 int play_vizdoom(const tpg::EnvSpec& spec, const std::string& policy, std::uint32_t episodes, std::uint64_t seed,
                  bool json, const std::string& dir) {
   const std::string& env_id = spec.id;
-  if (policy != "idle" && policy != "random" && policy != "scripted")
-    throw std::invalid_argument("--policy for " + env_id + " is idle, random, scripted or a CHAMPION file, not '" +
+  const std::uint32_t hold = held_buttons(policy);
+  if (policy != "idle" && policy != "random" && policy != "scripted" && policy.rfind("hold:", 0) != 0)
+    throw std::invalid_argument("--policy for " + env_id +
+                                " is idle, random, scripted, hold:BUTTON[+BUTTON...] or a CHAMPION file, not '" +
                                 policy + "'");
   tpg::VizdoomEnv env(vizdoom_scenario(env_id), spec.params);
   const tpg::vizdoom::ScriptedPolicy scripted(env.scenario(), env.frame_skip());
@@ -295,6 +319,8 @@ int play_vizdoom(const tpg::EnvSpec& spec, const std::string& policy, std::uint3
         a.buttons = rng.next_uint64() & env.config().buttons;
       else if (policy == "scripted")
         a.buttons = scripted(env.game());
+      else
+        a.buttons = hold;  // idle: none
       const tpg::StepResult s = env.step(a, obs);
       frames(env);
       ret += s.reward;
@@ -365,7 +391,8 @@ CLI::App* add_play_subcommand(CLI::App& app, PlayArgs& a) {
   auto* play = app.add_subcommand("play", "Play an environment with a built-in policy or a champion");
   play->add_option("env", a.env_id, "Gymnasium id, e.g. CartPole-v1")->required();
   play->add_option("--policy", a.policy,
-                   "random | heuristic (BipedalWalker) | idle, scripted (Vizdoom*) | CHAMPION file");
+                   "random | heuristic (BipedalWalker) | idle, scripted, hold:BUTTON[+BUTTON...] (Vizdoom*) | "
+                   "CHAMPION file");
   play->add_option("--episodes", a.episodes, "Number of episodes")->check(integer_in(1, kU32Max));
   play->add_option("--seed", a.seed, "First Gymnasium seed")->check(integer_in(0, kMaxSeed));
   play->add_flag("--json", a.json, "JSON output");
@@ -393,11 +420,12 @@ int cmd_play(const PlayArgs& args) {
                     render_dir, policy));
   if (!tpg::is_env_id(env_id)) tpg::make_env(tpg::EnvSpec{env_id, {}});  // throws: known ids, did-you-mean
   tpg::EnvSpec builtin_spec{env_id, {}};
-  const bool vizdoom_builtin = is_vizdoom(env_id) && (policy == "idle" || policy == "scripted");
+  const bool vizdoom_builtin =
+      is_vizdoom(env_id) && (policy == "idle" || policy == "scripted" || policy.rfind("hold:", 0) == 0);
   if (policy == "random" || policy == "heuristic" || vizdoom_builtin)
     apply_env_params(builtin_spec, args.env_params, env_id);
   if (is_vizdoom(env_id)) {
-    if (policy == "idle" || policy == "random" || policy == "scripted")
+    if (policy == "idle" || policy == "random" || policy == "scripted" || policy.rfind("hold:", 0) == 0)
       return play_vizdoom(builtin_spec, policy, episodes, seed, json, render_dir);
     if (!std::filesystem::exists(policy))
       throw std::invalid_argument("--policy for " + env_id +

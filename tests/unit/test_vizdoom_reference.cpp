@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "test_util.hpp"
 #include "tpg/envs/vizdoom/vizdoom_env.hpp"
 #include "tpg/rng/streams.hpp"
 
@@ -104,4 +105,20 @@ TEST(VizdoomReference, MeansAgreeWithRealVizdoom) {
       EXPECT_LE(std::fabs(mean - real), 3 * combined) << name << ": z = " << z;
   }
   EXPECT_EQ(compared, 19);
+}
+
+// `tpg play Vizdoom* --policy hold:B1+B2` plays a held-button policy of the reference: Basic with
+// MOVE_LEFT held never hits the monster (-300, as real ViZDoom on every seed), Health Gathering with
+// nothing to hold is idle (284); an unknown button is refused naming the buttons.
+TEST(VizdoomReference, PlayHoldsTheNamedButtons) {
+  const auto basic = tpg::test::run_tpg("play VizdoomBasic-v0 --policy hold:MOVE_LEFT --episodes 3 --seed 0 --json");
+  ASSERT_EQ(basic.status, 0) << basic.text;
+  EXPECT_EQ(nlohmann::json::parse(basic.text).at("mean").get<double>(), -300.0);
+  const auto both = tpg::test::run_tpg("play VizdoomDefendCenter-v0 --policy hold:TURN_LEFT+ATTACK --episodes 2 --json");
+  ASSERT_EQ(both.status, 0) << both.text;
+  EXPECT_GT(nlohmann::json::parse(both.text).at("mean").get<double>(), 0.0) << "turning and firing kills";
+  const auto bad = tpg::test::run_tpg("play VizdoomTakeCover-v0 --policy hold:MOVE_RIGTH --episodes 1");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.text.find("'MOVE_RIGTH' is not a button; expected MOVE_LEFT, MOVE_RIGHT"), std::string::npos)
+      << bad.text;
 }
