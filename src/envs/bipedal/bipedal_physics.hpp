@@ -123,6 +123,7 @@ class Physics23 {
   std::vector<IslandBody> island_bodies_, island_saved_;
   std::vector<PositionContact> island_contacts_;
   std::vector<std::size_t> island_joints_;  ///< indices into parts_.joints, in island order
+  std::array<std::array<std::size_t, 2>, 4> joint_bodies_{};  ///< island indices of each joint's bodies A, B
   std::vector<b2Body*> island_stack_;
   std::vector<b2Contact*> island_seen_;
   std::array<float, 4> lower_limit_{}, upper_limit_{};

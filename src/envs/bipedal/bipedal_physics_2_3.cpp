@@ -370,6 +370,8 @@ void Physics23::build_island() {
       const std::size_t known = island_bodies_.size();
       island_index(je->other);
       if (island_bodies_.size() > known) island_stack_.push_back(je->other);
+      // Looked up once here, not in every iteration's solve_joint_position.
+      joint_bodies_[j] = {island_index(je->joint->GetBodyA()), island_index(je->joint->GetBodyB())};
     }
   }
 }
@@ -493,8 +495,8 @@ bool Physics23::solve_contact_positions() {
 /// the limit); k241 is 2.4.1's, on the limits the joint has in this step (apply_limit_rule).
 bool Physics23::solve_joint_position(std::size_t j, Version v) {
   b2RevoluteJoint* joint = parts_.joints[j];
-  IslandBody& A = island_bodies_[island_index(joint->GetBodyA())];
-  IslandBody& B = island_bodies_[island_index(joint->GetBodyB())];
+  IslandBody& A = island_bodies_[joint_bodies_[j][0]];
+  IslandBody& B = island_bodies_[joint_bodies_[j][1]];
   b2Vec2 cA = A.c, cB = B.c;
   float aA = A.a, aB = B.a;
   const float mA = A.inv_mass, mB = B.inv_mass, iA = A.inv_i, iB = B.inv_i;
