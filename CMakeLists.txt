@@ -13,8 +13,10 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(TPG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TPG_BUILD_TESTS "Build the unit tests" ON)
 option(TPG_BUILD_BENCH "Build the benchmarks" ON)
-# libFuzzer harnesses (fuzz/, scripts/fuzz.sh): clang only, into a build folder of their own, so the
-# normal gcc build is unaffected.
+# libFuzzer harnesses (fuzz/): clang only. scripts/build.sh builds them beside the sanitized unit tests
+# in build-asan/ (TPG_SANITIZE and TPG_FUZZ together: the library is compiled once for both, with the
+# fuzzer's coverage hooks); scripts/fuzz_long.sh builds them alone, at -O2, in build-fuzz/. The normal
+# gcc build is unaffected.
 option(TPG_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang, with ASan + UBSan)" OFF)
 
 # Determinism (tpg-semantics.md section 8): no FMA contraction, no -march=native.

@@ -1,14 +1,22 @@
 #!/usr/bin/env bash
-# Configures and builds into build/ (Release), or build-asan/ with TPG_SANITIZE=1.
+# Configures and builds into build/ (Release, gcc), or build-asan/ (clang, ASan + UBSan, with the fuzz
+# harnesses) with TPG_SANITIZE=1.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc)
 if [ "${TPG_SANITIZE:-0}" = 1 ]; then
-  # -O1 -g1 (line tables): ASan's recommended optimisation, and about half the compile time of -O2 -g
-  # (CI time); reports still name file and line.
-  cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
-    -DTPG_SANITIZE=ON -DTPG_BUILD_BENCH=OFF >/dev/null
-  cmake --build build-asan -j "$jobs" --target tpg_unit_tests tpg
+  # The unit tests, the tpg command and the libFuzzer harnesses (scripts/fuzz.sh) under ASan + UBSan,
+  # built by clang: gcc took 2-3.5x as long to compile the sanitized code (545 s of CI's 1,280 for
+  # this build alone, 2026-12-24), and the fuzz harnesses need clang anyway, so the library is
+  # compiled once for both. -O1 -g1 (line tables): ASan's recommended optimisation; reports still name
+  # file and line. A folder configured by another compiler is started afresh.
+  if [ -f build-asan/CMakeCache.txt ] && ! grep -q '^CMAKE_CXX_COMPILER:.*clang++' build-asan/CMakeCache.txt; then
+    rm -rf build-asan
+  fi
+  CC=clang CXX=clang++ cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
+    -DTPG_SANITIZE=ON -DTPG_FUZZ=ON -DTPG_BUILD_BENCH=OFF >/dev/null
+  cmake --build build-asan -j "$jobs" --target tpg_unit_tests tpg fuzz_config fuzz_agent fuzz_wad
 else
   cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
   cmake --build build -j "$jobs"

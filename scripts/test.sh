@@ -2,7 +2,7 @@
 # Installs, builds and runs every test: the Release unit + learning tests, then the unit tests under
 # AddressSanitizer + UndefinedBehaviorSanitizer (the learning tests stay out of the sanitizer build:
 # they are fixed-seed trainings that would take many minutes under ASan), then a short fixed-seed
-# libFuzzer run of each file reader (scripts/fuzz.sh; clang, into build-fuzz/).
+# libFuzzer run of each file reader (scripts/fuzz.sh, whose harnesses the sanitizer build holds).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh

@@ -10,6 +10,11 @@ target_compile_definitions(tpg_unit_tests PRIVATE TPG_TEST_DATA_DIR="${CMAKE_CUR
   TPG_C_COMPILER="${CMAKE_C_COMPILER}"
   TPG_CONFIGS_DIR="${CMAKE_SOURCE_DIR}/configs" TPG_BINARY="$<TARGET_FILE:tpg>")
 add_dependencies(tpg_unit_tests tpg)
+if(TPG_SANITIZE)
+  # Tests that do less under the sanitizers (a sample instead of every file or seed) test this, not a
+  # compiler's own macro: gcc defines __SANITIZE_ADDRESS__, clang does not.
+  target_compile_definitions(tpg_unit_tests PRIVATE TPG_SANITIZED)
+endif()
 if(TPG_PCH)
   target_precompile_headers(tpg_unit_tests PRIVATE <gtest/gtest.h> <fmt/format.h> <nlohmann/json.hpp> <filesystem>
                             <map> <string> <vector>)

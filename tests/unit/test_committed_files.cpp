@@ -110,7 +110,7 @@ TEST(CommittedFiles, EveryAgentInTheChapter5ArchivesLoads) {
     if (e.is_regular_file() && e.path().filename() == "agents.tar.xz") archives.push_back(e.path());
   std::sort(archives.begin(), archives.end());
   ASSERT_FALSE(archives.empty());
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(TPG_SANITIZED)
   const std::string members = " champion.json";
 #else
   const std::string members;

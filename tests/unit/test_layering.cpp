@@ -44,7 +44,7 @@ const std::map<std::string, std::set<std::string>>& allowed() {
 TEST(Layering, EachRoomIncludesOnlyTheRoomsBelowIt) {
   const std::regex include_re(R"(#include\s+"tpg/([a-z_]+)[/.])");
   std::size_t files = 0;
-  for (const fs::path top : {kRoot / "include" / "tpg", kRoot / "src"}) {
+  for (const fs::path& top : {kRoot / "include" / "tpg", kRoot / "src"}) {
     for (const auto& [room, may] : allowed()) {
       const fs::path dir = top / room;
       if (!fs::is_directory(dir)) continue;

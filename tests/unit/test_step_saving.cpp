@@ -73,7 +73,7 @@ TEST(NoProgress, EndsEpisodesExactlyWhereTheRuleSaysAndKeepsTheirPrefix) {
     auto runner = make_runner(cfg.env);
     const std::uint32_t k = 40;
     const double d = 0.2;
-    std::uint32_t stopped = 0, terminated = 0, kept = 0;
+    std::uint32_t stopped = 0, kept = 0;
     for (TeamId r : g.roots()) {
       const Policy p = agent_policy(g, r, cfg);
       EvalJob full;
@@ -108,7 +108,6 @@ TEST(NoProgress, EndsEpisodesExactlyWhereTheRuleSaysAndKeepsTheirPrefix) {
         EXPECT_EQ(charged_run, short_run);
       } else {
         // The rule never fires before the episode ends by itself: nothing changes.
-        terminated += whole.terminated;
         ++kept;
         EXPECT_EQ(short_run, whole);
         EXPECT_EQ(charged_run, whole);

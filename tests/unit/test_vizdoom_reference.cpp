@@ -59,7 +59,7 @@ TEST(VizdoomReference, MeansAgreeWithRealVizdoom) {
   std::ifstream in(std::string(TPG_TEST_DATA_DIR) + "/vizdoom/real_vizdoom_reference.json");
   ASSERT_TRUE(in) << "tests/data/vizdoom/real_vizdoom_reference.json";
   const nlohmann::json ref = nlohmann::json::parse(in);
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(TPG_SANITIZED)
   const int take_cover_seeds = 100, other_seeds = 20;  // the sanitizers check the code, not the statistics
 #else
   // Take Cover episodes are about 40 decisions: 1,000 seeds tell held MOVE_RIGHT with the start freeze
