@@ -7,7 +7,9 @@
 #include <stdexcept>
 
 #include "cli_common.hpp"
+#include "tpg/envs/registry.hpp"
 #include "tpg/eval/episode.hpp"
+#include "tpg/eval/observed_inputs.hpp"
 #include "tpg/eval/summary.hpp"
 #include "tpg/graph/complexity.hpp"
 #include "tpg/graph/dot.hpp"
@@ -51,6 +53,12 @@ int cmd_inspect(const InspectArgs& args) {
   fmt::print("instructions          all   effective\n  reachable    {:>9} {:>11}\n  executed     {:>9} {:>11}\n",
              c.inst_reach_all, c.inst_reach_eff, c.inst_exec_all, c.inst_exec_eff);
   fmt::print("  bid / action (reachable, all): {} / {}\n", c.bid_inst_all, c.act_inst_all);
+  // What sparse observations render for this agent (ViZDoom: its pixels; issue 34).
+  std::vector<std::uint32_t> inputs;
+  tpg::append_observed_inputs(p, inputs);
+  tpg::sort_distinct(inputs);
+  fmt::print("inputs      reads {} of the {} observation entries\n", inputs.size(),
+             tpg::env_info(f.config.env).observation.dim);
   if (!args.dot.empty()) {
     const std::string s = tpg::policy_dot(f.graph, p, tr);
     tpg::write_file_atomic(args.dot, s);

@@ -14,6 +14,8 @@
 //
 // --sbb-mix runs a TPGr+SBBr config with G_sbb = 2 and g_fail = 0, so SBBr generations whose agents
 // start mid-episode (and pay for the champion's replays and their prefixes) alternate with TPGr ones.
+// --full-frames renders every observation in full (tpg::set_sparse_observations(false)): what every
+// generation cost before issue 34, for a before/after in one run; the runs' files are the same.
 // Not a Google Benchmark: each generation is one measurement, and generations differ by design.
 
 #include <fmt/format.h>
@@ -28,6 +30,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "tpg/eval/observed_inputs.hpp"
 #include "tpg/evolve/trainer.hpp"
 #include "tpg/io/config.hpp"
 #include "tpg/util/step_profile.hpp"
@@ -37,7 +40,7 @@ namespace {
 [[noreturn]] void usage(const std::string& why) {
   fmt::print(stderr,
              "bench_thesis_scale: {}\nusage: bench_thesis_scale CONFIG [--generations N] [--threads T] [--sbb-mix] "
-             "[--json FILE] [--resume RUN_DIR]\n"
+             "[--full-frames] [--json FILE] [--resume RUN_DIR]\n"
              "  (with --resume, CONFIG is '-': the run's own config)\n",
              why);
   std::exit(2);
@@ -56,7 +59,7 @@ int main(int argc, char** argv) {
   if (argc < 2) usage("missing CONFIG");
   std::string config_path = argv[1], json_path;
   std::uint32_t generations = 8, threads = 1;
-  bool sbb_mix = false;
+  bool sbb_mix = false, full_frames = false;
   std::string resume;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
@@ -70,6 +73,8 @@ int main(int argc, char** argv) {
       threads = parse_u32(a, next());
     else if (a == "--sbb-mix")
       sbb_mix = true;
+    else if (a == "--full-frames")
+      full_frames = true;
     else if (a == "--json")
       json_path = next();
     else if (a == "--resume")
@@ -94,9 +99,10 @@ int main(int argc, char** argv) {
   if (!resume.empty()) std::filesystem::copy(resume, out, std::filesystem::copy_options::recursive);
 
   tpg::step_profile::enabled = true;
+  tpg::set_sparse_observations(!full_frames);
   nlohmann::json rows = nlohmann::json::array();
-  fmt::print("# {} N={} e={} frames={} threads={}{}\n", config_path, cfg.evo.N, cfg.evo.e, cfg.frames, threads,
-             sbb_mix ? " (sbb-mix: G_sbb=2, g_fail=0)" : "");
+  fmt::print("# {} N={} e={} frames={} threads={}{}{}\n", config_path, cfg.evo.N, cfg.evo.e, cfg.frames, threads,
+             sbb_mix ? " (sbb-mix: G_sbb=2, g_fail=0)" : "", full_frames ? " (full frames)" : "");
   fmt::print(
       "gen  pop    phase  wall_s   cpu_s   eval_s  steps     cpu_us/step physics%  render%  env_rest%  agent%  "
       "memory%  loop%  evolution%  decisions  task\n");
@@ -156,7 +162,7 @@ int main(int argc, char** argv) {
   std::filesystem::remove_all(out);
   if (!json_path.empty()) {
     const nlohmann::json doc = {{"config", config_path}, {"threads", threads},   {"sbb_mix", sbb_mix}, {"N", cfg.evo.N},
-                                {"e", cfg.evo.e},        {"frames", cfg.frames}, {"generations", rows}};
+                                {"full_frames", full_frames}, {"e", cfg.evo.e},        {"frames", cfg.frames}, {"generations", rows}};
     std::ofstream(json_path) << doc.dump(1) << "\n";
   }
   return 0;

@@ -19,25 +19,35 @@ trap 'rm -rf "$work"' EXIT
 start=$(date +%s)
 "$TPG" train configs/vizdoom/tpgr_quick.toml --out "$work/quick" --seed 1 --threads "$THREADS" 2> /dev/null
 echo "# quick TPGr seed 1 trained in $(( $(date +%s) - start )) s wall with $THREADS threads"
-"$BENCH" - --resume "$work/quick" --generations 25 --threads "$THREADS" --json "$OUT/speed_evolved.json" |
-  tee "$OUT/speed_evolved.txt"
-"$BENCH" configs/vizdoom/tpgr_thesis.toml --generations 25 --threads "$THREADS" --json "$OUT/speed_thesis.json" |
-  tee "$OUT/speed_thesis.txt"
+# Each measured twice, with sparse observations (the default since issue 34: only the pixels the agent
+# reads are rendered) and with --full-frames (every pixel, as before), one after the other.
+for frames in full sparse; do
+  flag=(); suffix=""
+  if [ "$frames" = full ]; then flag=(--full-frames); suffix=_full; fi
+  "$BENCH" - --resume "$work/quick" --generations 25 --threads "$THREADS" "${flag[@]}" \
+    --json "$OUT/speed_evolved$suffix.json" | tee "$OUT/speed_evolved$suffix.txt"
+  "$BENCH" configs/vizdoom/tpgr_thesis.toml --generations 25 --threads "$THREADS" "${flag[@]}" \
+    --json "$OUT/speed_thesis$suffix.json" | tee "$OUT/speed_thesis$suffix.txt"
+done
 # The projection: mean wall seconds per generation x 9,000; the evolved population's generation
 # scaled by Table 5.1's episodes per generation over the quick run's (120 x 5 / (40 x 3) = 5).
 /usr/bin/python3 - "$OUT" <<'PY' | tee "$OUT/speed_projection.txt"
 import json, sys, os
 out = sys.argv[1]
 for name, scale in (("evolved", 120 * 5 / (40 * 3)), ("thesis", 1.0)):
-    d = json.load(open(os.path.join(out, f"speed_{name}.json")))
-    g = d["generations"]
-    wall = sum(r["wall_s"] for r in g) / len(g)
-    cpu = sum(r["cpu_s"] for r in g)
-    parts = {k: sum(r[k] for r in g) / cpu * 100 for k in ("render_s", "env_s", "agent_s", "memory_s", "evolution_s")}
-    game = parts["env_s"] - parts["render_s"]
-    print(f"{name}: N {d['N']} e {d['e']}, {len(g)} generations, {wall:.2f} s wall per generation "
-          f"({d['threads']} threads); CPU shares: render {parts['render_s']:.1f} %, game {game:.1f} %, "
-          f"agent {parts['agent_s'] - parts['memory_s']:.1f} %, memory {parts['memory_s']:.1f} %, "
-          f"evolution {parts['evolution_s']:.1f} %; Table 5.1 run (9,000 generations) projected at "
-          f"{wall * scale * 9000 / 3600:.1f} h")
+    walls = {}
+    for suffix, label in (("_full", "full frames"), ("", "sparse")):
+        d = json.load(open(os.path.join(out, f"speed_{name}{suffix}.json")))
+        g = d["generations"]
+        wall = walls[suffix] = sum(r["wall_s"] for r in g) / len(g)
+        cpu = sum(r["cpu_s"] for r in g)
+        steps = sum(r["steps"] for r in g)
+        parts = {k: sum(r[k] for r in g) / cpu * 100 for k in ("render_s", "env_s", "agent_s", "memory_s", "evolution_s")}
+        game = parts["env_s"] - parts["render_s"]
+        print(f"{name}, {label}: N {d['N']} e {d['e']}, {len(g)} generations, {wall:.2f} s wall per generation "
+              f"({d['threads']} threads), {cpu / steps * 1e6:.1f} us CPU per step; CPU shares: render "
+              f"{parts['render_s']:.1f} %, game {game:.1f} %, agent {parts['agent_s'] - parts['memory_s']:.1f} %, "
+              f"memory {parts['memory_s']:.1f} %, evolution {parts['evolution_s']:.1f} %; Table 5.1 run "
+              f"(9,000 generations) projected at {wall * scale * 9000 / 3600:.1f} h")
+    print(f"{name}: generation {walls['_full'] / walls['']:.2f}x faster with sparse observations")
 PY

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "tpg/envs/all_envs.hpp"
+#include "tpg/eval/observed_inputs.hpp"
 
 namespace tpg {
 namespace {
@@ -19,10 +20,12 @@ class RunnerImpl final : public EpisodeRunner {
   const EnvSpec& spec() const override { return spec_; }
   EvalResult run(const Policy& policy, const EvalJob& job, MemoryView* memory) override {
     NullTracer t;
+    observe_for({&policy, 1});
     return with_memory(memory, [&] { return run_episode(env_, policy, ctx_, obs_, job, t); });
   }
   EvalResult run_traced(const Policy& policy, const EvalJob& job, RecordingTracer& tracer,
                         MemoryView* memory) override {
+    observe_for({&policy, 1});
     return with_memory(memory, [&] { return run_episode(env_, policy, ctx_, obs_, job, tracer); });
   }
 
@@ -33,6 +36,18 @@ class RunnerImpl final : public EpisodeRunner {
     const std::size_t nv = action_values(info.action);
     const std::uint32_t cap = step_cap(info, job);
     ctx_.set_memory(nullptr);
+    // Every member decides on the group's observations: the union of their inputs. A group that
+    // splits off plays on its own runner call with its own members' union.
+    if constexpr (ObservesSparsely<E>) {
+      if (sparse_observations()) {
+        inputs_.clear();
+        for (const std::uint32_t m : g.members) append_observed_inputs(policies[jobs[m].agent.index], inputs_);
+        sort_distinct(inputs_);
+        env_.observe_only(inputs_);
+      } else {
+        env_.observe_all();
+      }
+    }
     std::uint64_t steps = 0;
     EvalResult res;
     StepResult s;
@@ -97,6 +112,21 @@ class RunnerImpl final : public EpisodeRunner {
   ~RunnerImpl() override = default;
 
  private:
+  // Environments that can write part of an observation get the inputs the agents read
+  // (tpg/eval/observed_inputs.hpp); the environment instance outlives the job, so every job sets it.
+  void observe_for(std::span<const Policy> policies) {
+    if constexpr (ObservesSparsely<E>) {
+      if (!sparse_observations()) {
+        env_.observe_all();
+        return;
+      }
+      inputs_.clear();
+      for (const Policy& p : policies) append_observed_inputs(p, inputs_);
+      sort_distinct(inputs_);
+      env_.observe_only(inputs_);
+    }
+  }
+
   // The episode's memory writes are deferred into the runner's record (tpg/core/memory.hpp) and
   // applied when it ends, so the caller's cells are exactly what writes done at once would leave.
   template <class F>
@@ -191,6 +221,7 @@ class RunnerImpl final : public EpisodeRunner {
   std::vector<std::uint64_t> member_bits_;
   std::vector<double> act_;
   std::vector<std::size_t> leader_;
+  std::vector<std::uint32_t> inputs_;
 };
 
 // An environment behind the polymorphic interface (external environments: tpg/envs/registry.hpp),

@@ -94,6 +94,7 @@ TEST(Cli, TrainEvalPlayInspect) {
   o = run_tpg("inspect " + champ + " --dot " + (dir / "g.dot").string());
   ASSERT_EQ(o.status, 0) << o.text;
   EXPECT_NE(o.text.find("reachable"), std::string::npos);
+  EXPECT_NE(o.text.find(" of the 4 observation entries"), std::string::npos) << o.text;  // CartPole
   EXPECT_TRUE(fs::exists(dir / "g.dot"));
   o = run_tpg("play Pendulum-v1 --policy " + champ);
   EXPECT_EQ(o.status, 2);  // trained on another env

@@ -197,11 +197,12 @@ TEST(VizdoomEnv, GoldenFirstFramesInFallbackArt) {
   // The whole pipeline (map, spawns of seed 0, scene, renderer) pinned by the hash of the first
   // frame each scenario shows, drawn with the built-in flat colours so that the WAD does not matter.
   // A change of any rule that moves the start, or of the renderer, must update these on purpose.
-  // Sim 1 (the committed study's simulator) and sim 2 differ only in Defend the Line's bullet count
-  // (80 / 79 on the HUD; docs/vizdoom.md, "Versions").
+  // Sim 2 differs from sim 1 (the committed study's simulator) in the status bar's rows (20, not 19),
+  // Defend the Center's walls (the WAD's offsets) and Defend the Line's bullet count (79, not 80, on
+  // the HUD); docs/vizdoom.md, "Versions". Health Gathering and Take Cover show no HUD.
   const std::uint64_t golden_sim1[] = {0xdac37e31ac0b8643ull, 0xafcb546a222e8a71ull, 0x65ce0ae0368653d7ull,
                                        0x03380cb7292f75feull, 0x72294fcd79800fadull};
-  const std::uint64_t golden_sim2[] = {0xdac37e31ac0b8643ull, 0xafcb546a222e8a71ull, 0xa318488780503030ull,
+  const std::uint64_t golden_sim2[] = {0xe16594042ab7beaaull, 0xf470b55021cd1f75ull, 0x782815dd728bcfaeull,
                                        0x03380cb7292f75feull, 0x72294fcd79800fadull};
   for (const std::uint32_t sim : {1u, 2u}) {
     for (const vizdoom::ScenarioConfig& c : vizdoom::kScenarioConfigs) {
@@ -211,7 +212,7 @@ TEST(VizdoomEnv, GoldenFirstFramesInFallbackArt) {
       game.new_episode(0);
       vizdoom::DoomScene scene;
       game.scene(scene);
-      vizdoom::DoomRenderer r(vizdoom::fallback_art(), 160, 120);
+      vizdoom::DoomRenderer r(vizdoom::fallback_art(), 160, 120, vizdoom::status_bar_rows(160, sim));
       r.render(scene);
       const std::uint64_t h = fnv1a(r.indexed(), 160 * 120);
       EXPECT_EQ(h, (sim == 1 ? golden_sim1 : golden_sim2)[static_cast<int>(c.scenario)])

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "test_util.hpp"
+#include "tpg/envs/vizdoom/game_maps.hpp"
 #include "tpg/envs/vizdoom/vizdoom_env.hpp"
 #include "tpg/rng/streams.hpp"
 
@@ -24,10 +25,10 @@ namespace {
 
 using namespace tpg;
 
-// Differences real ViZDoom showed that are not mended yet (issue 34, docs/fidelity.md):
-// item 4, ZDoom's wall slide (P_SlideMove keeps only the remainder of the blocked move): idle Take Cover
-// lives 165.8 tics here, 157.3 there; item 5, turning while firing scores fewer kills here.
-const std::set<std::string> kOpen{"VizdoomTakeCover-v0 idle", "VizdoomDefendCenter-v0 seq_TURN_LEFT+ATTACK",
+// Differences real ViZDoom showed that are not mended yet (issue 34, docs/fidelity.md): item 5, turning
+// while firing scores fewer kills here. (Item 4, ZDoom's wall slide, is mended under sim 2: idle Take
+// Cover lived 165.8 tics under sim 1, 157.3 in ViZDoom; this test fails with sim 1's slide.)
+const std::set<std::string> kOpen{"VizdoomDefendCenter-v0 seq_TURN_LEFT+ATTACK",
                                   "VizdoomDefendLine-v0 seq_TURN_LEFT+ATTACK"};
 
 vizdoom::Scenario scenario_of(const std::string& id) {
@@ -104,7 +105,7 @@ TEST(VizdoomReference, MeansAgreeWithRealVizdoom) {
     else
       EXPECT_LE(std::fabs(mean - real), 3 * combined) << name << ": z = " << z;
   }
-  EXPECT_EQ(compared, 19);
+  EXPECT_EQ(compared, 20);
 }
 
 // `tpg play Vizdoom* --policy hold:B1+B2` plays a held-button policy of the reference: Basic with
@@ -121,4 +122,37 @@ TEST(VizdoomReference, PlayHoldsTheNamedButtons) {
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.text.find("'MOVE_RIGTH' is not a button; expected MOVE_LEFT, MOVE_RIGHT"), std::string::npos)
       << bad.text;
+}
+
+// Defend the Center's walls under sim 2 are the WAD's (tests/data/vizdoom/defend_the_center_sidedefs.json:
+// its linedefs' vertices and front-sidedef x-offsets, read from ViZDoom's defend_the_center.wad):
+// every wall is one of the file's lines, with its offset, and every line is a wall.
+TEST(VizdoomReference, DefendTheCenterWallsAreTheWadsUnderSim2) {
+  std::ifstream in(std::string(TPG_TEST_DATA_DIR) + "/vizdoom/defend_the_center_sidedefs.json");
+  ASSERT_TRUE(in) << "tests/data/vizdoom/defend_the_center_sidedefs.json";
+  const nlohmann::json lines = nlohmann::json::parse(in).at("lines");
+  for (std::uint32_t sim : {1u, 2u}) {
+    const vizdoom::DoomMap m = vizdoom::build_map(vizdoom::Scenario::kDefendCenter, sim);
+    ASSERT_EQ(m.walls.size(), lines.size());
+    std::size_t same_offset = 0;
+    std::set<std::size_t> matched;
+    for (const vizdoom::DoomWall& w : m.walls) {
+      std::size_t found = lines.size();
+      for (std::size_t k = 0; k < lines.size(); ++k) {
+        const auto& a = lines[k].at("from");
+        const auto& b = lines[k].at("to");
+        const double tol = sim >= 2 ? 0.0 : 0.05;  // sim 1 rounded -150.646 to -150.6
+        if (std::abs(w.a.x - a[0].get<double>()) <= tol && std::abs(w.a.y - a[1].get<double>()) <= tol &&
+            std::abs(w.b.x - b[0].get<double>()) <= tol && std::abs(w.b.y - b[1].get<double>()) <= tol)
+          found = k;
+      }
+      ASSERT_LT(found, lines.size()) << "sim " << sim << ": wall (" << w.a.x << ", " << w.a.y << ") -> (" << w.b.x
+                                     << ", " << w.b.y << ") is none of the WAD's lines";
+      matched.insert(found);
+      same_offset += w.x_offset == lines[found].at("offsetx").get<double>();
+    }
+    EXPECT_EQ(matched.size(), lines.size()) << "sim " << sim;
+    // sim 1 kept its guess (7 of the 18 offsets agree, issue 34 item 6) for the committed study.
+    EXPECT_EQ(same_offset, sim >= 2 ? 18u : 7u) << "sim " << sim;
+  }
 }

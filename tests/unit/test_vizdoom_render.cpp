@@ -16,6 +16,7 @@
 #include "test_util.hpp"
 #include "tpg/envs/vizdoom/art.hpp"
 #include "tpg/envs/vizdoom/renderer.hpp"
+#include "tpg/envs/vizdoom/vizdoom_env.hpp"
 #include "tpg/envs/vizdoom/wad.hpp"
 
 namespace {
@@ -479,6 +480,50 @@ TEST(VizdoomRender, StatusBarTakesBottomRows) {
   EXPECT_NE(fnv1a(r), before);
 }
 
+
+// sim 2's status bar (issue 34 item 2): as ViZDoom's buffer has it, unscaled at 320x240 (32 rows, the
+// 3D view 208) and 20 rows at 160x120; every size is the same 320x32 art sampled by nearest
+// neighbour, so the unscaled bar's pixel (sx, sy) is what each scaled bar shows where it samples it.
+TEST(VizdoomRender, StatusBarRowsAreTheArtsSampledAtEverySize) {
+  DoomMap m = room(-500, -500, 500, 500);
+  DoomScene s;
+  s.map = &m;
+  s.hud.visible = true;
+  s.hud.ammo = 37;
+  s.hud.health = 64;
+  DoomRenderer unscaled(fallback_art(), 320, 240, 32);
+  unscaled.render(s);
+  EXPECT_EQ(unscaled.status_bar_rows(), 32);
+  EXPECT_EQ(unscaled.view_height(), 208);
+  struct Size {
+    int w, h, rows;
+  };
+  for (const Size z : {Size{320, 240, -1}, Size{160, 120, 20}, Size{160, 120, -1}}) {
+    DoomRenderer r(fallback_art(), z.w, z.h, z.rows);
+    r.render(s);
+    const int rows = r.status_bar_rows();
+    EXPECT_EQ(rows, z.rows >= 0 ? z.rows : z.h * 32 / 200);
+    EXPECT_EQ(r.view_height(), z.h - rows);
+    int differ = 0;
+    for (int y = 0; y < rows; ++y)
+      for (int x = 0; x < z.w; ++x) {
+        const int sx = std::min(319, static_cast<int>((x + 0.5) * 320.0 / z.w));
+        const int sy = std::min(31, static_cast<int>((y + 0.5) * 32.0 / rows));
+        differ += at(r, x, r.view_height() + y) != at(unscaled, sx, 208 + sy);
+      }
+    EXPECT_EQ(differ, 0) << z.w << "x" << z.h << ", " << rows << " rows";
+  }
+  EXPECT_THROW(DoomRenderer(fallback_art(), 160, 120, 61), std::invalid_argument);
+}
+
+TEST(VizdoomRender, Sim2HasViZDoomsStatusBarSim1Vanillas) {
+  for (double width : {160.0, 320.0})
+    for (double sim : {1.0, 2.0}) {
+      const tpg::VizdoomDefendCenter env({{"width", width}, {"sim", sim}});
+      const int expected = sim >= 2 ? (width >= 320 ? 32 : 20) : (width >= 320 ? 38 : 19);
+      EXPECT_EQ(env.renderer().status_bar_rows(), expected) << "width " << width << ", sim " << sim;
+    }
+}
 TEST(VizdoomRender, FlashPaletteAndOutputFormats) {
   DoomMap m = room(-500, -500, 500, 500);
   DoomRenderer r(fallback_art());

@@ -46,6 +46,17 @@ concept ReportsFalls = requires(const E ce) {
   { ce.fallen() } -> std::convertible_to<bool>;
 };
 
+/// An environment that can write part of its observation only (issue 34): after observe_only(inputs)
+/// (sorted, distinct indices) reset and step must write those entries exactly as a full observation
+/// would and may leave the others as they were; observe_all() goes back to full observations. The
+/// episode runner names the inputs the agent's effective code reads (tpg/eval/observed_inputs.hpp),
+/// so results are the same either way. ViZDoom renders only the named pixels.
+template <class E>
+concept ObservesSparsely = requires(E e, std::span<const std::uint32_t> inputs) {
+  e.observe_only(inputs);
+  e.observe_all();
+};
+
 /// Polymorphic environment, for code outside the hot path.
 class Env {
  public:

@@ -13,6 +13,7 @@
 // The wrapper is a template over the environment type, so the episode loop stays free of virtual calls;
 // the six values cost six sin/cos calls per step (~0.1 us against the ~35 us of a BipedalWalker step).
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <map>
@@ -101,6 +102,19 @@ class WithPeriodicInputs {
     const StepResult r = env_.step(a, obs.first(base_dim_));
     periodic_inputs(form_, ++step_, obs.data() + base_dim_);
     return r;
+  }
+
+  /// The inner environment's sparse observations; the periodic inputs are always written.
+  void observe_only(std::span<const std::uint32_t> inputs)
+    requires ObservesSparsely<E>
+  {
+    const auto end = std::lower_bound(inputs.begin(), inputs.end(), static_cast<std::uint32_t>(base_dim_));
+    env_.observe_only(inputs.first(static_cast<std::size_t>(end - inputs.begin())));
+  }
+  void observe_all()
+    requires ObservesSparsely<E>
+  {
+    env_.observe_all();
   }
 
   double progress() const

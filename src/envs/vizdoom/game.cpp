@@ -38,7 +38,7 @@ double fine_cosine(std::uint32_t fine) {
 }  // namespace
 
 DoomGame::DoomGame(Scenario s, GameOptions opt)
-    : scenario_(s), cfg_(scenario_config(s)), map_(build_map(s)), map_convex_(map_is_convex(map_)) {
+    : scenario_(s), cfg_(scenario_config(s)), map_(build_map(s, opt.sim)), map_convex_(map_is_convex(map_)) {
   timeout_ = opt.timeout != 0 ? opt.timeout : cfg_.default_cap;
   sim_ = opt.sim;
   new_episode(0);

@@ -26,7 +26,7 @@ DoomMap rectangle(double x0, double y0, double x1, double y1, std::initializer_l
 
 }  // namespace
 
-DoomMap build_map(Scenario s) {
+DoomMap build_map(Scenario s, std::uint32_t sim) {
   DoomMap m;
   switch (s) {
     case Scenario::kBasic:
@@ -38,15 +38,30 @@ DoomMap build_map(Scenario s) {
       break;
     case Scenario::kDefendCenter: {
       // The 18-gon as listed in 2.2 (clockwise), not convex: reflex vertices (735, -306) and
-      // (-768, -150.6). Seven sidedefs carry x-offsets 800/1111/300/444/162/254/1269; which ones
-      // is not known, so they go (a guess) to every second wall from wall 1 on, in the listed order.
+      // (-768, -150.646).
+      // sim 2 (issue 34): vertices and front-sidedef x-offsets as defend_the_center.wad's TEXTMAP has
+      // them (tests/data/vizdoom/defend_the_center_sidedefs.json, read from the WAD elsewhere): 14
+      // of the 18 walls carry one.
+      // sim 1: the spec lists the seven offsets 800/1111/300/444/162/254/1269 without their walls;
+      // they went (a guess) to every second wall from wall 1 on, in the listed order (7 of the 18
+      // agree with the WAD), and the reflex vertex's y was rounded to -150.6.
       static constexpr std::array<Vec2, 18> v{{{-800, 0}, {-735, 306}, {-566, 566}, {-306, 739}, {32, 800},
                                                {306, 739}, {566, 566}, {739, 306}, {800, 0}, {739, -306},
                                                {735, -306}, {566, -566}, {306, -735}, {0, -800}, {-306, -735},
-                                               {-566, -566}, {-735, -306}, {-768, -150.6}}};
-      static constexpr std::array<double, 18> offsets{0, 800, 0, 1111, 0, 300, 0, 444, 0,
-                                                      0, 0, 162, 0, 254, 0, 1269, 0, 0};
-      for (std::size_t i = 0; i < v.size(); ++i) m.walls.push_back({v[i], v[(i + 1) % v.size()], offsets[i]});
+                                               {-566, -566}, {-735, -306}, {-768, -150.646}}};
+      static constexpr std::array<double, 18> offsets_wad{0,   300, 800, 1111, 0,   162, 300, 444,  800,
+                                                          0,   800, 1111, 0,   254, 300, 800, 1111, 1269};
+      static constexpr std::array<double, 18> offsets_sim1{0, 800, 0, 1111, 0, 300, 0, 444, 0,
+                                                           0, 0, 162, 0, 254, 0, 1269, 0, 0};
+      const auto& offsets = sim >= 2 ? offsets_wad : offsets_sim1;
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        DoomWall w{v[i], v[(i + 1) % v.size()], offsets[i]};
+        if (sim < 2) {
+          if (i == 16) w.b.y = -150.6;
+          if (i == 17) w.a.y = -150.6;
+        }
+        m.walls.push_back(w);
+      }
       m.ceiling_z = 300;
       m.wall_texture = "TANROCK2";
       m.floor_flat = "FLOOR0_5";

@@ -127,8 +127,7 @@ void DoomGame::player_xy_movement(bool move_keys) {
     const double x0 = p.x;
     const double y0 = p.y;
     // P_TryMove, and where a wall blocks, P_SlideMove: go up to the wall, then on along it with the
-    // rest of the move projected onto it (up to three walls, as P_SlideMove's retries). The
-    // velocity loses its part into the wall.
+    // rest of the move projected onto it (up to three walls, as P_SlideMove's retries).
     double dx = p.vx;
     double dy = p.vy;
     for (int attempt = 0; attempt < 3 && (dx != 0.0 || dy != 0.0); ++attempt) {
@@ -159,10 +158,19 @@ void DoomGame::player_xy_movement(bool move_keys) {
       const double rn = rx * bnx + ry * bny;
       rx -= rn * bnx;
       ry -= rn * bny;
-      const double vn = p.vx * bnx + p.vy * bny;
-      if (vn < 0.0) {
-        p.vx -= vn * bnx;
-        p.vy -= vn * bny;
+      if (sim_ >= 2) {
+        // sim 2 (issue 34 item 4): P_SlideMove sets the momentum to the clipped remainder of the
+        // move (mo->momx = tmxmove after P_HitSlideLine), so a player driven into a wall keeps only
+        // the part of the move left after the hit, along the wall.
+        p.vx = rx;
+        p.vy = ry;
+      } else {
+        // sim 1: the velocity loses only its part into the wall.
+        const double vn = p.vx * bnx + p.vy * bny;
+        if (vn < 0.0) {
+          p.vx -= vn * bnx;
+          p.vy -= vn * bny;
+        }
       }
       dx = rx;
       dy = ry;

@@ -66,12 +66,18 @@ std::uint32_t to_fixed(double v) { return static_cast<std::uint32_t>(static_cast
 
 }  // namespace
 
-DoomRenderer::DoomRenderer(std::shared_ptr<const DoomArt> art, int width, int height)
-    : art_(std::move(art)), width_(width), height_(height), focal_x_(width / 2.0), focal_y_(1.2 * width / 2.0) {
+DoomRenderer::DoomRenderer(std::shared_ptr<const DoomArt> art, int width, int height, int bar_rows)
+    : art_(std::move(art)),
+      width_(width),
+      height_(height),
+      bar_rows_(bar_rows >= 0 ? bar_rows : height * 32 / 200),
+      focal_x_(width / 2.0), focal_y_(1.2 * width / 2.0) {
   if (!art_) throw std::invalid_argument("DoomRenderer: art is null");
   if (width < 16 || height < 16 || width > 4096 || height > 4096) {
     throw std::invalid_argument(fmt::format("DoomRenderer: size {}x{} outside 16..4096", width, height));
   }
+  if (bar_rows_ > height / 2)
+    throw std::invalid_argument(fmt::format("DoomRenderer: bar_rows {} for height {}; expected at most half", bar_rows_, height));
   const std::size_t w = static_cast<std::size_t>(width), h = static_cast<std::size_t>(height);
   frame_.assign(w * h, 0);
   column_tan_.resize(w);
@@ -138,6 +144,54 @@ void DoomRenderer::prepare_map(const DoomMap& map) {
   }
   walls_.assign(map.walls.size(), WallView{});
   map_ = std::move(t);
+}
+
+void DoomRenderer::set_pixels(std::span<const std::uint32_t> pixels) {
+  const std::uint32_t n = static_cast<std::uint32_t>(frame_.size());
+  pixels_.clear();
+  for (const std::uint32_t i : pixels)
+    if (i < n) pixels_.push_back(i);
+  if (!std::is_sorted(pixels_.begin(), pixels_.end())) std::sort(pixels_.begin(), pixels_.end());
+  pixels_.erase(std::unique(pixels_.begin(), pixels_.end()), pixels_.end());
+  const std::size_t w = static_cast<std::size_t>(width_), h = static_cast<std::size_t>(height_);
+  // Counting sort into both CSR forms; row-major order leaves each column's rows ascending and each
+  // row's columns ascending.
+  col_first_.assign(w + 1, 0);
+  row_first_.assign(h + 1, 0);
+  for (const std::uint32_t i : pixels_) {
+    ++col_first_[i % w + 1];
+    ++row_first_[i / w + 1];
+  }
+  for (std::size_t x = 0; x < w; ++x) col_first_[x + 1] += col_first_[x];
+  for (std::size_t y = 0; y < h; ++y) row_first_[y + 1] += row_first_[y];
+  col_rows_.resize(pixels_.size());
+  row_cols_.resize(pixels_.size());
+  std::vector<std::uint32_t>& next = sparse_cursor_;
+  next.assign(col_first_.begin(), col_first_.end() - 1);
+  for (std::size_t k = 0; k < pixels_.size(); ++k) {
+    const std::uint32_t i = pixels_[k];
+    col_rows_[next[i % w]++] = static_cast<std::uint16_t>(i / w);
+    row_cols_[k] = static_cast<std::uint16_t>(i % w);
+  }
+  sparse_ = true;
+}
+
+std::span<const std::uint16_t> DoomRenderer::rows_in(int x, int y0, int y1) const {
+  if (y1 <= y0) return {};
+  const std::uint16_t* b = col_rows_.data() + col_first_[static_cast<std::size_t>(x)];
+  const std::uint16_t* e = col_rows_.data() + col_first_[static_cast<std::size_t>(x) + 1];
+  const std::uint16_t* lo = std::lower_bound(b, e, static_cast<std::uint16_t>(std::max(y0, 0)));
+  const std::uint16_t* hi = std::lower_bound(lo, e, static_cast<std::uint16_t>(std::max(y1, 0)));
+  return {lo, hi};
+}
+
+std::span<const std::uint16_t> DoomRenderer::cols_in(int y, int x0, int x1) const {
+  if (x1 < x0) return {};
+  const std::uint16_t* b = row_cols_.data() + row_first_[static_cast<std::size_t>(y)];
+  const std::uint16_t* e = row_cols_.data() + row_first_[static_cast<std::size_t>(y) + 1];
+  const std::uint16_t* lo = std::lower_bound(b, e, static_cast<std::uint16_t>(std::max(x0, 0)));
+  const std::uint16_t* hi = std::upper_bound(lo, e, static_cast<std::uint16_t>(std::max(x1, 0)));
+  return {lo, hi};
 }
 
 void DoomRenderer::render(const DoomScene& scene) {
@@ -244,7 +298,7 @@ void DoomRenderer::draw_walls(const DoomScene& scene) {
     const int y1 = std::clamp(static_cast<int>(std::ceil(bottom - 0.5)), y0, vh);
     ceiling_end_[xi] = y0;
     floor_start_[xi] = y1;
-    if (y1 <= y0) continue;
+    if (y1 <= y0 || (sparse_ && col_first_[xi] == col_first_[xi + 1])) continue;
     int col = static_cast<int>(std::floor(wall_u_[xi])) % tw;
     if (col < 0) col += tw;
     const std::uint8_t* texcol = tex.pixels.data() + static_cast<std::size_t>(col) * static_cast<std::size_t>(th);
@@ -254,6 +308,14 @@ void DoomRenderer::draw_walls(const DoomScene& scene) {
     const double v0 = (map.ceiling_z - eye) + (y0 + 0.5 - cy) * step;
     std::uint32_t frac = to_fixed(v0);
     const std::uint32_t dfrac = to_fixed(step);
+    if (sparse_) {
+      for (const std::uint16_t y : rows_in(x, y0, y1)) {
+        const std::uint32_t f = frac + static_cast<std::uint32_t>(y - y0) * dfrac;  // the fill's running sum
+        const std::uint32_t r = pow2_h ? (f >> 16) & static_cast<std::uint32_t>(th - 1) : (f >> 16) % static_cast<std::uint32_t>(th);
+        frame[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + xi] = cmap[texcol[r]];
+      }
+      continue;
+    }
     std::uint8_t* dst = frame + static_cast<std::size_t>(y0) * static_cast<std::size_t>(w) + xi;
     if (pow2_h) {
       const std::uint32_t mask = static_cast<std::uint32_t>(th - 1);
@@ -278,6 +340,11 @@ void DoomRenderer::draw_flats(const DoomScene& scene) {
   // One horizontal span of row y from column x1 to x2 (R_MapPlane): the row's depth is constant, so
   // the light is too and the world position steps linearly across the row.
   auto span = [&](int y, int x1, int x2, bool floor) {
+    std::span<const std::uint16_t> cols;
+    if (sparse_) {
+      cols = cols_in(y, x1, x2);
+      if (cols.empty()) return;
+    }
     const double rel = floor ? (y + 0.5 - cy) : (cy - (y + 0.5));
     const double height = floor ? eye - map.floor_z : map.ceiling_z - eye;
     const double depth = height * focal_y_ / std::max(rel, 0.25);
@@ -289,6 +356,14 @@ void DoomRenderer::draw_flats(const DoomScene& scene) {
     const std::uint32_t xs = to_fixed(depth * s / focal_x_);  // d(ray_x)/dx = s / focal_x
     const std::uint32_t ys = to_fixed(depth * c / focal_x_);  // -d(ray_y)/dx = c / focal_x
     std::uint8_t* dst = frame + static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
+    if (sparse_) {
+      for (const std::uint16_t x : cols) {
+        const std::uint32_t k = static_cast<std::uint32_t>(x - x1);  // steps of the fill's running sums
+        const std::uint32_t xfx = xf + k * xs, yfx = yf + k * ys;
+        dst[x] = cmap[flat[((yfx >> 10) & (63 * 64)) | ((xfx >> 16) & 63)]];
+      }
+      return;
+    }
     for (int x = x1; x <= x2; ++x, xf += xs, yf += ys) dst[x] = cmap[flat[((yf >> 10) & (63 * 64)) | ((xf >> 16) & 63)]];
   };
   // R_MakeSpans over the columns: a row's span opens where the plane starts covering it and closes
@@ -358,6 +433,7 @@ void DoomRenderer::draw_sprites(const DoomScene& scene) {
     const std::size_t ph = static_cast<std::size_t>(p.height);
     for (int x = x0; x < x1; ++x) {
       if (depth >= wall_depth_[static_cast<std::size_t>(x)]) continue;  // behind the wall in this column
+      if (sparse_ && col_first_[static_cast<std::size_t>(x)] == col_first_[static_cast<std::size_t>(x) + 1]) continue;
       int col = static_cast<int>((x + 0.5 - x_left) * inv_x);
       col = std::clamp(col, 0, p.width - 1);
       if (flip) col = p.width - 1 - col;
@@ -368,6 +444,13 @@ void DoomRenderer::draw_sprites(const DoomScene& scene) {
       const std::uint8_t* pix = p.pixels.data() + static_cast<std::size_t>(col) * ph;
       const std::uint8_t* opq = p.opaque.data() + static_cast<std::size_t>(col) * ph;
       std::uint32_t frac = to_fixed((y0 + 0.5 - top) / yscale);
+      if (sparse_) {
+        for (const std::uint16_t y : rows_in(x, y0, y1)) {
+          const std::size_t r = std::min<std::size_t>((frac + static_cast<std::uint32_t>(y - y0) * dfrac) >> 16, ph - 1);
+          if (opq[r]) frame[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)] = cmap[pix[r]];
+        }
+        continue;
+      }
       std::uint8_t* dst = frame + static_cast<std::size_t>(y0) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
       for (int y = y0; y < y1; ++y, dst += w, frac += dfrac) {
         const std::size_t r = std::min<std::size_t>(frac >> 16, ph - 1);
@@ -401,11 +484,19 @@ void DoomRenderer::draw_weapon(const DoomScene& scene) {
     const int y1 = std::min(vh, static_cast<int>(std::ceil(top + p->height * ys - 0.5)));
     const std::size_t ph = static_cast<std::size_t>(p->height);
     for (int x = x0; x < x1; ++x) {
+      if (sparse_ && col_first_[static_cast<std::size_t>(x)] == col_first_[static_cast<std::size_t>(x) + 1]) continue;
       const int col = std::clamp(static_cast<int>((x + 0.5 - x_left) / xs), 0, p->width - 1);
       const std::uint8_t* pix = p->pixels.data() + static_cast<std::size_t>(col) * ph;
       const std::uint8_t* opq = p->opaque.data() + static_cast<std::size_t>(col) * ph;
       std::uint32_t frac = to_fixed(std::max(0.0, (y0 + 0.5 - top) / ys));
       const std::uint32_t dfrac = to_fixed(1.0 / ys);
+      if (sparse_) {
+        for (const std::uint16_t y : rows_in(x, y0, y1)) {
+          const std::size_t r = std::min<std::size_t>((frac + static_cast<std::uint32_t>(y - y0) * dfrac) >> 16, ph - 1);
+          if (opq[r]) frame_[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)] = cmap[pix[r]];
+        }
+        continue;
+      }
       std::uint8_t* dst = frame_.data() + static_cast<std::size_t>(y0) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
       for (int y = y0; y < y1; ++y, dst += w, frac += dfrac) {
         const std::size_t r = std::min<std::size_t>(frac >> 16, ph - 1);
@@ -485,6 +576,12 @@ void DoomRenderer::compose_status_bar(const SceneHud& hud) {
 
 void DoomRenderer::draw_status_bar(const SceneHud& hud) {
   if (!bar_valid_ || !same_hud(bar_hud_, hud)) compose_status_bar(hud);
+  if (sparse_) {
+    const std::size_t first = static_cast<std::size_t>(view_height_) * static_cast<std::size_t>(width_);
+    for (auto it = std::lower_bound(pixels_.begin(), pixels_.end(), static_cast<std::uint32_t>(first)); it != pixels_.end(); ++it)
+      frame_[*it] = bar_scaled_[*it - first];
+    return;
+  }
   std::memcpy(frame_.data() + static_cast<std::size_t>(view_height_) * static_cast<std::size_t>(width_), bar_scaled_.data(),
               bar_scaled_.size());
 }
@@ -496,6 +593,10 @@ void DoomRenderer::packed(std::span<double> out) const {
   const std::array<double, 256>& lut = art_->packed_palette(palette_);
   const std::uint8_t* src = frame_.data();
   double* dst = out.data();
+  if (sparse_) {
+    for (const std::uint32_t i : pixels_) dst[i] = lut[src[i]];
+    return;
+  }
   for (std::size_t i = 0, n = frame_.size(); i < n; ++i) dst[i] = lut[src[i]];
 }
 

@@ -53,8 +53,11 @@ VizdoomEnv::VizdoomEnv(vizdoom::Scenario scenario, const std::map<std::string, d
   opt.sim = sim;
   sim_ = sim;
   game_ = std::make_unique<vizdoom::DoomGame>(scenario, opt);
+  // sim 2 (issue 34): the status bar as ViZDoom's screen buffer has it: unscaled at 320x240 (32 rows),
+  // 20 rows at 160x120 (the 3D view one row shorter than vanilla's proportion, 19).
   renderer_ = std::make_unique<vizdoom::DoomRenderer>(vizdoom::default_art(), static_cast<int>(width),
-                                                      static_cast<int>(height));
+                                                      static_cast<int>(height),
+                                                      vizdoom::status_bar_rows(static_cast<int>(width), sim));
 
   const std::uint32_t cap = timeout != 0 ? timeout : cfg.default_cap;
   info_.id = std::string(cfg.id);
@@ -82,6 +85,10 @@ void VizdoomEnv::observe(std::span<double> obs) {
   renderer_->packed(obs);
   if (prof) step_profile::pending_render_ns += step_profile::now_ns() - t0;
 }
+
+void VizdoomEnv::observe_only(std::span<const std::uint32_t> inputs) { renderer_->set_pixels(inputs); }
+
+void VizdoomEnv::observe_all() { renderer_->set_all_pixels(); }
 
 void VizdoomEnv::reset(std::uint64_t seed, std::span<double> obs) {
   game_->new_episode(seed);

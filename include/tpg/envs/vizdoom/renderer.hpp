@@ -6,8 +6,16 @@
 //
 // Projection (section 1.5): horizontal focal length W/2 (FOV 90 degrees), vertical focal length 1.2
 // times that (Doom's 320x200 pixel aspect), the horizon at the centre of the 3D view; with the HUD the
-// status bar takes the bottom floor(H * 32 / 200) rows. A renderer owns its frame buffer; the art is
-// shared read-only. render() allocates nothing once the map's tables are built (first call per map).
+// status bar takes the bottom rows (the constructor's bar_rows; VizdoomEnv passes ViZDoom's under
+// sim 2). A renderer owns its frame buffer; the art is shared read-only. render() allocates nothing
+// once the map's tables are built (first call per map).
+//
+// Sparse frames (issue 34): an agent's programs read a few hundred of the frame's pixels, so training
+// can name them (set_pixels) and render() then draws only those, each bit-identical to the full
+// frame's: the per-column and per-row set-up (wall hits, the spans of R_MakeSpans, sprite and psprite
+// placement) runs as for a full frame, and only the fills visit the named rows and columns. The fixed-
+// point texture steps are sums of a constant in 32-bit arithmetic, so a pixel's step count times the
+// constant lands exactly where the fill's running sum does.
 
 #include <array>
 #include <cstdint>
@@ -24,18 +32,29 @@ namespace tpg::vizdoom {
 class DoomRenderer {
  public:
   /// Any size from 16x16 to 4096x4096; the projection assumes 4:3 (160x120, 320x240, ...).
-  DoomRenderer(std::shared_ptr<const DoomArt> art, int width = 160, int height = 120);
+  /// `bar_rows`: the status bar's height in rows, its 320x32 art scaled to width x bar_rows (32 rows
+  /// at 320 wide: unscaled); -1 means floor(height * 32 / 200), vanilla's proportion (sim 1).
+  DoomRenderer(std::shared_ptr<const DoomArt> art, int width = 160, int height = 120, int bar_rows = -1);
 
   /// Draws one tic's view. Throws std::invalid_argument if scene.map is null or names art the
   /// DoomArt lacks (only when the map is first seen).
   void render(const DoomScene& scene);
+
+  /// From now on render() draws only these pixels (row-major indices, any order; duplicates and
+  /// indices past the frame are ignored); the rest of the frame keeps whatever it held, and packed()
+  /// writes only these. An empty set draws nothing. Allocates only when the set grows.
+  void set_pixels(std::span<const std::uint32_t> pixels);
+  /// Back to full frames (the default).
+  void set_all_pixels() { sparse_ = false; }
+  /// Whether render() draws only the pixels of set_pixels.
+  bool sparse() const { return sparse_; }
 
   int width() const { return width_; }
   int height() const { return height_; }
   /// Rows of the 3D view in the last frame (height(), or height() minus the status bar).
   int view_height() const { return view_height_; }
   /// Rows the status bar takes when the HUD is shown: floor(height * 32 / 200).
-  int status_bar_rows() const { return height_ * 32 / 200; }
+  int status_bar_rows() const { return bar_rows_; }
   const DoomArt& art() const { return *art_; }
 
   /// width*height palette indices, row-major, after the colormaps, before the palette.
@@ -97,6 +116,7 @@ class DoomRenderer {
   NamedPictures pics_;
   int width_;
   int height_;
+  int bar_rows_;
   int view_height_ = 0;
   int palette_ = 0;
   double focal_x_;  ///< W/2
@@ -116,6 +136,19 @@ class DoomRenderer {
 
   std::unique_ptr<MapTables> map_;
   std::vector<WallView> walls_;
+
+  // Sparse frames: the named pixels, and the same as rows per column and columns per row (CSR).
+  bool sparse_ = false;
+  std::vector<std::uint32_t> pixels_;     ///< sorted, distinct
+  std::vector<std::uint32_t> col_first_;  ///< width + 1 offsets into col_rows_
+  std::vector<std::uint16_t> col_rows_;   ///< ascending within a column
+  std::vector<std::uint32_t> row_first_;  ///< height + 1 offsets into row_cols_
+  std::vector<std::uint16_t> row_cols_;   ///< ascending within a row
+  std::vector<std::uint32_t> sparse_cursor_;  ///< set_pixels' scratch
+  /// The named rows of column x in [y0, y1) (sparse frames).
+  std::span<const std::uint16_t> rows_in(int x, int y0, int y1) const;
+  /// The named columns of row y in [x0, x1] (sparse frames).
+  std::span<const std::uint16_t> cols_in(int y, int x0, int x1) const;
 
   // The status bar composed at 320x32 and the nearest-neighbour maps that scale it to the frame.
   std::vector<std::uint8_t> bar_;

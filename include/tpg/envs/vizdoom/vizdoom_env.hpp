@@ -29,6 +29,11 @@ namespace tpg {
 namespace vizdoom {
 class DoomGame;
 class DoomRenderer;
+
+/// The status bar's rows in a frame `width` wide (160 or 320) under simulator version `sim`: 20 and
+/// 32 (unscaled), as ViZDoom's screen buffer, from sim 2; -1 before (DoomRenderer's default:
+/// floor(height * 32 / 200), 19 and 38).
+constexpr int status_bar_rows(int width, std::uint32_t sim) { return sim >= 2 ? (width >= 320 ? 32 : 20) : -1; }
 }  // namespace vizdoom
 
 class VizdoomEnv {
@@ -46,6 +51,11 @@ class VizdoomEnv {
   void reset(std::uint64_t seed, std::span<double> obs);
   /// Holds a.buttons for frame_skip tics (fewer if the episode ends), renders the last one.
   StepResult step(const Action& a, std::span<double> obs);
+  /// Renders and writes only these pixels (sorted observation indices) from now on (ObservesSparsely,
+  /// tpg/envs/env.hpp); renderer() then holds them only.
+  void observe_only(std::span<const std::uint32_t> inputs);
+  /// Full frames again (the default).
+  void observe_all();
 
   vizdoom::Scenario scenario() const { return scenario_; }
   const vizdoom::ScenarioConfig& config() const { return vizdoom::scenario_config(scenario_); }
