@@ -120,6 +120,10 @@ class RunnerImpl final : public EpisodeRunner {
         env_.observe_all();
         return;
       }
+      if (policies.size() == 1) {
+        env_.observe_only(observed_inputs(policies[0], inputs_));
+        return;
+      }
       inputs_.clear();
       for (const Policy& p : policies) append_observed_inputs(p, inputs_);
       sort_distinct(inputs_);

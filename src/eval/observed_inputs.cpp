@@ -8,20 +8,21 @@ namespace {
 
 std::atomic<bool> g_sparse{true};
 
-void append_program(const ExecInstruction* code, std::uint32_t n, std::vector<std::uint32_t>& out) {
-  // The fused code is 2 * op + mode; mode 1 reads in[src]. Memory ops are lowered with mode 0.
-  constexpr std::uint8_t kNegInput = 2 * static_cast<std::uint8_t>(Op::kNeg) + 1;
-  for (std::uint32_t i = 0; i < n; ++i)
-    if ((code[i].code & 1u) != 0 && code[i].code != kNegInput) out.push_back(code[i].src);
-}
-
 }  // namespace
 
 void append_observed_inputs(const Policy& p, std::vector<std::uint32_t>& out) {
-  for (const Policy::LearnerNode& L : p.learners) {
-    if (L.bid != nullptr) append_program(L.bid, L.bid_len, out);
-    if (L.act != nullptr) append_program(L.act, L.act_len, out);
-  }
+  if (p.inputs_known)
+    out.insert(out.end(), p.inputs.begin(), p.inputs.end());
+  else
+    append_program_inputs(p, out);
+}
+
+std::span<const std::uint32_t> observed_inputs(const Policy& p, std::vector<std::uint32_t>& scratch) {
+  if (p.inputs_known) return p.inputs;
+  scratch.clear();
+  append_program_inputs(p, scratch);
+  sort_distinct(scratch);
+  return scratch;
 }
 
 void sort_distinct(std::vector<std::uint32_t>& inputs) {

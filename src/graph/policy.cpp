@@ -14,6 +14,34 @@ void no_bidder(const Policy& p, std::uint32_t team) {
       team < p.team_ids.size() ? p.team_ids[team] : team));
 }
 
+namespace {
+
+void append_code_inputs(const ExecInstruction* code, std::uint32_t n, std::vector<std::uint32_t>& out) {
+  // The fused code is 2 * op + mode; mode 1 reads in[src]. Memory ops are lowered with mode 0, and
+  // neg ignores its source.
+  constexpr std::uint8_t kNegInput = 2 * static_cast<std::uint8_t>(Op::kNeg) + 1;
+  for (std::uint32_t i = 0; i < n; ++i)
+    if ((code[i].code & 1u) != 0 && code[i].code != kNegInput) out.push_back(code[i].src);
+}
+
+void fill_inputs(Policy& p) {
+  p.inputs.clear();
+  append_program_inputs(p, p.inputs);
+  std::sort(p.inputs.begin(), p.inputs.end());
+  p.inputs.erase(std::unique(p.inputs.begin(), p.inputs.end()), p.inputs.end());
+  p.inputs.shrink_to_fit();
+  p.inputs_known = true;
+}
+
+}  // namespace
+
+void append_program_inputs(const Policy& p, std::vector<std::uint32_t>& out) {
+  for (const Policy::LearnerNode& L : p.learners) {
+    if (L.bid != nullptr) append_code_inputs(L.bid, L.bid_len, out);
+    if (L.act != nullptr) append_code_inputs(L.act, L.act_len, out);
+  }
+}
+
 Policy make_policy(const Graph& g, TeamId root, std::uint32_t bid_registers, std::uint32_t act_registers,
                    RegisterMode mode) {
   Policy p;
@@ -50,6 +78,7 @@ Policy make_policy(const Graph& g, TeamId root, std::uint32_t bid_registers, std
     p.learners.push_back(n);
   }
   p.register_count = offset;
+  fill_inputs(p);
   return p;
 }
 
@@ -66,6 +95,7 @@ Policy make_gp_policy(const Program& program, std::uint32_t act_registers, Regis
   p.learners.push_back(n);
   p.learner_ids.push_back(0);
   p.register_count = act_registers;
+  fill_inputs(p);
   return p;
 }
 

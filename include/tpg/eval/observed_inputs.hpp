@@ -5,6 +5,7 @@
 // decisions, and every result, are the same as with full observations.
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "tpg/graph/policy.hpp"
@@ -14,6 +15,10 @@ namespace tpg {
 /// Appends the inputs `p`'s programs read (bid and action programs of every learner it reaches, or
 /// the GP program) to `out`, unsorted. An instruction whose op ignores its source (neg) reads nothing.
 void append_observed_inputs(const Policy& p, std::vector<std::uint32_t>& out);
+
+/// The inputs `p` reads, sorted and distinct: Policy::inputs where make_policy filled it, else
+/// computed into `scratch`.
+std::span<const std::uint32_t> observed_inputs(const Policy& p, std::vector<std::uint32_t>& scratch);
 
 /// Sorts `inputs` and drops repeats.
 void sort_distinct(std::vector<std::uint32_t>& inputs);

@@ -40,7 +40,16 @@ struct Policy {
   std::uint32_t register_count = 0;  ///< total registers a context needs
   bool gp = false;                   ///< a GP agent: learners[0].act is the whole agent
   RegisterMode mode = RegisterMode::kEpisode;
+  /// The observation entries its programs can read (the input operands of every reachable learner's
+  /// effective bid and action code), sorted and distinct: what sparse observations render for it
+  /// (issue 34). make_policy and make_gp_policy fill it once, so that an episode does not rescan
+  /// and sort the code; a policy built another way has inputs_known false and is scanned on use.
+  std::vector<std::uint32_t> inputs;
+  bool inputs_known = false;
 };
+
+/// Appends the inputs of `p`'s programs to `out` (unsorted; tpg/eval/observed_inputs.hpp sorts).
+void append_program_inputs(const Policy& p, std::vector<std::uint32_t>& out);
 
 /// Flattens the graph under `root`.
 Policy make_policy(const Graph& g, TeamId root, std::uint32_t bid_registers, std::uint32_t act_registers,

@@ -536,9 +536,16 @@ void DoomRenderer::draw_number(int value, int x, int y, const std::array<const P
   if (neg) draw_picture_320(pics_.minus, x - 8, y);
 }
 
-void DoomRenderer::compose_status_bar(const SceneHud& hud) {
-  std::fill(bar_.begin(), bar_.end(), 0);
-  draw_picture_320(pics_.bar, 0, 168);
+void DoomRenderer::compose_status_bar(const SceneHud& hud, bool scale) {
+  // STBAR is the first picture drawn and never changes: drawn once, copied after (it is most of the
+  // bar's pixels).
+  if (bar_background_.empty()) {
+    std::fill(bar_.begin(), bar_.end(), 0);
+    draw_picture_320(pics_.bar, 0, 168);
+    bar_background_ = bar_;
+  } else {
+    std::memcpy(bar_.data(), bar_background_.data(), bar_.size());
+  }
   // st_stuff.c widget positions: ST_AMMOX 44, ST_HEALTHX 90, ST_ARMSBGX 104, ST_ARMSX 111 (+12, +10),
   // ST_FACESX 143, ST_ARMORX 221, the ammo counts at 288 / maxima at 314, rows 173/179/185/191.
   draw_number(hud.ammo, 44, 171, pics_.tall);
@@ -563,25 +570,41 @@ void DoomRenderer::compose_status_bar(const SceneHud& hud) {
     draw_number(k == 0 ? hud.ammo : 0, 288, kRows[k], pics_.yellow);
     draw_number(kMax[k], 314, kRows[k], pics_.yellow);
   }
-  // Scale the 320x32 bar to the frame's width and bar rows once per change of the values.
+  bar_hud_ = hud;
+  bar_valid_ = true;
+  bar_scaled_valid_ = false;
+  if (scale) scale_status_bar();
+}
+
+void DoomRenderer::scale_status_bar() {
+  // The 320x32 bar at the frame's width and bar rows, once per change of the values.
   const int rows = status_bar_rows();
   for (int y = 0; y < rows; ++y) {
     const std::uint8_t* src = bar_.data() + static_cast<std::size_t>(bar_y_[static_cast<std::size_t>(y)]) * 320;
     std::uint8_t* dst = bar_scaled_.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(width_);
     for (int x = 0; x < width_; ++x) dst[x] = src[bar_x_[static_cast<std::size_t>(x)]];
   }
-  bar_hud_ = hud;
-  bar_valid_ = true;
+  bar_scaled_valid_ = true;
 }
 
 void DoomRenderer::draw_status_bar(const SceneHud& hud) {
-  if (!bar_valid_ || !same_hud(bar_hud_, hud)) compose_status_bar(hud);
   if (sparse_) {
+    // Only the named pixels, each looked up in the 320x32 bar; a bar holding none is not composed.
     const std::size_t first = static_cast<std::size_t>(view_height_) * static_cast<std::size_t>(width_);
-    for (auto it = std::lower_bound(pixels_.begin(), pixels_.end(), static_cast<std::uint32_t>(first)); it != pixels_.end(); ++it)
-      frame_[*it] = bar_scaled_[*it - first];
+    auto it = std::lower_bound(pixels_.begin(), pixels_.end(), static_cast<std::uint32_t>(first));
+    if (it == pixels_.end()) return;
+    if (!bar_valid_ || !same_hud(bar_hud_, hud)) compose_status_bar(hud, false);
+    const std::size_t w = static_cast<std::size_t>(width_);
+    for (; it != pixels_.end(); ++it) {
+      const std::size_t k = *it - first, y = k / w, x = k % w;
+      frame_[*it] = bar_[static_cast<std::size_t>(bar_y_[y]) * 320 + static_cast<std::size_t>(bar_x_[x])];
+    }
     return;
   }
+  if (!bar_valid_ || !same_hud(bar_hud_, hud))
+    compose_status_bar(hud, true);
+  else if (!bar_scaled_valid_)
+    scale_status_bar();
   std::memcpy(frame_.data() + static_cast<std::size_t>(view_height_) * static_cast<std::size_t>(width_), bar_scaled_.data(),
               bar_scaled_.size());
 }

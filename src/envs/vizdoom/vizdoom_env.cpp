@@ -86,7 +86,15 @@ void VizdoomEnv::observe(std::span<double> obs) {
   if (prof) step_profile::pending_render_ns += step_profile::now_ns() - t0;
 }
 
-void VizdoomEnv::observe_only(std::span<const std::uint32_t> inputs) { renderer_->set_pixels(inputs); }
+void VizdoomEnv::observe_only(std::span<const std::uint32_t> inputs) {
+  // An agent that reads a third of the frame or more is drawn in full: a sparse fill then visits
+  // nearly every column and row anyway and costs more per pixel than the full one (docs/benchmarks.md
+  // section 11). The named pixels are the same either way.
+  if (inputs.size() * 3 >= info_.observation.dim)
+    renderer_->set_all_pixels();
+  else
+    renderer_->set_pixels(inputs);
+}
 
 void VizdoomEnv::observe_all() { renderer_->set_all_pixels(); }
 

@@ -94,7 +94,9 @@ class DoomRenderer {
   void draw_sprites(const DoomScene& scene);
   void draw_weapon(const DoomScene& scene);
   void draw_status_bar(const SceneHud& hud);
-  void compose_status_bar(const SceneHud& hud);
+  /// Composes the 320x32 bar for `hud`; `scale` also maps it to the frame's size (bar_scaled_).
+  void compose_status_bar(const SceneHud& hud, bool scale);
+  void scale_status_bar();
   void draw_picture_320(const Picture* p, int x, int y);
   void draw_number(int value, int x, int y, const std::array<const Picture*, 10>& font);
 
@@ -154,7 +156,9 @@ class DoomRenderer {
   std::vector<std::uint8_t> bar_;
   std::vector<int> bar_x_, bar_y_;
   bool bar_valid_ = false;
+  bool bar_scaled_valid_ = false;  ///< bar_scaled_ is bar_ scaled (sparse frames skip the scaling)
   SceneHud bar_hud_{};
+  std::vector<std::uint8_t> bar_background_;  ///< STBAR alone, drawn once: every bar starts from it
   std::vector<std::uint8_t> bar_scaled_;
 };
 

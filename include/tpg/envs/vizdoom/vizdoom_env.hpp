@@ -52,7 +52,8 @@ class VizdoomEnv {
   /// Holds a.buttons for frame_skip tics (fewer if the episode ends), renders the last one.
   StepResult step(const Action& a, std::span<double> obs);
   /// Renders and writes only these pixels (sorted observation indices) from now on (ObservesSparsely,
-  /// tpg/envs/env.hpp); renderer() then holds them only.
+  /// tpg/envs/env.hpp); renderer() then holds them only. A set of a third of the frame or more is
+  /// drawn in full (as fast, and the same at those pixels).
   void observe_only(std::span<const std::uint32_t> inputs);
   /// Full frames again (the default).
   void observe_all();
