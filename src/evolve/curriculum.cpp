@@ -32,7 +32,8 @@ void add_task_score(Team& team, std::uint32_t window, std::uint32_t task, double
   std::erase_if(s, [&](const TaskScore& t) { return t.window < first; });
 }
 
-double normalized_task_score(double f, double max, double min) {
+double normalized_task_score(double f, double max, double min, CurriculumNorm norm) {
+  if (norm == CurriculumNorm::kMinMax) return max > min ? (f - min) / (max - min) : 1.0;
   if (max > 0) return f / max;  // eq. 4.2 as written
   if (max < 0) return 1.0 - (max - f) / -max;
   return max > min ? 1.0 - (max - f) / (max - min) : 1.0;
@@ -73,7 +74,7 @@ void curriculum_fitness(Graph& g, const std::vector<TeamId>& roots, std::uint32_
     for (std::uint32_t k = 0; k < n; ++k) {
       const TaskScore* s = record(t, first + k);
       if (!s) continue;
-      sum += normalized_task_score(s->mean(), max[k], min[k]);
+      sum += normalized_task_score(s->mean(), max[k], min[k], config.norm);
       ++played;
     }
     if (played == 0) {

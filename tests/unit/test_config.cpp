@@ -390,7 +390,7 @@ TEST(Config, ToTomlWritesEveryKeyOnce) {
   c.env.params["g"] = 10.0;
   const std::string text = tpg::to_toml(c);
   // The curriculum's keys replace env and env_params (a curriculum config is checked below).
-  const std::vector<std::string> curriculum_keys{"tau", "R", "curriculum_missing", "tasks"};
+  const std::vector<std::string> curriculum_keys{"tau", "R", "curriculum_missing", "curriculum_norm", "tasks"};
   // The step-saving keys need an environment with progress and no memory: checked below.
   // So do the progress elites.
   const std::vector<std::string> saving_keys{"no_progress_steps", "no_progress_distance", "no_progress_reward",
@@ -408,7 +408,8 @@ TEST(Config, ToTomlWritesEveryKeyOnce) {
     EXPECT_EQ(text.find(pattern), std::string::npos) << key << " written though off";
   }
   const std::string curriculum = tpg::to_toml(
-      parse("[[tasks]]\nenv = \"Pendulum-v1\"\n[[tasks]]\nenv = \"Pendulum-v1\"\nenv_params = { g = 3.0 }\n"));
+      parse("curriculum_norm = \"minmax\"\n[[tasks]]\nenv = \"Pendulum-v1\"\n[[tasks]]\nenv = \"Pendulum-v1\"\n"
+            "env_params = { g = 3.0 }\n"));  // curriculum_norm is written when not "ratio"
   for (const std::string& key : curriculum_keys) {
     const std::string pattern = key == "tasks" ? "\n[[tasks]]\n" : "\n" + key + " = ";
     EXPECT_NE(curriculum.find(pattern), std::string::npos) << key << " missing in:\n" << curriculum;

@@ -24,7 +24,7 @@ const std::string kSource = "configs/keys.toml";
 // A config the key may be set in on its own: the curriculum's keys need tasks, the no-progress
 // end's distance and reward need its steps.
 std::string context_for(std::string_view key) {
-  if (key == "tau" || key == "R" || key == "curriculum_missing")
+  if (key == "tau" || key == "R" || key == "curriculum_missing" || key == "curriculum_norm")
     return "[[tasks]]\nenv = \"Pendulum-v1\"\n[[tasks]]\nenv = \"Pendulum-v1\"\n";
   if (key == "no_progress_distance" || key == "no_progress_reward")
     return "env = \"BipedalWalker-v3\"\nno_progress_steps = 20\n";
@@ -115,7 +115,7 @@ TEST(ConfigKeys, ToTomlWritesInTheTablesOrder) {
       "top_k = 7\naction = \"discrete\"\n",
       "env = \"BipedalWalker-v3\"\ne = 3\nracing_episodes = 1\nshare_episodes = true\nrestart_steps = 500\n"
       "restart_below = 50\n",
-      "[[tasks]]\nenv = \"Pendulum-v1\"\n[[tasks]]\nenv = \"Pendulum-v1\"\n"};
+      "curriculum_norm = \"minmax\"\n[[tasks]]\nenv = \"Pendulum-v1\"\n[[tasks]]\nenv = \"Pendulum-v1\"\n"};
   std::set<std::string> seen;
   for (const std::string& text : configs) {
     const std::string toml = tpg::to_toml(tpg::parse_config(text, kSource));

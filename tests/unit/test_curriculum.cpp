@@ -121,6 +121,69 @@ TEST(Curriculum, FitnessIsEquation43OverTheLastRWindows) {
   }
 }
 
+// Eq. 4.2 both ways on hand-computed values (issue 35 item 2). ratio: the thesis's f / max (and the
+// documented rule for max <= 0), unbounded below when max is near 0; minmax: (f - min) / (max - min).
+TEST(Curriculum, NormalizationRatioAndMinMax) {
+  constexpr auto kRatio = CurriculumNorm::kRatio, kMinMax = CurriculumNorm::kMinMax;
+  // Mixed signs, max 10, min -3.
+  EXPECT_DOUBLE_EQ(normalized_task_score(5, 10, -3, kRatio), 0.5);
+  EXPECT_DOUBLE_EQ(normalized_task_score(5, 10, -3, kMinMax), 8.0 / 13.0);
+  EXPECT_DOUBLE_EQ(normalized_task_score(-3, 10, -3, kMinMax), 0.0);
+  EXPECT_DOUBLE_EQ(normalized_task_score(10, 10, -3, kMinMax), 1.0);
+  // max near 0: the ratio explodes, minmax stays in [0, 1].
+  EXPECT_DOUBLE_EQ(normalized_task_score(-8, 0.01, -8, kRatio), -800.0);
+  EXPECT_DOUBLE_EQ(normalized_task_score(-8, 0.01, -8, kMinMax), 0.0);
+  EXPECT_DOUBLE_EQ(normalized_task_score(0, 0.01, -8, kMinMax), 8.0 / 8.01);
+  // Every score negative: max -2, min -8.
+  EXPECT_DOUBLE_EQ(normalized_task_score(-4, -2, -8, kRatio), 0.0);
+  EXPECT_DOUBLE_EQ(normalized_task_score(-4, -2, -8, kMinMax), 4.0 / 6.0);
+  // Everyone equal: 1 both ways.
+  EXPECT_DOUBLE_EQ(normalized_task_score(3, 3, 3, kMinMax), 1.0);
+  EXPECT_DOUBLE_EQ(normalized_task_score(0, 0, 0, kMinMax), 1.0);
+  EXPECT_DOUBLE_EQ(normalized_task_score(3, 3, 3, kRatio), 1.0);
+
+  // Eq. 4.3 with minmax over the population of FitnessIsEquation43OverTheLastRWindows:
+  //   window 3 (max 8, min 4): a 1, b 0;  window 4 (max -2, min -6): a 1, b 0;
+  //   window 5 (max 0, min -4): a 0.25, b 1, c 0, d 0.75.
+  Population p = population(
+      {{{2, 100.0}, {3, 8.0}, {4, -2.0}, {5, -3.0}}, {{3, 4.0}, {4, -6.0}, {5, 0.0}}, {{5, -4.0}}, {{5, -1.0}}});
+  CurriculumConfig c;
+  c.tasks.resize(2);
+  c.R = 3;
+  c.norm = kMinMax;
+  curriculum_fitness(p.g, p.roots, 5, c);
+  EXPECT_DOUBLE_EQ(*p.g.team(p.roots[0]).fitness, 2.25);
+  EXPECT_DOUBLE_EQ(*p.g.team(p.roots[1]).fitness, 1.0);
+  EXPECT_DOUBLE_EQ(*p.g.team(p.roots[2]).fitness, 0.0);
+  EXPECT_DOUBLE_EQ(*p.g.team(p.roots[3]).fitness, 2.25);  // kMean: 0.75 / 1 x 3
+
+  // The pathology: x leads a window whose best is 0.01 where y scores -8, y leads the next (100 vs 0).
+  // Under the ratio y's -800 outweighs its win; under minmax each won one window and they tie.
+  for (const CurriculumNorm norm : {kRatio, kMinMax}) {
+    Population q = population({{{0, 0.01}, {1, 0.0}}, {{0, -8.0}, {1, 100.0}}});
+    CurriculumConfig k;
+    k.tasks.resize(2);
+    k.R = 2;
+    k.norm = norm;
+    curriculum_fitness(q.g, q.roots, 1, k);
+    EXPECT_DOUBLE_EQ(*q.g.team(q.roots[0]).fitness, norm == kRatio ? 1.0 : 1.0);
+    EXPECT_DOUBLE_EQ(*q.g.team(q.roots[1]).fitness, norm == kRatio ? -799.0 : 1.0);
+  }
+
+  // The key: parsed, written back only when not the default, refused with another value.
+  const RunConfig m = parse("curriculum_norm = \"minmax\"\n" + pendulum_curriculum());
+  EXPECT_EQ(m.curriculum.norm, kMinMax);
+  EXPECT_EQ(parse_config(to_toml(m), "again.toml"), m);
+  EXPECT_NE(to_toml(m).find("\ncurriculum_norm = \"minmax\"\n"), std::string::npos);
+  EXPECT_EQ(to_toml(parse(pendulum_curriculum())).find("curriculum_norm"), std::string::npos);
+  EXPECT_NE(config_error("curriculum_norm = \"max\"\n" + pendulum_curriculum())
+                .find("key 'curriculum_norm' = \"max\""),
+            std::string::npos);
+  EXPECT_NE(config_error("curriculum_norm = \"minmax\"\nenv = \"Pendulum-v1\"\n")
+                .find("key 'curriculum_norm' is set, but the config has no 'tasks'"),
+            std::string::npos);
+}
+
 // Before R windows have passed the sum runs over the windows there are; a tie for a window's best goes
 // to the older root.
 TEST(Curriculum, EarlyWindowsAndTies) {

@@ -26,8 +26,9 @@ void add_task_score(Team& team, std::uint32_t window, std::uint32_t task, double
 /// Eq. 4.2 for one agent: f / max when max > 0. When max <= 0, f / max would rank the worst first,
 /// so F = 1 - (max - f) / |max| (max < 0; equal to f / max when max > 0), or with max = 0,
 /// F = 1 - (max - f) / (max - min) (and 1 when every agent scored 0): the best agent gets 1 either
-/// way and the order is kept.
-double normalized_task_score(double f, double max, double min);
+/// way and the order is kept. With CurriculumNorm::kMinMax: (f - min) / (max - min), 1 when every
+/// agent scored the same.
+double normalized_task_score(double f, double max, double min, CurriculumNorm norm = CurriculumNorm::kRatio);
 
 /// Eq. 4.3 over `roots` at window `window`: sets each root's fitness from its records of the last R
 /// windows (missing windows by config.missing) and, when `elites` is given, returns there the

@@ -54,6 +54,7 @@ const char* to_string(MutationLoop m);
 const char* to_string(DistinctActions d);
 const char* to_string(Profile p);
 const char* to_string(CurriculumMissing m);
+const char* to_string(CurriculumNorm n);
 
 /// Op-set presets of tpg-semantics.md section 1 ("pytpg", "thesis-text", "full", "memory").
 /// Throws ConfigError for an unknown preset name.

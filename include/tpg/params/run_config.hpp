@@ -196,6 +196,13 @@ struct RestartConfig {
 /// = as 0 (the literal sum, under which a child can hardly outrank an agent that played all R).
 enum class CurriculumMissing : std::uint8_t { kMean, kZero };
 
+/// Eq. 4.2, F(i, S) from the window's scores f: kRatio = f / max as the thesis writes it (with
+/// normalized_task_score's rule for max <= 0; the default, so that committed runs stay as they
+/// were), kMinMax = (f - min) / (max - min), PyTPG's shift-invariant scorer. Under kRatio F is
+/// unbounded below when max is near 0 (f = -8, max = 0.01 gives -800), so one task's window can
+/// decide eq. 4.3's sum; kMinMax keeps every window's F in [0, 1] (docs/semantics.md, "Curriculum").
+enum class CurriculumNorm : std::uint8_t { kRatio, kMinMax };
+
 /// The multi-task curriculum (thesis 4.3, eqs 4.1-4.3; tpg-semantics.md section 6). With tasks, a
 /// task is drawn every tau TPG generations without replacement (the pool refilled when empty), every
 /// root plays every generation, and fitness is eq. 4.3 over the last R windows.
@@ -205,6 +212,7 @@ struct CurriculumConfig {
   std::uint32_t tau = 5;
   std::uint32_t R = 3;
   CurriculumMissing missing = CurriculumMissing::kMean;
+  CurriculumNorm norm = CurriculumNorm::kRatio;
   bool on() const { return !tasks.empty(); }
   bool operator==(const CurriculumConfig&) const = default;
 };

@@ -207,6 +207,16 @@ const char* to_string(CurriculumMissing m) {
   return "?";
 }
 
+const char* to_string(CurriculumNorm n) {
+  switch (n) {
+    case CurriculumNorm::kRatio:
+      return "ratio";
+    case CurriculumNorm::kMinMax:
+      return "minmax";
+  }
+  return "?";
+}
+
 const char* to_string(Profile p) {
   switch (p) {
     case Profile::kPytpg:

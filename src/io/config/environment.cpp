@@ -90,7 +90,7 @@ void read_curriculum(const KeyReader& r, RunConfig& c) {
     }
     c.env = k.tasks.front();
   }
-  for (std::string_view key : {"tau", "R", "curriculum_missing"})
+  for (std::string_view key : {"tau", "R", "curriculum_missing", "curriculum_norm"})
     if (!k.on() && r.has(key))
       r.fail(fmt::format("key '{}' is set, but the config has no 'tasks'; expected it only in a curriculum run "
                          "(thesis 4.3)",
@@ -98,6 +98,7 @@ void read_curriculum(const KeyReader& r, RunConfig& c) {
   r.get("tau", k.tau);
   r.get("R", k.R);
   r.get_enum("curriculum_missing", {CurriculumMissing::kMean, CurriculumMissing::kZero}, k.missing);
+  r.get_enum("curriculum_norm", {CurriculumNorm::kRatio, CurriculumNorm::kMinMax}, k.norm);
 }
 
 }  // namespace
@@ -116,6 +117,9 @@ void write_curriculum(TomlWriter& w, const RunConfig& c) {
   w.line("tau", w.u(c.curriculum.tau));
   w.line("R", w.u(c.curriculum.R));
   w.line("curriculum_missing", w.s(to_string(c.curriculum.missing)));
+  // Written only when not the default, so that the resolved configs of runs made before the key
+  // existed are written back as they were.
+  if (c.curriculum.norm != CurriculumNorm::kRatio) w.line("curriculum_norm", w.s(to_string(c.curriculum.norm)));
 }
 
 void write_environment_tables(TomlWriter& w, const RunConfig& c) {

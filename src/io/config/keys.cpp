@@ -199,6 +199,9 @@ constexpr auto kTable = std::to_array<ConfigKey>({
     enumeration("curriculum_missing", kCurriculum, R"(one of "mean", "zero")", R"("mean")",
                 "a window an agent did not play counts as its mean over those it played, or as 0; only with "
                 "`tasks`"),
+    enumeration("curriculum_norm", kCurriculum, R"(one of "ratio", "minmax")", R"("ratio")",
+                "eq. 4.2: F = f / max as the thesis writes it (unbounded below when max is near 0), or "
+                "(f - min) / (max - min) in [0, 1], PyTPG's scorer; only with `tasks`"),
     // ---- Output ----
     integer("top_k", kOutput, 1, 1000, "an integer in [1, 1000] (the top agents written to RUN/top/)", "5",
             "the top agents RUN/top/ holds (thesis 6.4.2: 5; the chapter 5 analysis: 20)"),
