@@ -18,11 +18,13 @@ struct NamedValue {
   std::string_view key, name;
   double code;
 };
-constexpr std::array<NamedValue, 5> kNamedValues{{{"physics", "2.3", kBipedalPhysics23},
+constexpr std::array<NamedValue, 7> kNamedValues{{{"physics", "2.3", kBipedalPhysics23},
                                                   {"physics", "2.4.1", kBipedalPhysics241},
                                                   {"physics", "2.3.10", kBipedalPhysics2310},
                                                   {"sim", "1", 1},
-                                                  {"sim", "2", 2}}};
+                                                  {"sim", "2", 2},
+                                                  {"atomic_actions", "buttons", 0},
+                                                  {"atomic_actions", "combinations", 1}}};
 
 struct Entry {
   const char* id;

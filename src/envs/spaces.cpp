@@ -26,7 +26,7 @@ ActionSpace ActionSpace::discrete(std::int64_t n, std::string_view what) {
   return s;
 }
 
-ActionSpace ActionSpace::multi_button(std::int64_t buttons, std::string_view what) {
+ActionSpace ActionSpace::multi_button(std::int64_t buttons, std::string_view what, bool combinations) {
   if (buttons < 1 || buttons > kMaxButtons)
     throw std::invalid_argument(fmt::format("{}.n = {}; expected an integer in [1, {}] (the buttons of a {}-bit mask)",
                                             what, buttons, kMaxButtons, kMaxButtons));
@@ -34,6 +34,14 @@ ActionSpace ActionSpace::multi_button(std::int64_t buttons, std::string_view wha
   s.kind = SpaceKind::kMultiButton;
   s.dim = static_cast<std::size_t>(buttons);
   s.n = buttons + 1;  // TPGd: no-op or one button (OutputMapping)
+  if (combinations) {
+    if (buttons > kMaxCombinationButtons)
+      throw std::invalid_argument(fmt::format("{}: {} buttons for atomic actions over every combination; expected at "
+                                              "most {} (2^{} actions)",
+                                              what, buttons, kMaxCombinationButtons, kMaxCombinationButtons));
+    s.n = std::int64_t{1} << buttons;  // TPGd: atomic a presses the buttons of its bits
+  }
+  check_action_space(s, what);
   return s;
 }
 
@@ -48,9 +56,13 @@ void check_action_space(const ActionSpace& s, std::string_view what) {
       if (s.dim < 1 || s.dim > static_cast<std::size_t>(kMaxButtons))
         fail(fmt::format(".n = {}; expected an integer in [1, {}] (the buttons of a {}-bit mask)", s.dim, kMaxButtons,
                          kMaxButtons));
-      if (s.n != static_cast<std::int64_t>(s.dim) + 1)
-        fail(
-            fmt::format(": MultiButton({}) with n = {}; expected n = {} (no-op or one button)", s.dim, s.n, s.dim + 1));
+      if (s.n != static_cast<std::int64_t>(s.dim) + 1 &&
+          (s.dim > static_cast<std::size_t>(kMaxCombinationButtons) || s.n != std::int64_t{1} << s.dim))
+        fail(fmt::format(": MultiButton({}) with n = {}; expected n = {} (no-op or one button){}", s.dim, s.n,
+                         s.dim + 1,
+                         s.dim <= static_cast<std::size_t>(kMaxCombinationButtons)
+                             ? fmt::format(" or {} (every combination)", std::int64_t{1} << s.dim)
+                             : std::string()));
       return;
     case SpaceKind::kBox:
       if (s.low.size() != s.high.size())

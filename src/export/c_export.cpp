@@ -704,8 +704,11 @@ std::string act_function(const Facts& F) {
       o += "  action[0] = (double)atomic;\n  return atomic;\n";
     } else {
       // TPGd on buttons (vizdoom-scenarios.md section 0): atomic 0 is the no-op, a >= 1 presses
-      // button a - 1 alone.
-      o += "  {\n    const int64_t m = atomic > 0 ? (int64_t)(UINT64_C(1) << (atomic - 1)) : 0;\n";
+      // button a - 1 alone; over every combination (n = 2^dim) atomic a presses the buttons of its bits.
+      if (A.n != static_cast<std::int64_t>(A.dim) + 1)
+        o += "  {\n    const int64_t m = atomic;\n";
+      else
+        o += "  {\n    const int64_t m = atomic > 0 ? (int64_t)(UINT64_C(1) << (atomic - 1)) : 0;\n";
       for (std::size_t i = 0; i < A.dim; ++i) o += fmt::format("    action[{0}] = (double)((m >> {0}) & 1);\n", i);
       o += "    return m;\n  }\n";
     }

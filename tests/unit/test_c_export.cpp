@@ -244,6 +244,11 @@ TEST(CExport, VizdoomTpgdAndTpgrWithMemory) {
       "[[tasks]]\nenv = \"VizdoomDefendCenter-v0\"\nenv_params = { frame_skip = 4, width = 160, timeout = 2100 }\n";
   expect_identical(train("action = \"discrete\"\n" + base, d / "d"), "vizdoom_tpgd", 3000);
   expect_identical(train("action = \"program\"\n" + base, d / "r"), "vizdoom_tpgr", 3000);
+  // TPGd over every combination of buttons (atomic_actions = "combinations"): atomic a presses a's bits.
+  std::string combos = base;
+  for (std::size_t at = 0; (at = combos.find("width = 160,", at)) != std::string::npos; at += 20)
+    combos.replace(at, 12, "width = 160, atomic_actions = \"combinations\",");
+  expect_identical(train("action = \"discrete\"\n" + combos, d / "c"), "vizdoom_tpgd_combinations", 3000);
   fs::remove_all(d);
 }
 

@@ -634,9 +634,14 @@ TEST(Config, VizdoomQuickConfigsDifferFromTable51OnlyInScale) {
     // The quick configs also pin sim = "1", the simulator their committed runs were made under
     // (docs/vizdoom.md, "Versions"); the thesis-scale ones take the default.
     ASSERT_EQ(thesis.curriculum.tasks.size(), quick.curriculum.tasks.size());
+    // The thesis-scale TPGd config also has TPGd act over every combination of buttons
+    // (atomic_actions = "combinations", issue 35); the quick config keeps its committed runs' "buttons".
     for (std::size_t i = 0; i < quick.curriculum.tasks.size(); ++i) {
       EXPECT_EQ(quick.curriculum.tasks[i].params.at("sim"), 1.0);
       thesis.curriculum.tasks[i].params["sim"] = 1.0;
+      EXPECT_EQ(quick.curriculum.tasks[i].params.count("atomic_actions"), 0u);
+      EXPECT_EQ(thesis.curriculum.tasks[i].params.count("atomic_actions"), std::string(kind) == "tpgd" ? 1u : 0u);
+      thesis.curriculum.tasks[i].params.erase("atomic_actions");
     }
     thesis.env = thesis.curriculum.tasks.front();
     EXPECT_EQ(tpg::to_toml(thesis), tpg::to_toml(quick));

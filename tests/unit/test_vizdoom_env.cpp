@@ -8,6 +8,8 @@
 
 #include "tpg/envs/registry.hpp"
 #include "tpg/eval/episode.hpp"
+#include "tpg/eval/output_mapping.hpp"
+#include "tpg/io/config.hpp"
 #include "tpg/eval/summary.hpp"
 #include "tpg/evolve/trainer.hpp"
 #include "tpg/evolve/variation.hpp"
@@ -301,6 +303,47 @@ TEST(VizdoomEnv, ObservationsCarryNoScreenFlashUnderSim2) {
       EXPECT_EQ(obs, sim == 2.0 ? plain : flash) << "sim " << sim;
     }
     EXPECT_EQ(flashed, 1) << "the acid floor hurts within 40 decisions";
+  }
+}
+
+}  // namespace
+}  // namespace tpg
+
+namespace tpg {
+namespace {
+
+// TPGd's atomic actions over every combination of the union's buttons (issue 35 item 1;
+// env_params atomic_actions = "combinations"): 64 actions, atomic a presses a's buttons, masked by
+// each task like TPGr's; the default stays no-op or one button (7).
+TEST(VizdoomEnv, CombinationAtomicActionsAreMaskedOnEveryTask) {
+  for (const vizdoom::ScenarioConfig& c : vizdoom::kScenarioConfigs) {
+    const VizdoomEnv one(c.scenario, {}), all(c.scenario, {{"atomic_actions", 1.0}});
+    EXPECT_EQ(one.info().action.n, 7);
+    EXPECT_EQ(all.info().action.n, 64);
+    OutputMapping m1(one.info().action, c.buttons), m64(all.info().action, c.buttons);
+    for (std::int64_t a = 0; a < 64; ++a) {
+      const Decision d{0, nullptr, a};
+      EXPECT_EQ(m64.map(d).buttons, static_cast<std::uint64_t>(a) & c.buttons) << c.id << " action " << a;
+      if (a < 7) EXPECT_EQ(m1.map(d).buttons, (a == 0 ? 0u : 1u << (a - 1)) & c.buttons) << c.id << " action " << a;
+    }
+    // Two buttons at once act: Defend the Center turns and fires in the same decision.
+    if (c.scenario == vizdoom::Scenario::kDefendCenter) {
+      const std::uint64_t both = vizdoom::button_bit(vizdoom::kTurnLeft) | vizdoom::button_bit(vizdoom::kAttack);
+      EXPECT_EQ(m64.map(Decision{0, nullptr, static_cast<std::int64_t>(both)}).buttons, both);
+    }
+  }
+  // The config names the choice; TPGd's variation draws from the 64 actions; a wrong name is refused.
+  const RunConfig cfg = parse_config(
+      "env = \"VizdoomDefendCenter-v0\"\naction = \"discrete\"\nenv_params = { atomic_actions = \"combinations\" }\n",
+      "c.toml");
+  EXPECT_EQ(make_variation_context(cfg, env_info(cfg.env)).num_atomic, 64);
+  EXPECT_EQ(parse_config(to_toml(cfg), "again.toml"), cfg);
+  EXPECT_NE(to_toml(cfg).find("atomic_actions = \"combinations\""), std::string::npos) << to_toml(cfg);
+  try {
+    parse_config("env = \"VizdoomBasic-v0\"\nenv_params = { atomic_actions = \"pairs\" }\n", "c.toml");
+    ADD_FAILURE() << "accepted atomic_actions = \"pairs\"";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("\"buttons\", \"combinations\""), std::string::npos) << e.what();
   }
 }
 

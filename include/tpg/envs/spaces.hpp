@@ -16,19 +16,26 @@ enum class SpaceKind : std::uint8_t { kBox, kDiscrete, kMultiButton };
 struct ActionSpace {
   SpaceKind kind = SpaceKind::kDiscrete;
   std::size_t dim = 1;      ///< Box: vector length; Discrete: 1; MultiButton: number of buttons
-  std::int64_t n = 0;       ///< Discrete: number of actions; MultiButton: dim + 1 atomic actions (TPGd)
+  /// Discrete: number of actions; MultiButton: the atomic actions of TPGd, dim + 1 (no-op or one
+  /// button) or 2^dim (any combination of buttons: atomic a presses the buttons of a's bits)
+  std::int64_t n = 0;
   std::vector<double> low;  ///< Box bounds (size dim)
   std::vector<double> high;
 
   /// The factories check the space (check_action_space); `what` names it in the message.
   static ActionSpace box(std::vector<double> low, std::vector<double> high, std::string_view what = "action_space");
   static ActionSpace discrete(std::int64_t n, std::string_view what = "action_space");
-  static ActionSpace multi_button(std::int64_t buttons, std::string_view what = "action_space");
+  /// `combinations`: TPGd's atomic actions are every subset of the buttons (2^buttons, buttons <= 16),
+  /// else no-op or one button (buttons + 1).
+  static ActionSpace multi_button(std::int64_t buttons, std::string_view what = "action_space",
+                                  bool combinations = false);
   std::string describe() const;  ///< "Box(2)", "Discrete(3)", ...
 };
 
 /// The most buttons a MultiButton space may have: an action is a 64-bit mask (Action::buttons).
 inline constexpr std::int64_t kMaxButtons = 64;
+/// The most buttons whose every combination may be an atomic action (ActionSpace::multi_button).
+inline constexpr std::int64_t kMaxCombinationButtons = 16;
 
 /// Throws std::invalid_argument unless decisions can be mapped into `space` (OutputMapping): Discrete
 /// n >= 1 (a register is taken modulo n), MultiButton 1..kMaxButtons buttons, Box bounds finite, of

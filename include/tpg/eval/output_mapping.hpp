@@ -46,6 +46,10 @@ class OutputMapping {
         if (d.action_registers) {
           for (std::size_t i = 0; i < space_.dim; ++i)
             if (d.action_registers[i] > 0.0) b |= std::uint64_t{1} << i;
+        } else if (space_.n != static_cast<std::int64_t>(space_.dim) + 1) {
+          // TPGd over every combination (n = 2^dim; ViZDoom's atomic_actions = "combinations"): atomic
+          // a presses the buttons of a's bits.
+          b = static_cast<std::uint64_t>(d.atomic);
         } else if (d.atomic > 0) {
           // TPGd (vizdoom-scenarios.md section 0): atomic action 0 is the no-op, a >= 1 presses
           // button a - 1 alone; a button outside the task's mask is a no-op too.

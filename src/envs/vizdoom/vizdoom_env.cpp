@@ -35,9 +35,10 @@ VizdoomEnv::VizdoomEnv(vizdoom::Scenario scenario, const std::map<std::string, d
     : scenario_(scenario) {
   const vizdoom::ScenarioConfig& cfg = vizdoom::scenario_config(scenario);
   for (const auto& [key, value] : params)
-    if (key != "frame_skip" && key != "timeout" && key != "width" && key != "sim")
-      throw std::invalid_argument(fmt::format(
-          "{}: unknown parameter '{}' (= {}); accepted: frame_skip, timeout, width, sim", cfg.id, key, value));
+    if (key != "frame_skip" && key != "timeout" && key != "width" && key != "sim" && key != "atomic_actions")
+      throw std::invalid_argument(
+          fmt::format("{}: unknown parameter '{}' (= {}); accepted: frame_skip, timeout, width, sim, atomic_actions",
+                      cfg.id, key, value));
   // sim (docs/vizdoom.md, "Versions"): "1" the simulator of the committed chapter 5 study, "2" with
   // what real ViZDoom showed (issue 34). Configs get "2"; files recorded without it load as "1".
   const std::uint32_t sim = integer_param(params, "sim", vizdoom::kSimLatest, 1, vizdoom::kSimLatest, cfg.id);
@@ -64,7 +65,11 @@ VizdoomEnv::VizdoomEnv(vizdoom::Scenario scenario, const std::map<std::string, d
   info_.observation.dim = static_cast<std::size_t>(width) * height;
   info_.observation.low.assign(info_.observation.dim, 0.0);
   info_.observation.high.assign(info_.observation.dim, 16777215.0);
-  info_.action = ActionSpace::multi_button(vizdoom::kButtonCount);
+  // TPGd's atomic actions (issue 35): "buttons" (0, the default) no-op or one button of the union,
+  // as the committed study; "combinations" (1) any subset of the union's buttons (64), masked by
+  // the task like TPGr's, so that TPGd can turn and fire, or turn and walk, at once.
+  const bool combinations = integer_param(params, "atomic_actions", 0, 0, 1, cfg.id) == 1;
+  info_.action = ActionSpace::multi_button(vizdoom::kButtonCount, "action_space", combinations);
   // ceil(T / k) decisions give exactly T tics of control (1.1).
   info_.max_episode_steps = (cap + frame_skip_ - 1) / frame_skip_;
 }

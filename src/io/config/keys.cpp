@@ -208,7 +208,8 @@ constexpr auto kTable = std::to_array<ConfigKey>({
     // ---- Environments ----
     other("env_params", kEnv, Type::kTable, "a table of numbers, e.g. [env_params] g = 10.0", "{}",
           "the environment's parameters (Pendulum: `g`; BipedalWalker: `physics = \"2.3.10\"`, `\"2.3\"` or "
-          "`\"2.4.1\"`; ViZDoom: `sim = \"2\"` or `\"1\"`, `frame_skip`, `timeout`, `width`), checked by the "
+          "`\"2.4.1\"`; ViZDoom: `sim = \"2\"` or `\"1\"`, `frame_skip`, `timeout`, `width`, "
+          "`atomic_actions = \"buttons\"` or `\"combinations\"`), checked by the "
           "environment when the file is loaded"),
     other("tasks", kEnv, Type::kTasks,
           R"(a non-empty array of tables, each {env = "<id>", env_params = {...}} (env_params optional))", "",
