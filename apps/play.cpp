@@ -17,6 +17,7 @@
 #include "tpg/envs/vizdoom/scripted_policies.hpp"
 #include "tpg/envs/vizdoom/vizdoom_env.hpp"
 #include "tpg/eval/episode.hpp"
+#include "tpg/eval/output_mapping.hpp"
 #include "tpg/eval/summary.hpp"
 #include "tpg/io/files.hpp"
 #include "tpg/envs/bipedal/bipedal_gait.hpp"
@@ -291,18 +292,23 @@ std::uint32_t held_buttons(const std::string& policy) {
 }
 
 // A ViZDoom scenario with a built-in policy: idle (no button), random (each of the task's buttons
-// pressed with probability 1/2 per step, from the stream (seed, kEnvAction)), scripted
+// pressed with probability 1/2 per step, from the stream (seed, kEnvAction)), random-atomic (TPGd's
+// random baseline: one of the environment's atomic actions, uniformly, mapped as TPGd's are; with
+// atomic_actions = "combinations" random's distribution, with "buttons" no-op or one button), scripted
 // (tpg/envs/vizdoom/scripted_policies.hpp). The summary adds the kill count and the final health.
 int play_vizdoom(const tpg::EnvSpec& spec, const std::string& policy, std::uint32_t episodes, std::uint64_t seed,
                  bool json, const std::string& dir) {
   const std::string& env_id = spec.id;
   const std::uint32_t hold = held_buttons(policy);
-  if (policy != "idle" && policy != "random" && policy != "scripted" && policy.rfind("hold:", 0) != 0)
+  if (policy != "idle" && policy != "random" && policy != "random-atomic" && policy != "scripted" &&
+      policy.rfind("hold:", 0) != 0)
     throw std::invalid_argument("--policy for " + env_id +
-                                " is idle, random, scripted, hold:BUTTON[+BUTTON...] or a CHAMPION file, not '" +
+                                " is idle, random, random-atomic, scripted, hold:BUTTON[+BUTTON...] or a CHAMPION "
+                                "file, not '" +
                                 policy + "'");
   tpg::VizdoomEnv env(vizdoom_scenario(env_id), spec.params);
   const tpg::vizdoom::ScriptedPolicy scripted(env.scenario(), env.frame_skip());
+  tpg::OutputMapping atomic(env.info().action, env.config().buttons);
   std::vector<double> obs(env.info().observation.dim);
   std::vector<double> returns;
   std::vector<std::uint32_t> lengths;
@@ -317,6 +323,11 @@ int play_vizdoom(const tpg::EnvSpec& spec, const std::string& policy, std::uint3
       tpg::Action a;
       if (policy == "random")
         a.buttons = rng.next_uint64() & env.config().buttons;
+      else if (policy == "random-atomic")
+        a.buttons = atomic
+                        .map(tpg::Decision{0, nullptr,
+                                           static_cast<std::int64_t>(rng.index(static_cast<std::size_t>(env.info().action.n)))})
+                        .buttons;
       else if (policy == "scripted")
         a.buttons = scripted(env.game());
       else
@@ -391,7 +402,7 @@ CLI::App* add_play_subcommand(CLI::App& app, PlayArgs& a) {
   auto* play = app.add_subcommand("play", "Play an environment with a built-in policy or a champion");
   play->add_option("env", a.env_id, "Gymnasium id, e.g. CartPole-v1")->required();
   play->add_option("--policy", a.policy,
-                   "random | heuristic (BipedalWalker) | idle, scripted, hold:BUTTON[+BUTTON...] (Vizdoom*) | "
+                   "random | heuristic (BipedalWalker) | idle, random-atomic, scripted, hold:BUTTON[+BUTTON...] (Vizdoom*) | "
                    "CHAMPION file");
   play->add_option("--episodes", a.episodes, "Number of episodes")->check(integer_in(1, kU32Max));
   play->add_option("--seed", a.seed, "First Gymnasium seed")->check(integer_in(0, kMaxSeed));
@@ -421,11 +432,13 @@ int cmd_play(const PlayArgs& args) {
   if (!tpg::is_env_id(env_id)) tpg::make_env(tpg::EnvSpec{env_id, {}});  // throws: known ids, did-you-mean
   tpg::EnvSpec builtin_spec{env_id, {}};
   const bool vizdoom_builtin =
-      is_vizdoom(env_id) && (policy == "idle" || policy == "scripted" || policy.rfind("hold:", 0) == 0);
+      is_vizdoom(env_id) &&
+      (policy == "idle" || policy == "random-atomic" || policy == "scripted" || policy.rfind("hold:", 0) == 0);
   if (policy == "random" || policy == "heuristic" || vizdoom_builtin)
     apply_env_params(builtin_spec, args.env_params, env_id);
   if (is_vizdoom(env_id)) {
-    if (policy == "idle" || policy == "random" || policy == "scripted" || policy.rfind("hold:", 0) == 0)
+    if (policy == "idle" || policy == "random" || policy == "random-atomic" || policy == "scripted" ||
+        policy.rfind("hold:", 0) == 0)
       return play_vizdoom(builtin_spec, policy, episodes, seed, json, render_dir);
     if (!std::filesystem::exists(policy))
       throw std::invalid_argument("--policy for " + env_id +

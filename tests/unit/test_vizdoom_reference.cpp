@@ -118,6 +118,13 @@ TEST(VizdoomReference, PlayHoldsTheNamedButtons) {
   const auto both = tpg::test::run_tpg("play VizdoomDefendCenter-v0 --policy hold:TURN_LEFT+ATTACK --episodes 2 --json");
   ASSERT_EQ(both.status, 0) << both.text;
   EXPECT_GT(nlohmann::json::parse(both.text).at("mean").get<double>(), 0.0) << "turning and firing kills";
+  // TPGd's random baseline: a uniform atomic action of the environment's set (issue 35).
+  for (const char* set : {"buttons", "combinations"}) {
+    const auto r = tpg::test::run_tpg(std::string("play VizdoomTakeCover-v0 --policy random-atomic --episodes 5 --json ") +
+                                      "--env-param atomic_actions=" + set);
+    ASSERT_EQ(r.status, 0) << r.text;
+    EXPECT_EQ(nlohmann::json::parse(r.text.substr(r.text.find('{'))).at("returns").size(), 5u) << set;
+  }
   const auto bad = tpg::test::run_tpg("play VizdoomTakeCover-v0 --policy hold:MOVE_RIGTH --episodes 1");
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.text.find("'MOVE_RIGTH' is not a button; expected MOVE_LEFT, MOVE_RIGHT"), std::string::npos)
