@@ -12,6 +12,9 @@ Reads GEN_DIR/generalization.json, scores.csv and table.csv (written by `tpg gen
   group, on the means and on the bests (scipy.stats.wilcoxon; two-sided, and one-sided each way);
 - task_scores.md/.csv: raw per-task scores s_i(g) (mean over the top agents, and the best agent),
   per run;
+- seed_level.md/.csv: per task, TPGr against TPGd with the run as the unit: each seed's run means, their
+  means over seeds with 95 % t intervals, the seeds each type leads, and the exact sign and Wilcoxon
+  tests over the seed pairs (with the smallest p the number of pairs allows);
 - fig_5_1 ... fig_5_5: per-task fitness curves (population mean, champion mean and spread, TPGd green,
   TPGr blue, as the thesis), fig_5_6: champion complexity over generations.
 Uses numpy, scipy and matplotlib (Debian's python3-numpy, python3-scipy, python3-matplotlib).
@@ -244,6 +247,66 @@ def task_scores(scores, doc, short, out):
                  "per task, as the normalisation of eq. 5.2 sees them)."])
 
 
+def sign_test(wins, n):
+    """Exact two-sided sign test: P(|X - n/2| >= |wins - n/2|), X ~ Binomial(n, 1/2)."""
+    if n == 0:
+        return math.nan
+    k = max(wins, n - wins)
+    tail = sum(math.comb(n, j) for j in range(k, n + 1)) / 2 ** n
+    return min(1.0, 2 * tail)
+
+
+def seed_level_rows(scores, doc, order):
+    """Per task: each seed's TPGd and TPGr run means (mean s_i(g) over the run's top agents), their
+    means over seeds with 95 % t intervals, the seeds where TPGr is ahead, and the exact tests over the
+    seed pairs (the sign test and scipy's exact Wilcoxon). A run is the unit: its agents share a
+    population, so pooling them is pseudo-replication."""
+    from scipy.stats import t as student_t
+    from scipy.stats import wilcoxon as w
+    runs = {(r["type"], int(r["seed"])): r["name"] for r in doc["runs"] if r["type"] in ("tpgd", "tpgr")}
+    seeds = sorted(s for (t, s) in runs if t == "tpgd" and ("tpgr", s) in runs)
+    rows = []
+    for g in order:
+        per = {}
+        for t in ("tpgd", "tpgr"):
+            per[t] = np.array([np.mean([float(x["mean"]) for x in scores
+                                        if x["run"] == runs[(t, s)] and int(x["task"]) == g]) for s in seeds])
+        n = len(seeds)
+        cells = [g]
+        for t in ("tpgd", "tpgr"):
+            m = float(per[t].mean()) if n else math.nan
+            half = float(student_t.ppf(0.975, n - 1) * per[t].std(ddof=1) / math.sqrt(n)) if n > 1 else math.nan
+            cells += [m, half]
+        d = per["tpgr"] - per["tpgd"]
+        wins, losses = int((d > 0).sum()), int((d < 0).sum())
+        p_sign = sign_test(wins, wins + losses)
+        p_wil = float(w(per["tpgr"], per["tpgd"]).pvalue) if wins + losses > 0 else math.nan
+        floor = 2 / 2 ** n if n else math.nan
+        verdict = ("TPGr ahead in every seed" if n and wins == n else
+                   "TPGd ahead in every seed" if n and losses == n else "mixed")
+        rows.append(cells + [wins, losses, n, p_sign, p_wil, floor, verdict])
+    return rows
+
+
+def seed_level(scores, doc, short, out):
+    order = thesis_order(short)
+    rows = seed_level_rows(scores, doc, order)
+    body = [[TITLE.get(short[r[0]], short[r[0]])] + r[1:] for r in rows]
+    header = ["task", "TPGd mean over seeds", "TPGd 95 % CI +-", "TPGr mean over seeds", "TPGr 95 % CI +-",
+              "seeds TPGr ahead", "seeds TPGd ahead", "seed pairs", "sign test p (two-sided)",
+              "Wilcoxon p (two-sided, exact)", "smallest p the pairs allow", "seed level"]
+    write_table(out, "seed_level", header, body,
+                "Seed-level comparison: each run's mean task score (over its top agents), TPGr against TPGd",
+                ["A run is the unit of replication: the top agents of one run share its population, so tests "
+                 "over pooled agents (or over the 16 combination sums, which are linear in the 5 per-task "
+                 "means) overstate the evidence. With n seed pairs no two-sided exact test can go below "
+                 "2 / 2^n (0.0625 for 5 pairs): 5 pairs cannot reach p < 0.05, so a seed-level win is claimed "
+                 "only where every pair agrees, and even then it is not significant at 0.05. Intervals: "
+                 "mean +- t(0.975, n - 1) x SD / sqrt(n) over the seeds' run means."],
+                digits={8: 3, 9: 3, 10: 3})
+    return rows
+
+
 def selected_agents(scores, doc, short, out, tpg="build/tpg", render_dir="renders", seed=0):
     """Per run, the agent with the best sum of pooled normalised scores over every task (eq. 5.2 over
     all agents in scores.csv, eq. 5.3 over all tasks): the run's generalist, whose renders show it on
@@ -383,6 +446,7 @@ def main(argv=None):
     table = read_csv(os.path.join(args.gen_dir, "table.csv"))
     wil = table_5_2(table, short, out)
     task_scores(scores, doc, short, out)
+    seed_level(scores, doc, short, out)
     cmds = selected_agents(scores, doc, short, out, render_dir=os.path.join(out, "renders"))
     with open(os.path.join(out, "render_commands.sh"), "w") as f:
         f.write("#!/bin/sh\n# Written by scripts/vizdoom_report.py: each run's generalist (selected.md) on each task.\n")

@@ -6,6 +6,7 @@ import csv
 import importlib.util
 import io
 import json
+import math
 import contextlib
 import os
 import sys
@@ -115,6 +116,35 @@ class Report(unittest.TestCase):
         y = report.held(log, 0, "x")
         self.assertTrue(np.isnan(y[:2]).all())
         self.assertEqual(list(y[2:]), [3.0, 4.0, 4.0, 4.0])
+
+
+class SeedLevel(unittest.TestCase):
+    """The seed-level comparison (issue 35 item 5) on hand-computed values: three seed pairs, task 0.
+    TPGd run means 2, 2, 6 (agents 1 and 3; 2 and 2; 5 and 7), TPGr 5, 3, 4: differences 3, 1, -2."""
+
+    def test_hand_computed(self):
+        self.assertAlmostEqual(report.sign_test(5, 5), 0.0625)
+        self.assertAlmostEqual(report.sign_test(0, 5), 0.0625)
+        self.assertAlmostEqual(report.sign_test(4, 5), 0.375)   # 2 x (5 + 1) / 32
+        self.assertAlmostEqual(report.sign_test(2, 3), 1.0)
+        agents = {("tpgd", 1): (1, 3), ("tpgd", 2): (2, 2), ("tpgd", 3): (5, 7),
+                  ("tpgr", 1): (4, 6), ("tpgr", 2): (3, 3), ("tpgr", 3): (4, 4)}
+        doc = {"runs": [{"name": f"{t}_seed{s}", "type": t, "seed": s} for (t, s) in agents]}
+        scores = [{"run": f"{t}_seed{s}", "task": "0", "mean": str(v)} for (t, s), vs in agents.items() for v in vs]
+        (row,) = report.seed_level_rows(scores, doc, [0])
+        task, d_mean, d_half, r_mean, r_half, wins, losses, n, p_sign, p_wil, floor, verdict = row
+        self.assertEqual(task, 0)
+        self.assertAlmostEqual(d_mean, 10 / 3)
+        # SD of (2, 2, 6) = sqrt(16 / 3); t(0.975, 2) = 4.302652729...
+        self.assertAlmostEqual(d_half, 4.302652729911275 * math.sqrt(16 / 3) / math.sqrt(3), places=9)
+        self.assertAlmostEqual(r_mean, 4.0)
+        self.assertAlmostEqual(r_half, 4.302652729911275 * 1.0 / math.sqrt(3), places=9)
+        self.assertEqual((wins, losses, n), (2, 1, 3))
+        self.assertAlmostEqual(p_sign, 1.0)
+        # Exact Wilcoxon on 3 pairs: |d| ranks 3, 1, 2; W- = 2; P(W- <= 2) = 3 / 8 each side: p = 0.75.
+        self.assertAlmostEqual(p_wil, 0.75)
+        self.assertAlmostEqual(floor, 0.25)
+        self.assertEqual(verdict, "mixed")
 
 
 if __name__ == "__main__":
