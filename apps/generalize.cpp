@@ -24,6 +24,11 @@ CLI::App* add_generalize_subcommand(CLI::App& app, GeneralizeArgs& a) {
   add_count_option(*sub, "--episodes", a.options.episodes, "Initialisations per task (thesis: 50)");
   add_seed_option(*sub, "--seed", a.options.seed, "First held-out seed: every agent plays seeds SEED.. on every task");
   add_count_option(*sub, "--top", a.options.top, "Agents per run: top/agent_1.json .. agent_K.json (thesis: 20)");
+  sub->add_option("--memory", a.memory,
+                  "A memory run's held-out episodes start from a cold memory (cold) or from the population memory "
+                  "training left, chain 0 of RUN/memory.json (trained); each episode from its own copy")
+      ->check(CLI::IsMember({"cold", "trained"}))
+      ->capture_default_str();
   add_evaluation_options(*sub, a.options.threads, a.backend);
   return sub;
 }
@@ -32,7 +37,9 @@ int cmd_generalize(const GeneralizeArgs& args) {
   // Under MPI only rank 0 reads the runs; the other ranks go straight to playing units.
   return with_backend(args.backend, args.options.threads, [&](std::unique_ptr<tpg::EvaluationBackend> backend) {
     namespace fs = std::filesystem;
-    tpg::validate(args.options);
+    tpg::GeneralizationOptions options = args.options;
+    options.memory = args.memory == "trained" ? tpg::HeldOutMemory::kTrained : tpg::HeldOutMemory::kCold;
+    tpg::validate(options);
     std::vector<fs::path> dirs(args.runs.begin(), args.runs.end());
     const std::vector<std::string> names = tpg::unique_run_names(dirs);
     // Read and check every folder first, so a bad one fails before hours of evaluation.
@@ -66,7 +73,7 @@ int cmd_generalize(const GeneralizeArgs& args) {
       fmt::print(stderr, "generalizing {} ({} generations, {} agents x {} tasks x {} episodes) ...\n", f.dir.string(),
                  f.generations(), std::min<std::size_t>(f.top.size(), args.options.top),
                  f.config.curriculum.tasks.size(), args.options.episodes);
-      runs.push_back(tpg::generalize_run(f, names[i], args.options, *backend));
+      runs.push_back(tpg::generalize_run(f, names[i], options, *backend));
       const tpg::RunGeneralization& r = runs.back();
       for (std::size_t g = 0; g < r.tasks.size(); ++g) {
         double best = -std::numeric_limits<double>::infinity(), sum = 0;
@@ -80,7 +87,7 @@ int cmd_generalize(const GeneralizeArgs& args) {
     }
     tpg::write_file_atomic(out / "scores.csv", tpg::generalization_scores_csv(runs));
     tpg::write_file_atomic(out / "returns.csv", tpg::generalization_returns_csv(runs, args.options.seed));
-    tpg::write_file_atomic(out / "generalization.json", tpg::generalization_json(runs, args.options));
+    tpg::write_file_atomic(out / "generalization.json", tpg::generalization_json(runs, options));
     tpg::write_file_atomic(out / "table.csv", tpg::generalization_table_csv(tpg::generalization_table(runs)));
     fmt::print(stderr,
                "wrote {} (scores.csv, returns.csv, generalization.json, table.csv); Table 5.2 with its Wilcoxon tests: "

@@ -17,6 +17,7 @@ struct GeneralizeArgs {
   std::vector<std::string> runs;
   std::string out;
   std::string backend = "thread";
+  std::string memory = "cold";
   tpg::GeneralizationOptions options;
 };
 

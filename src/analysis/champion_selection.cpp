@@ -31,7 +31,7 @@ std::size_t select_best(std::span<const CandidateScore> candidates) {
 }
 
 std::vector<double> evaluate_returns(const AgentFile& agent, SeedRange seeds, EvaluationBackend& backend,
-                                     std::vector<std::uint32_t>* lengths) {
+                                     std::vector<std::uint32_t>* lengths, const std::vector<double>* start_memory) {
   const Policy policy = agent_policy(agent.graph, agent.root, agent.config);
   std::vector<EvalJob> jobs;
   for (std::uint32_t k = 0; k < seeds.count; ++k) {
@@ -42,7 +42,8 @@ std::vector<double> evaluate_returns(const AgentFile& agent, SeedRange seeds, Ev
   const EvalMemory memory(agent.config);
   for (EvalJob& j : jobs) j.memory_key = EvalMemory::key(j.seed);
   std::vector<EvalResult> out(jobs.size());
-  backend.evaluate(std::span<const Policy>(&policy, 1), jobs, out, MemoryBank{memory.layout(), nullptr});
+  backend.evaluate(std::span<const Policy>(&policy, 1), jobs, out,
+                   MemoryBank{memory.layout(), nullptr, memory.layout() ? start_memory : nullptr});
   std::vector<double> returns;
   for (const EvalResult& r : out) returns.push_back(r.episode_return);
   if (lengths) {

@@ -11,6 +11,8 @@
 #include <utility>
 
 #include "tpg/envs/registry.hpp"
+#include "tpg/eval/summary.hpp"
+#include "tpg/io/files.hpp"
 #include "tpg/rng/streams.hpp"
 
 namespace tpg {
@@ -60,6 +62,18 @@ RunGeneralization generalize_run(const RunFolder& run, const std::string& name, 
   r.generations = run.generations();
   r.tasks = cur.tasks;
   const SeedRange seeds{o.seed, o.episodes};
+  // kTrained: the population memory as training left it (chain 0 of memory.json), for memory runs.
+  std::vector<double> trained;
+  // (Only a population memory outlives an episode in training; agent and episode scopes start cold.)
+  if (o.memory == HeldOutMemory::kTrained && run.config.memory.scope == MemoryScope::kPopulation) {
+    const std::filesystem::path file = run.dir / "memory.json";
+    if (!std::filesystem::exists(file))
+      throw FileError(fmt::format("{}: not found; --memory trained starts every held-out episode from the memory "
+                                  "training left, which a memory run writes there",
+                                  file.string()));
+    const EvalMemory layout(run.config);
+    trained = read_memory_snapshot(file, layout.layout()->columns, layout.layout()->rows).at(0);
+  }
   for (std::size_t k = 0; k < run.top.size() && k < o.top; ++k) {
     AgentFile f = read_agent_file(run.top[k]);
     if (!(f.config.curriculum.tasks == cur.tasks))
@@ -69,12 +83,13 @@ RunGeneralization generalize_run(const RunFolder& run, const std::string& name, 
     a.file = run.top[k].lexically_normal();
     const Team& root = f.graph.team(f.root);
     a.training_fitness = root.fitness ? *root.fitness : std::numeric_limits<double>::quiet_NaN();
-    // Every task on the same seeds, each episode from a cold memory (as `tpg eval`): an agent's score
-    // does not depend on the order in which tasks or agents are played.
+    // Every task on the same seeds, each episode from its own cold memory (as `tpg eval`) or its own
+    // copy of the trained one: an agent's score does not depend on the order in which tasks or agents
+    // are played.
     for (const EnvSpec& task : cur.tasks) {
       f.config.env = task;
       std::vector<std::uint32_t> lengths;
-      a.returns.push_back(evaluate_returns(f, seeds, backend, &lengths));
+      a.returns.push_back(evaluate_returns(f, seeds, backend, &lengths, trained.empty() ? nullptr : &trained));
       a.lengths.push_back(std::move(lengths));
       a.summary.push_back(summarize(a.returns.back()));
     }
@@ -82,6 +97,8 @@ RunGeneralization generalize_run(const RunFolder& run, const std::string& name, 
   }
   return r;
 }
+
+const char* to_string(HeldOutMemory m) { return m == HeldOutMemory::kTrained ? "trained" : "cold"; }
 
 std::vector<std::vector<double>> normalize_scores(const std::vector<std::vector<double>>& scores) {
   std::vector<std::vector<double>> out = scores;
@@ -242,7 +259,7 @@ std::string generalization_json(const std::vector<RunGeneralization>& runs, cons
   }
   json j = {{"format", "tpg-generalization"},
             {"version", 1},
-            {"options", {{"episodes", o.episodes}, {"seed", o.seed}, {"top", o.top}}},
+            {"options", {{"episodes", o.episodes}, {"seed", o.seed}, {"top", o.top}, {"memory", to_string(o.memory)}}},
             {"runs", jr}};
   return j.dump(1) + "\n";
 }

@@ -180,6 +180,52 @@ TEST(Cli, CurriculumTrainsAndEvalReportsEveryTask) {
   fs::remove_all(dir);
 }
 
+// The held-out memory condition of `tpg generalize` (issue 35 item 4): a population-memory run's top
+// agents start every held-out episode from a cold memory (the default) or from the memory training
+// left (--memory trained, chain 0 of RUN/memory.json); rank 1 is the champion, so its scores are
+// `tpg eval`'s without and with `--memory RUN/memory.json`.
+TEST(Cli, GeneralizeHeldOutMemoryColdOrTrained) {
+  const fs::path dir = tpg::test::empty_dir("cli", "generalize_memory");
+  write_text(dir / "c.toml",
+             "N = 20\nG = 6\ne = 2\ntau = 2\nframes = 50\nseed = 5\nprog_maxInit = 48\nactProg_maxInit = 48\n"
+             "ops = \"memory\"\nmemory_scope = \"population\"\nmemory_columns = 8\n"
+             "[[tasks]]\nenv = \"Pendulum-v1\"\nenv_params = { g = 10.0 }\n"
+             "[[tasks]]\nenv = \"Pendulum-v1\"\nenv_params = { g = 2.0 }\n");
+  ASSERT_EQ(run_tpg("train " + (dir / "c.toml").string() + " --out " + (dir / "run").string()).status, 0);
+  ASSERT_TRUE(fs::exists(dir / "run" / "memory.json"));
+  const std::string champ = (dir / "run" / "champion.json").string();
+  const std::string run = (dir / "run").string();
+  std::vector<std::string> both;
+  for (const char* memory : {"cold", "trained"}) {
+    SCOPED_TRACE(memory);
+    const bool trained = std::string(memory) == "trained";
+    const CliOutput e = run_tpg("eval " + champ + " --episodes 3 --seed 1 --json" +
+                                (trained ? " --memory " + (dir / "run" / "memory.json").string() : std::string()));
+    ASSERT_EQ(e.status, 0) << e.text;
+    const auto j = nlohmann::json::parse(e.text.substr(e.text.find('{')));
+    const fs::path out = dir / (std::string("gen_") + memory);
+    const CliOutput o = run_tpg("generalize " + run + " --out " + out.string() + " --episodes 3 --seed 1 --top 3 --memory " +
+                                memory);
+    ASSERT_EQ(o.status, 0) << o.text;
+    const std::string scores = read_text(out / "scores.csv");
+    both.push_back(scores);
+    for (int t = 0; t < 2; ++t)
+      EXPECT_NE(scores.find(fmt::format(",{},Pendulum-v1,3,{},", t, j["tasks"][t]["mean"].get<double>())),
+                std::string::npos)
+          << scores << e.text;
+    EXPECT_EQ(nlohmann::json::parse(read_text(out / "generalization.json"))["options"]["memory"], memory);
+  }
+  ASSERT_EQ(both.size(), 2u);
+  EXPECT_NE(both[0], both[1]) << "an agent that reads the memory scores otherwise from the trained one";
+  // --memory trained needs the memory training left.
+  fs::remove(dir / "run" / "memory.json");
+  const CliOutput o = run_tpg("generalize " + run + " --out " + (dir / "gen_x").string() + " --memory trained");
+  EXPECT_EQ(o.status, 2) << o.text;
+  EXPECT_NE(o.text.find("memory.json: not found; --memory trained"), std::string::npos) << o.text;
+  EXPECT_NE(run_tpg("generalize " + run + " --out " + (dir / "gen_y").string() + " --memory warm").status, 0);
+  fs::remove_all(dir);
+}
+
 TEST(Cli, SigintCheckpointsAndResumeMatchesAnUninterruptedRun) {
   const fs::path dir = tpg::test::empty_dir("cli", "sigint");
   write_text(

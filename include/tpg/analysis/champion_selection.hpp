@@ -37,9 +37,11 @@ struct CandidateScore {
 std::size_t select_best(std::span<const CandidateScore> candidates);
 
 /// Returns of `agent` on every seed of `seeds` (frame cap from its config), through `backend`; the
-/// episode lengths too when `lengths` is given.
+/// episode lengths too when `lengths` is given. A memory agent starts every episode from a cold
+/// memory, or from a copy of `start_memory` when given.
 std::vector<double> evaluate_returns(const AgentFile& agent, SeedRange seeds, EvaluationBackend& backend,
-                                     std::vector<std::uint32_t>* lengths = nullptr);
+                                     std::vector<std::uint32_t>* lengths = nullptr,
+                                     const std::vector<double>* start_memory = nullptr);
 
 /// Traced episodes of one agent: per-episode results and which learners bid / won / ran an action
 /// program in at least one of them.

@@ -16,7 +16,15 @@
 
 namespace tpg {
 
+/// The memory a memory agent's held-out episodes start from (issue 35 item 4): kCold, a cold memory
+/// every episode (as `tpg eval`; the default); kTrained, chain 0 of the run's memory.json, the
+/// population memory as training left it, which is the condition its agents were trained in (each
+/// episode starts from its own copy, so scores do not depend on order).
+enum class HeldOutMemory : std::uint8_t { kCold, kTrained };
+const char* to_string(HeldOutMemory m);
+
 struct GeneralizationOptions {
+  HeldOutMemory memory = HeldOutMemory::kCold;
   std::uint32_t episodes = 50;  ///< initialisations per task (thesis 5.5.2: 50)
   std::uint64_t seed = 0;       ///< first held-out seed; every agent plays seeds [seed, seed + episodes) on every task
   std::uint32_t top = 20;       ///< agents per run (thesis 5.5.2: the top 20)
