@@ -42,7 +42,8 @@ RunFolder read_run_folder(const std::filesystem::path& dir, std::size_t max_top)
   r.dir = dir;
   if (!fs::exists(dir / "config.toml"))
     throw FileError(fmt::format("{}: no config.toml (expected a run folder of `tpg train`)", dir.string()));
-  r.config = load_config(dir / "config.toml");
+  // Written by `tpg train`: a run made before a named env parameter existed reads as it was made.
+  r.config = load_config(dir / "config.toml", ConfigOrigin::kRecorded);
   r.type = run_type(r.config);
   if (!fs::exists(dir / "log.csv"))
     throw FileError(fmt::format("{}: no log.csv (expected a run folder of `tpg train`)", dir.string()));

@@ -155,7 +155,7 @@ std::unique_ptr<Trainer> Trainer::resume(const std::filesystem::path& out_dir, i
   const auto config_path = out_dir / "config.toml";
   std::error_code ec;
   if (std::filesystem::exists(config_path, ec)) {
-    RunConfig folder = load_config(config_path);
+    RunConfig folder = load_config(config_path, ConfigOrigin::kRecorded);  // written by `tpg train`
     folder.evo.G = data.config.evo.G;
     if (!(folder == data.config)) {
       const auto [la, lb] = first_difference(data.config, folder);

@@ -17,6 +17,8 @@
 #include <nlohmann/json.hpp>
 
 #include "test_util.hpp"
+#include "tpg/analysis/run_folder.hpp"
+#include "tpg/io/config.hpp"
 #include "tpg/io/files.hpp"
 
 namespace fs = std::filesystem;
@@ -126,4 +128,26 @@ TEST(CommittedFiles, EveryAgentInTheChapter5ArchivesLoads) {
   }
   EXPECT_TRUE(l.refused.empty()) << l.refused.size() << " archived agents refused:" << joined(l.refused);
   EXPECT_GE(l.agents, archives.size());
+}
+
+// A run folder's config.toml is a recorded file: a run made before `sim` existed (the committed
+// chapter 5 runs) reads as sim 1, as its agent files do, so that `tpg generalize` and resume accept
+// its agents (they were refused as "its tasks differ from the curriculum" when config.toml was read
+// with today's defaults).
+TEST(CommittedFiles, PreSimRunFolderReadsAsItsAgents) {
+  const fs::path run = kRoot / "results" / "vizdoom" / "runs" / "tpgd_seed1";
+  const fs::path dir = test::fresh_dir("committed_files", "pre_sim_run");
+  fs::create_directories(dir);
+  fs::copy_file(run / "config.toml", dir / "config.toml");
+  fs::copy_file(run / "log.csv", dir / "log.csv");
+  const std::string cmd = "tar -xJf '" + (run / "agents.tar.xz").string() + "' -C '" + dir.string() + "' champion.json";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const RunFolder folder = read_run_folder(dir);
+  const AgentFile champion = read_agent_file(dir / "champion.json");
+  ASSERT_EQ(folder.config.curriculum.tasks.size(), 5u);
+  for (const EnvSpec& t : folder.config.curriculum.tasks) EXPECT_EQ(t.params.at("sim"), 1.0) << t.id;
+  EXPECT_TRUE(folder.config.curriculum.tasks == champion.config.curriculum.tasks);
+  // Read as a user's config, the same file gets today's simulator.
+  EXPECT_EQ(load_config(dir / "config.toml").curriculum.tasks[0].params.at("sim"), 2.0);
+  fs::remove_all(dir);
 }

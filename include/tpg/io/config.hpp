@@ -32,13 +32,16 @@ enum class ConfigOrigin : std::uint8_t { kUser, kRecorded };
 /// Parses and validates TOML text. `source` names the file in error messages.
 RunConfig parse_config(const std::string& toml_text, const std::string& source,
                        ConfigOrigin origin = ConfigOrigin::kUser);
-/// Reads and parses a file with parse_run_config's checks; errors name the path.
-RunConfig load_config(const std::filesystem::path& path);
+/// Reads and parses a file with parse_run_config's checks; errors name the path. A run folder's
+/// config.toml, written by `tpg train`, is ConfigOrigin::kRecorded: a run made before a named
+/// environment parameter existed reads as it was made (as its agent files do).
+RunConfig load_config(const std::filesystem::path& path, ConfigOrigin origin = ConfigOrigin::kUser);
 /// A run's config from TOML text, with the checks `tpg train CONFIG` makes of its file: at most
 /// kMaxConfigBytes, an environment named ('env' or 'tasks'; an empty text must not silently train
 /// CartPole-v1) and its parameters legal. `env_given`: the environment comes from elsewhere (the
 /// Python module's env=), so the text need not name one.
-RunConfig parse_run_config(const std::string& text, const std::string& source, bool env_given = false);
+RunConfig parse_run_config(const std::string& text, const std::string& source, bool env_given = false,
+                           ConfigOrigin origin = ConfigOrigin::kUser);
 /// Builds the config's environment once; unknown or illegal `env_params` throw a ConfigError naming
 /// `source` and the key.
 void check_env_params(const RunConfig& c, const std::string& source);

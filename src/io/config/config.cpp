@@ -92,7 +92,7 @@ void check_env_params(const RunConfig& c, const std::string& source) {
   }
 }
 
-RunConfig load_config(const std::filesystem::path& path) {
+RunConfig load_config(const std::filesystem::path& path, ConfigOrigin origin) {
   const std::string source = path.string();
   std::string text;
   try {
@@ -100,14 +100,14 @@ RunConfig load_config(const std::filesystem::path& path) {
   } catch (const FileError& e) {
     throw ConfigError(e.what());
   }
-  return parse_run_config(text, source);
+  return parse_run_config(text, source, false, origin);
 }
 
-RunConfig parse_run_config(const std::string& text, const std::string& source, bool env_given) {
+RunConfig parse_run_config(const std::string& text, const std::string& source, bool env_given, ConfigOrigin origin) {
   if (text.size() > kMaxConfigBytes)
     throw ConfigError(fmt::format("{}: TOML text of {} bytes; expected a config of at most {} bytes", source,
                                   text.size(), kMaxConfigBytes));
-  const RunConfig c = parse_config(text, source);
+  const RunConfig c = parse_config(text, source, origin);
   if (env_given) return c;
   // A run's config names its environment: an empty file must not silently train CartPole-v1.
   const toml::table root = toml::parse(text, source);
