@@ -46,13 +46,28 @@ int cmd_inspect(const InspectArgs& args) {
              tpg::to_string(f.config.action), f.config.env.id, f.generation, f.code_version);
   const tpg::Team& root = f.graph.team(f.root);
   if (root.fitness) fmt::print("training    fitness {:.4f} over {} episodes\n", *root.fitness, root.episodes.size());
-  fmt::print("traced      seed {}: return {:.4f}, {} steps, {} decisions\n", seed, r.episode_return, r.length,
-             tr.decisions());
+  fmt::print("traced      seed {}{}: return {:.4f}, {} steps, {} decisions\n", seed,
+             f.config.curriculum.on() ? fmt::format(", task 0 ({})", f.config.env.id) : std::string(), r.episode_return,
+             r.length, tr.decisions());
   fmt::print("teams       {}\nlearners    reachable {}, bidding {}, winning {}\n", c.teams, c.learners,
              c.learners_bidding, c.learners_winning);
   fmt::print("instructions          all   effective\n  reachable    {:>9} {:>11}\n  executed     {:>9} {:>11}\n",
              c.inst_reach_all, c.inst_reach_eff, c.inst_exec_all, c.inst_exec_eff);
   fmt::print("  bid / action (reachable, all): {} / {}\n", c.bid_inst_all, c.act_inst_all);
+  // A curriculum champion (thesis 4.3): the traced episode above is on its first task; each of the
+  // others is traced on the same seed too, with what it executes there.
+  const auto& tasks = f.config.curriculum.tasks;
+  for (std::size_t t = 1; t < tasks.size(); ++t) {
+    tpg::RecordingTracer tt;
+    tpg::EvalJob tj = job;
+    tj.env = tasks[t];
+    const tpg::EvalResult rt = tpg::make_runner(tasks[t])->run_traced(p, tj, tt);
+    const tpg::Complexity ct = tpg::complexity(f.graph, p, tt);
+    fmt::print("task {}      {}: return {:.4f}, {} steps, {} decisions; executed {} instructions ({} effective), "
+               "learners bidding {}, winning {}\n",
+               t, tasks[t].id, rt.episode_return, rt.length, tt.decisions(), ct.inst_exec_all, ct.inst_exec_eff,
+               ct.learners_bidding, ct.learners_winning);
+  }
   // What sparse observations render for this agent (ViZDoom: its pixels; issue 34).
   std::vector<std::uint32_t> inputs;
   tpg::append_observed_inputs(p, inputs);

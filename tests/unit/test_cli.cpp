@@ -141,6 +141,15 @@ TEST(Cli, CurriculumTrainsAndEvalReportsEveryTask) {
   EXPECT_EQ(o.status, 2);
   EXPECT_NE(o.text.find("was trained on the tasks Pendulum-v1, Pendulum-v1, not CartPole-v1"), std::string::npos)
       << o.text;
+  // `tpg inspect` traces every task of a curriculum champion (task 0 first, then the others).
+  o = run_tpg("inspect " + champ + " --seed 1");
+  ASSERT_EQ(o.status, 0) << o.text;
+  EXPECT_NE(o.text.find("seed 1, task 0 (Pendulum-v1): return "), std::string::npos) << o.text;
+  const auto one = nlohmann::json::parse(run_tpg("eval " + champ + " --episodes 1 --seed 1 --json").text);
+  EXPECT_NE(o.text.find(fmt::format("task 1      Pendulum-v1: return {:.4f}, ",
+                                    one["tasks"][1]["returns"][0].get<double>())),
+            std::string::npos)
+      << o.text;  // the episode `tpg eval` plays on task 1
   // The single-task analysis refuses a curriculum run instead of scoring it on its first task.
   o = run_tpg("analyze " + (dir / "run").string() + " --out " + (dir / "analysis").string());
   EXPECT_EQ(o.status, 2) << o.text;
