@@ -20,12 +20,12 @@ class RunnerImpl final : public EpisodeRunner {
   const EnvSpec& spec() const override { return spec_; }
   EvalResult run(const Policy& policy, const EvalJob& job, MemoryView* memory) override {
     NullTracer t;
-    observe_for({&policy, 1});
+    observe_for(policy);
     return with_memory(memory, [&] { return run_episode(env_, policy, ctx_, obs_, job, t); });
   }
   EvalResult run_traced(const Policy& policy, const EvalJob& job, RecordingTracer& tracer,
                         MemoryView* memory) override {
-    observe_for({&policy, 1});
+    observe_for(policy);
     return with_memory(memory, [&] { return run_episode(env_, policy, ctx_, obs_, job, tracer); });
   }
 
@@ -114,20 +114,12 @@ class RunnerImpl final : public EpisodeRunner {
  private:
   // Environments that can write part of an observation get the inputs the agents read
   // (tpg/eval/observed_inputs.hpp); the environment instance outlives the job, so every job sets it.
-  void observe_for(std::span<const Policy> policies) {
+  void observe_for(const Policy& policy) {
     if constexpr (ObservesSparsely<E>) {
-      if (!sparse_observations()) {
+      if (sparse_observations())
+        env_.observe_only(observed_inputs(policy, inputs_));
+      else
         env_.observe_all();
-        return;
-      }
-      if (policies.size() == 1) {
-        env_.observe_only(observed_inputs(policies[0], inputs_));
-        return;
-      }
-      inputs_.clear();
-      for (const Policy& p : policies) append_observed_inputs(p, inputs_);
-      sort_distinct(inputs_);
-      env_.observe_only(inputs_);
     }
   }
 

@@ -166,7 +166,7 @@ TEST(Curriculum, NormalizationRatioAndMinMax) {
     k.R = 2;
     k.norm = norm;
     curriculum_fitness(q.g, q.roots, 1, k);
-    EXPECT_DOUBLE_EQ(*q.g.team(q.roots[0]).fitness, norm == kRatio ? 1.0 : 1.0);
+    EXPECT_DOUBLE_EQ(*q.g.team(q.roots[0]).fitness, 1.0);  // both ways
     EXPECT_DOUBLE_EQ(*q.g.team(q.roots[1]).fitness, norm == kRatio ? -799.0 : 1.0);
   }
 

@@ -298,7 +298,7 @@ void DoomRenderer::draw_walls(const DoomScene& scene) {
     const int y1 = std::clamp(static_cast<int>(std::ceil(bottom - 0.5)), y0, vh);
     ceiling_end_[xi] = y0;
     floor_start_[xi] = y1;
-    if (y1 <= y0 || (sparse_ && col_first_[xi] == col_first_[xi + 1])) continue;
+    if (y1 <= y0 || (sparse_ && !column_named(xi))) continue;
     int col = static_cast<int>(std::floor(wall_u_[xi])) % tw;
     if (col < 0) col += tw;
     const std::uint8_t* texcol = tex.pixels.data() + static_cast<std::size_t>(col) * static_cast<std::size_t>(th);
@@ -433,7 +433,7 @@ void DoomRenderer::draw_sprites(const DoomScene& scene) {
     const std::size_t ph = static_cast<std::size_t>(p.height);
     for (int x = x0; x < x1; ++x) {
       if (depth >= wall_depth_[static_cast<std::size_t>(x)]) continue;  // behind the wall in this column
-      if (sparse_ && col_first_[static_cast<std::size_t>(x)] == col_first_[static_cast<std::size_t>(x) + 1]) continue;
+      if (sparse_ && !column_named(static_cast<std::size_t>(x))) continue;
       int col = static_cast<int>((x + 0.5 - x_left) * inv_x);
       col = std::clamp(col, 0, p.width - 1);
       if (flip) col = p.width - 1 - col;
@@ -484,7 +484,7 @@ void DoomRenderer::draw_weapon(const DoomScene& scene) {
     const int y1 = std::min(vh, static_cast<int>(std::ceil(top + p->height * ys - 0.5)));
     const std::size_t ph = static_cast<std::size_t>(p->height);
     for (int x = x0; x < x1; ++x) {
-      if (sparse_ && col_first_[static_cast<std::size_t>(x)] == col_first_[static_cast<std::size_t>(x) + 1]) continue;
+      if (sparse_ && !column_named(static_cast<std::size_t>(x))) continue;
       const int col = std::clamp(static_cast<int>((x + 0.5 - x_left) / xs), 0, p->width - 1);
       const std::uint8_t* pix = p->pixels.data() + static_cast<std::size_t>(col) * ph;
       const std::uint8_t* opq = p->opaque.data() + static_cast<std::size_t>(col) * ph;
@@ -536,7 +536,7 @@ void DoomRenderer::draw_number(int value, int x, int y, const std::array<const P
   if (neg) draw_picture_320(pics_.minus, x - 8, y);
 }
 
-void DoomRenderer::compose_status_bar(const SceneHud& hud, bool scale) {
+void DoomRenderer::compose_status_bar(const SceneHud& hud) {
   // STBAR is the first picture drawn and never changes: drawn once, copied after (it is most of the
   // bar's pixels).
   if (bar_background_.empty()) {
@@ -573,7 +573,6 @@ void DoomRenderer::compose_status_bar(const SceneHud& hud, bool scale) {
   bar_hud_ = hud;
   bar_valid_ = true;
   bar_scaled_valid_ = false;
-  if (scale) scale_status_bar();
 }
 
 void DoomRenderer::scale_status_bar() {
@@ -593,7 +592,7 @@ void DoomRenderer::draw_status_bar(const SceneHud& hud) {
     const std::size_t first = static_cast<std::size_t>(view_height_) * static_cast<std::size_t>(width_);
     auto it = std::lower_bound(pixels_.begin(), pixels_.end(), static_cast<std::uint32_t>(first));
     if (it == pixels_.end()) return;
-    if (!bar_valid_ || !same_hud(bar_hud_, hud)) compose_status_bar(hud, false);
+    if (!bar_valid_ || !same_hud(bar_hud_, hud)) compose_status_bar(hud);
     const std::size_t w = static_cast<std::size_t>(width_);
     for (; it != pixels_.end(); ++it) {
       const std::size_t k = *it - first, y = k / w, x = k % w;
@@ -601,10 +600,8 @@ void DoomRenderer::draw_status_bar(const SceneHud& hud) {
     }
     return;
   }
-  if (!bar_valid_ || !same_hud(bar_hud_, hud))
-    compose_status_bar(hud, true);
-  else if (!bar_scaled_valid_)
-    scale_status_bar();
+  if (!bar_valid_ || !same_hud(bar_hud_, hud)) compose_status_bar(hud);
+  if (!bar_scaled_valid_) scale_status_bar();
   std::memcpy(frame_.data() + static_cast<std::size_t>(view_height_) * static_cast<std::size_t>(width_), bar_scaled_.data(),
               bar_scaled_.size());
 }

@@ -94,8 +94,8 @@ class DoomRenderer {
   void draw_sprites(const DoomScene& scene);
   void draw_weapon(const DoomScene& scene);
   void draw_status_bar(const SceneHud& hud);
-  /// Composes the 320x32 bar for `hud`; `scale` also maps it to the frame's size (bar_scaled_).
-  void compose_status_bar(const SceneHud& hud, bool scale);
+  /// Composes the 320x32 bar for `hud` (bar_); scale_status_bar maps it to the frame's size (bar_scaled_).
+  void compose_status_bar(const SceneHud& hud);
   void scale_status_bar();
   void draw_picture_320(const Picture* p, int x, int y);
   void draw_number(int value, int x, int y, const std::array<const Picture*, 10>& font);
@@ -147,6 +147,8 @@ class DoomRenderer {
   std::vector<std::uint32_t> row_first_;  ///< height + 1 offsets into row_cols_
   std::vector<std::uint16_t> row_cols_;   ///< ascending within a row
   std::vector<std::uint32_t> sparse_cursor_;  ///< set_pixels' scratch
+  /// Whether column x holds a named pixel (sparse frames).
+  bool column_named(std::size_t x) const { return col_first_[x] != col_first_[x + 1]; }
   /// The named rows of column x in [y0, y1) (sparse frames).
   std::span<const std::uint16_t> rows_in(int x, int y0, int y1) const;
   /// The named columns of row y in [x0, x1] (sparse frames).
