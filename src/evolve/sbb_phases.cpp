@@ -54,7 +54,7 @@ GenerationStats Trainer::run_sbb_generation() {
   const std::uint32_t e = config_.evo.e;
   std::vector<EvalJob> slots(e);
   for (std::uint32_t k = 0; k < e; ++k) {
-    slots[k].env = config_.env;
+    slots[k].env = training_env(config_, k);
     slots[k].seed = sbb_episode_seed(config_.seed, sbb_.phase, sbb_.generation, k, e);
     slots[k].max_steps = config_.frames;
     set_no_progress_rule(slots[k], config_.saving);

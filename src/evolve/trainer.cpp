@@ -143,7 +143,7 @@ GenerationStats Trainer::run_tpg_generation() {
   const std::uint32_t task = current_task();
   std::vector<EvalJob> slots(config_.evo.e);
   for (std::uint32_t k = 0; k < slots.size(); ++k) {
-    slots[k].env = cur.on() ? cur.tasks[task] : config_.env;
+    slots[k].env = cur.on() ? cur.tasks[task] : training_env(config_, k);
     slots[k].task = task;
     // Common random numbers: every agent of a generation sees the same e seeds.
     slots[k].seed = training_episode_seed(config_.seed, generation_, k);

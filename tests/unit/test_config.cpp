@@ -391,6 +391,8 @@ TEST(Config, ToTomlWritesEveryKeyOnce) {
   const std::string text = tpg::to_toml(c);
   // The curriculum's keys replace env and env_params (a curriculum config is checked below).
   const std::vector<std::string> curriculum_keys{"tau", "R", "curriculum_missing", "curriculum_norm", "tasks"};
+  // Training variants are written only when set (TrainingVariants.ConfigReadsWritesAndChecksThem).
+  EXPECT_EQ(text.find("train_env_params"), std::string::npos) << text;
   // The step-saving keys need an environment with progress and no memory: checked below.
   // So do the progress elites.
   const std::vector<std::string> saving_keys{"no_progress_steps", "no_progress_distance", "no_progress_reward",
@@ -422,6 +424,7 @@ TEST(Config, ToTomlWritesEveryKeyOnce) {
   for (const std::string& key : tpg::config_keys()) {
     if (std::find(curriculum_keys.begin(), curriculum_keys.end(), key) != curriculum_keys.end()) continue;
     if (std::find(saving_keys.begin(), saving_keys.end(), key) != saving_keys.end()) continue;
+    if (key == "train_env_params") continue;
     const std::string pattern = key == "env_params" ? "\n[env_params]\n" : "\n" + key + " = ";
     const auto first = text.find(pattern);
     ASSERT_NE(first, std::string::npos) << key << " missing in:\n" << text;

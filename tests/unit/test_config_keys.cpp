@@ -112,7 +112,7 @@ TEST(ConfigKeys, ToTomlWritesInTheTablesOrder) {
   const std::vector<std::string> configs{
       "env = \"BipedalWalker-v3\"\nops = \"memory\"\nno_progress_steps = 50\nno_progress_distance = 0.25\n"
       "no_progress_reward = -100\nmax_env_steps = 1000\nprogress_elites = 2\nprogress_elites_no_falls = true\n"
-      "top_k = 7\naction = \"discrete\"\n",
+      "top_k = 7\naction = \"discrete\"\n[[train_env_params]]\nphysics = \"2.4.1\"\n",
       "env = \"BipedalWalker-v3\"\ne = 3\nracing_episodes = 1\nshare_episodes = true\nrestart_steps = 500\n"
       "restart_below = 50\n",
       "curriculum_norm = \"minmax\"\n[[tasks]]\nenv = \"Pendulum-v1\"\n[[tasks]]\nenv = \"Pendulum-v1\"\n"};
@@ -125,9 +125,10 @@ TEST(ConfigKeys, ToTomlWritesInTheTablesOrder) {
       const std::string name(k.name);
       const std::string pattern = name == "env_params" ? "\n[env_params]\n"
                                   : name == "tasks"    ? "\n[[tasks]]\n"
+                                  : name == "train_env_params" ? "\n[[train_env_params]]\n"
                                                        : "\n" + name + " = ";
       // Top-level keys before the first table (a task's env is not the top-level env).
-      const bool table = name == "env_params" || name == "tasks";
+      const bool table = name == "env_params" || name == "tasks" || name == "train_env_params";
       const auto at = toml.find(pattern);
       if (at == std::string::npos || (!table && at > toml.find("\n["))) continue;
       seen.insert(name);

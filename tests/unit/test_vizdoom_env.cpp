@@ -324,7 +324,9 @@ TEST(VizdoomEnv, CombinationAtomicActionsAreMaskedOnEveryTask) {
     for (std::int64_t a = 0; a < 64; ++a) {
       const Decision d{0, nullptr, a};
       EXPECT_EQ(m64.map(d).buttons, static_cast<std::uint64_t>(a) & c.buttons) << c.id << " action " << a;
-      if (a < 7) EXPECT_EQ(m1.map(d).buttons, (a == 0 ? 0u : 1u << (a - 1)) & c.buttons) << c.id << " action " << a;
+      if (a < 7) {
+        EXPECT_EQ(m1.map(d).buttons, (a == 0 ? 0u : 1u << (a - 1)) & c.buttons) << c.id << " action " << a;
+      }
     }
     // Two buttons at once act: Defend the Center turns and fires in the same decision.
     if (c.scenario == vizdoom::Scenario::kDefendCenter) {

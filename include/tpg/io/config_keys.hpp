@@ -16,8 +16,11 @@ namespace tpg {
 
 struct ConfigKey {
   /// What a key's value is in the file. kEnum: one of fixed names; kOps: a preset name or an array of
-  /// op names; kRampancy: [freq, r_min, r_max]; kTable: [env_params]; kTasks: [[tasks]] tables.
-  enum class Type : std::uint8_t { kEnum, kEnvId, kOps, kInteger, kNumber, kBoolean, kRampancy, kTable, kTasks };
+  /// op names; kRampancy: [freq, r_min, r_max]; kTable: [env_params]; kTasks: [[tasks]] tables;
+  /// kTables: an array of parameter tables ([[train_env_params]]).
+  enum class Type : std::uint8_t {
+    kEnum, kEnvId, kOps, kInteger, kNumber, kBoolean, kRampancy, kTable, kTasks, kTables
+  };
 
   std::string_view name;
   std::string_view section;  ///< the heading to_toml writes the key under (docs/files.md groups by it)

@@ -235,10 +235,28 @@ struct RunConfig {
   StepSavingConfig saving{};
   NicheConfig niche{};
   RestartConfig restart{};
+  /// Training under varied environments (opt-in, not the thesis's; issue 33; docs/semantics.md,
+  /// "Training variants"): training episode slot k (k = 0..e-1, root and SBBr generations alike) plays
+  /// under env's parameters overlaid by train_env_params[k mod V] (a variant may set some parameters
+  /// and keep the others), so one agent's e episodes span the variants, for example BipedalWalker
+  /// under physics "2.3.10" and "2.4.1", and a gait that needs one contact rule scores less. Only
+  /// training: agent files, champion traces, hitchhiker traces and every evaluation after training
+  /// use env as it is. Empty = off. Not with a curriculum (its tasks are its environments).
+  static constexpr std::uint32_t kMaxTrainVariants = 64;  ///< docs/files.md, limits
+  std::vector<std::map<std::string, double>> train_env_params;
   static constexpr std::uint32_t kDefaultTopK = 5;
   std::uint32_t top_k = kDefaultTopK;  ///< how many top agents RUN/top/ holds (thesis 6.4.2: 5; chapter 5: 20)
   bool operator==(const RunConfig&) const = default;
 };
+
+/// The environment of training episode slot k: env with train_env_params[k mod V] laid over its
+/// parameters (RunConfig::train_env_params); env itself when there are no variants.
+inline EnvSpec training_env(const RunConfig& c, std::uint32_t slot) {
+  if (c.train_env_params.empty()) return c.env;
+  EnvSpec s = c.env;
+  for (const auto& [k, v] : c.train_env_params[slot % c.train_env_params.size()]) s.params[k] = v;
+  return s;
+}
 
 /// The largest run seed: config.toml stores it as a TOML integer (int64). The CLI's --seed and the
 /// Python module's seed= are checked against it.

@@ -71,6 +71,21 @@ void check_env_params(const RunConfig& c, const std::string& source) {
     } catch (const std::invalid_argument& e) {
       throw ConfigError(fmt::format("{}: key 'env_params': {}", source, e.what()));
     }
+    // Every training variant builds, with the spaces of env: the agents are the same agents.
+    const EnvInfo base = env_info(c.env);
+    for (std::uint32_t i = 0; i < c.train_env_params.size(); ++i) {
+      EnvInfo info;
+      try {
+        info = env_info(training_env(c, i));
+      } catch (const std::invalid_argument& e) {
+        throw ConfigError(fmt::format("{}: key 'train_env_params[{}]': {}", source, i, e.what()));
+      }
+      if (!same_spaces(info, base))
+        throw ConfigError(fmt::format("{}: key 'train_env_params[{}]' gives observations of {} values and actions {}, "
+                                      "but env_params gives {} and {}; expected a variant with the same spaces",
+                                      source, i, info.observation.dim, info.action.describe(),
+                                      base.observation.dim, base.action.describe()));
+    }
     return;
   }
   // A curriculum's tasks share one observation size and one action space (thesis 5.1: for ViZDoom the

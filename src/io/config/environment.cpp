@@ -101,6 +101,30 @@ void read_curriculum(const KeyReader& r, RunConfig& c) {
   r.get_enum("curriculum_norm", {CurriculumNorm::kRatio, CurriculumNorm::kMinMax}, k.norm);
 }
 
+// `train_env_params` is an array of parameter tables laid over env_params in training episode slot
+// k mod V (RunConfig::train_env_params); each is read as env_params is, and check_env_params builds
+// the environment of every variant.
+void read_train_variants(const KeyReader& r, RunConfig& c) {
+  const toml::node* n = r.find("train_env_params");
+  if (!n) return;
+  const std::string_view expect = r.entry("train_env_params").expect;
+  const auto* a = n->as_array();
+  if (!a || a->empty()) r.wrong_type("train_env_params", *n, expect);
+  if (a->size() > RunConfig::kMaxTrainVariants)
+    r.out_of_range("train_env_params", fmt::format("an array of {} tables", a->size()),
+                   fmt::format("at most {} tables", RunConfig::kMaxTrainVariants));
+  if (c.curriculum.on())
+    r.fail("keys 'train_env_params' and 'tasks' are both set; expected the training variants only in a single-task "
+           "run (a curriculum's tasks are its environments)");
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    const std::string key = fmt::format("train_env_params[{}]", i);
+    if (!(*a)[i].is_table()) r.wrong_type(key, (*a)[i], "a table of environment parameters");
+    EnvSpec variant;
+    read_env_params(r, (*a)[i], key, variant);
+    c.train_env_params.push_back(std::move(variant.params));
+  }
+}
+
 }  // namespace
 
 void read_environment(const KeyReader& r, RunConfig& c) {
@@ -109,6 +133,7 @@ void read_environment(const KeyReader& r, RunConfig& c) {
   r.get_enum("periodic_inputs", {PeriodicInputs::kNone, PeriodicInputs::kHarness, PeriodicInputs::kText},
              c.env.periodic_inputs);
   read_curriculum(r, c);
+  read_train_variants(r, c);
 }
 
 void write_curriculum(TomlWriter& w, const RunConfig& c) {
@@ -123,15 +148,25 @@ void write_curriculum(TomlWriter& w, const RunConfig& c) {
 }
 
 void write_environment_tables(TomlWriter& w, const RunConfig& c) {
-  auto params = [&](const EnvSpec& e) {
-    for (const auto& [k, v] : e.params)
-      w.line(toml_key(k), is_named_env_param(k) ? quote(env_param_text(k, v)) : w.d(v));
+  auto params_of = [&](const std::map<std::string, double>& ps) {
+    for (const auto& [k, v] : ps) w.line(toml_key(k), is_named_env_param(k) ? quote(env_param_text(k, v)) : w.d(v));
+  };
+  auto params = [&](const EnvSpec& e) { params_of(e.params); };
+  // Written only when set (after every other table: an array of tables also captures what follows).
+  auto variants = [&] {
+    if (c.train_env_params.empty()) return;
+    w.heading("Training variants (opt-in): training episode k plays under [env_params] overlaid by table k mod V");
+    for (const auto& v : c.train_env_params) {
+      w.out += "[[train_env_params]]\n";
+      params_of(v);
+    }
   };
   // A table header captures every key after it, so the tables go last.
   if (!c.curriculum.on()) {
     w.heading("Environment parameters (checked by the environment)");
     w.out += "[env_params]\n";
     params(c.env);
+    variants();
     return;
   }
   w.heading("The curriculum's tasks (one observation size and action space)");

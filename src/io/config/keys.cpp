@@ -215,6 +215,12 @@ constexpr auto kTable = std::to_array<ConfigKey>({
           R"(a non-empty array of tables, each {env = "<id>", env_params = {...}} (env_params optional))", "",
           "the curriculum's tasks, `[[tasks]]` tables (at most 64): they replace `env` and `[env_params]` and "
           "share one observation size and action space"),
+    other("train_env_params", kEnv, Type::kTables,
+          R"(a non-empty array of parameter tables, e.g. [[train_env_params]] physics = "2.4.1" (at most 64))", "",
+          "opt-in, not the thesis's: training episode k plays under `[env_params]` overlaid by table k mod V "
+          "(`[[train_env_params]]`, V tables), e.g. BipedalWalker under two physics; agent files and every "
+          "evaluation after training use `[env_params]` (docs/semantics.md, \"Training variants\"); not with "
+          "`tasks`"),
 });
 
 // Markdown table cells: a '|' would end the cell.

@@ -63,6 +63,8 @@ const char* type_name(ConfigKey::Type t) {
       return "table";
     case ConfigKey::Type::kTasks:
       return "tasks";
+    case ConfigKey::Type::kTables:
+      return "tables";
   }
   return "?";
 }
