@@ -116,6 +116,53 @@ TEST(VizdoomSparse, NamedPixelsAreTheFullFramesPixels) {
   EXPECT_EQ(compared_frames, 5 * 2 * 2 * 72);
 }
 
+// Frames on demand: after prepare(), pixel(i) is the full frame's palette index at every pixel and
+// packed_pixels its packed value, in every scenario at both widths, both sims and both status bars,
+// with random buttons (sprites, flashes, the gun and its flash, the bar's digits and face change).
+TEST(VizdoomSparse, PixelsOnDemandAreTheFullFramesPixels) {
+  const auto art = vizdoom::default_art();
+  std::mt19937_64 rng(9);
+  int compared_frames = 0;
+  for (const Scenario sc : {Scenario::kBasic, Scenario::kDefendCenter, Scenario::kDefendLine,
+                            Scenario::kHealthGathering, Scenario::kTakeCover}) {
+    for (const int width : {160, 320}) {
+      for (const double sim : {1.0, 2.0}) {
+        VizdoomEnv env(sc, {{"width", width}, {"sim", sim}});
+        const int w = width, h = width * 3 / 4;
+        const int bar = vizdoom::status_bar_rows(w, static_cast<std::uint32_t>(sim));
+        std::vector<double> obs(env.info().observation.dim);
+        vizdoom::DoomRenderer full(art, w, h, bar), lazy(art, w, h, bar);
+        std::vector<double> packed_full(obs.size()), packed_lazy(obs.size(), -1.0);
+        env.reset(static_cast<std::uint64_t>(width + sim) + 3, obs);
+        for (int t = 0; t < 60; ++t) {
+          vizdoom::DoomScene scene;
+          env.game().scene(scene);
+          full.render(scene);
+          full.packed(packed_full);
+          lazy.prepare(scene);
+          std::size_t wrong = 0;
+          for (std::uint32_t i = 0; i < static_cast<std::uint32_t>(w * h); ++i)
+            wrong += lazy.pixel(i) != full.indexed()[i];
+          ASSERT_EQ(wrong, 0u) << env.info().id << " width " << w << " sim " << sim << " step " << t;
+          const std::vector<std::uint32_t> set = pixel_set(t, w, h, rng);
+          std::fill(packed_lazy.begin(), packed_lazy.end(), -1.0);
+          lazy.packed_pixels(set, packed_lazy.data());
+          for (const std::uint32_t i : set)
+            if (i < packed_lazy.size()) {
+              ASSERT_EQ(packed_lazy[i], packed_full[i]) << env.info().id << " step " << t << " pixel " << i;
+            }
+          ++compared_frames;
+          Action a;
+          a.buttons = rng() & 63u;
+          const StepResult r = env.step(a, obs);
+          if (r.terminated || r.truncated) env.reset(rng() % 1000, obs);
+        }
+      }
+    }
+  }
+  EXPECT_EQ(compared_frames, 5 * 2 * 2 * 60);
+}
+
 // The environment's own observations: observe_only writes the named inputs exactly as a full
 // observation, observe_all goes back to full frames.
 TEST(VizdoomSparse, ObserveOnlyWritesTheNamedInputsExactly) {

@@ -87,6 +87,7 @@ DoomRenderer::DoomRenderer(std::shared_ptr<const DoomArt> art, int width, int he
   wall_depth_.resize(w);
   wall_index_.resize(w);
   wall_u_.resize(w);
+  col_fill_.resize(w);
   ceiling_end_.resize(w);
   floor_start_.resize(w);
   span_start_.resize(h);
@@ -195,19 +196,29 @@ std::span<const std::uint16_t> DoomRenderer::cols_in(int y, int x0, int x1) cons
 }
 
 void DoomRenderer::render(const DoomScene& scene) {
+  prepare(scene);
+  draw_walls();
+  draw_flats();
+  draw_sprites();
+  draw_weapon();
+  if (hud_visible_) draw_status_bar(hud_);
+}
+
+void DoomRenderer::prepare(const DoomScene& scene) {
   if (scene.map == nullptr) throw std::invalid_argument("DoomRenderer::render: scene.map is null");
   prepare_map(*scene.map);
   palette_ = std::clamp(scene.palette, 0, kPlaypalCount - 1);
   view_height_ = scene.hud.visible ? height_ - status_bar_rows() : height_;
   center_y_ = view_height_ / 2.0;
-  draw_walls(scene);
-  draw_flats(scene);
-  draw_sprites(scene);
-  if (scene.weapon.visible) draw_weapon(scene);
-  if (scene.hud.visible) draw_status_bar(scene.hud);
+  setup_walls(scene);
+  setup_flats(scene);
+  setup_sprites(scene);
+  setup_weapon(scene);
+  hud_visible_ = scene.hud.visible;
+  hud_ = scene.hud;
 }
 
-void DoomRenderer::draw_walls(const DoomScene& scene) {
+void DoomRenderer::setup_walls(const DoomScene& scene) {
   const DoomMap& map = *scene.map;
   const double c = std::cos(scene.view_angle), s = std::sin(scene.view_angle);
   const int w = width_;
@@ -277,11 +288,11 @@ void DoomRenderer::draw_walls(const DoomScene& scene) {
   // Wall columns: top-aligned to the ceiling, 128-tall textures tiled vertically (section 1.5).
   const Picture& tex = *map_->texture;
   const int th = tex.height, tw = tex.width;
-  const bool pow2_h = (th & (th - 1)) == 0;
+  tex_h_ = static_cast<std::uint32_t>(th);
+  tex_pow2_ = (th & (th - 1)) == 0;
   const int base_light = (map.light >> kLightSegShift) + scene.extralight;
   const int vh = view_height_;
   const double eye = scene.view_z, cy = center_y_;
-  std::uint8_t* frame = frame_.data();
   for (int x = 0; x < w; ++x) {
     const std::size_t xi = static_cast<std::size_t>(x);
     const double depth = wall_depth_[xi];
@@ -298,37 +309,51 @@ void DoomRenderer::draw_walls(const DoomScene& scene) {
     const int y1 = std::clamp(static_cast<int>(std::ceil(bottom - 0.5)), y0, vh);
     ceiling_end_[xi] = y0;
     floor_start_[xi] = y1;
-    if (y1 <= y0 || (sparse_ && !column_named(xi))) continue;
+    if (y1 <= y0) continue;
     int col = static_cast<int>(std::floor(wall_u_[xi])) % tw;
     if (col < 0) col += tw;
-    const std::uint8_t* texcol = tex.pixels.data() + static_cast<std::size_t>(col) * static_cast<std::size_t>(th);
-    const std::uint8_t* cmap =
+    ColumnFill& f = col_fill_[xi];
+    f.texcol = tex.pixels.data() + static_cast<std::size_t>(col) * static_cast<std::size_t>(th);
+    f.cmap =
         art_->colormap(scale_light(base_light + map_->contrast[static_cast<std::size_t>(wall_index_[xi])], depth)).data();
     const double step = depth / focal_y_;  // texels per row
     const double v0 = (map.ceiling_z - eye) + (y0 + 0.5 - cy) * step;
-    std::uint32_t frac = to_fixed(v0);
-    const std::uint32_t dfrac = to_fixed(step);
+    f.frac = to_fixed(v0);
+    f.dfrac = to_fixed(step);
+  }
+}
+
+void DoomRenderer::draw_walls() {
+  const int w = width_;
+  std::uint8_t* frame = frame_.data();
+  const std::uint32_t th = tex_h_, mask = th - 1;
+  for (int x = 0; x < w; ++x) {
+    const std::size_t xi = static_cast<std::size_t>(x);
+    const int y0 = ceiling_end_[xi], y1 = floor_start_[xi];
+    if (y1 <= y0 || wall_index_[xi] < 0 || (sparse_ && !column_named(xi))) continue;
+    const ColumnFill& f = col_fill_[xi];
     if (sparse_) {
-      for (const std::uint16_t y : rows_in(x, y0, y1)) {
-        const std::uint32_t f = frac + static_cast<std::uint32_t>(y - y0) * dfrac;  // the fill's running sum
-        const std::uint32_t r = pow2_h ? (f >> 16) & static_cast<std::uint32_t>(th - 1) : (f >> 16) % static_cast<std::uint32_t>(th);
-        frame[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + xi] = cmap[texcol[r]];
-      }
+      for (const std::uint16_t y : rows_in(x, y0, y1))
+        frame[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + xi] = wall_texel(f, y - y0);
       continue;
     }
     std::uint8_t* dst = frame + static_cast<std::size_t>(y0) * static_cast<std::size_t>(w) + xi;
-    if (pow2_h) {
-      const std::uint32_t mask = static_cast<std::uint32_t>(th - 1);
-      for (int y = y0; y < y1; ++y, dst += w, frac += dfrac) *dst = cmap[texcol[(frac >> 16) & mask]];
+    std::uint32_t frac = f.frac;
+    if (tex_pow2_) {
+      for (int y = y0; y < y1; ++y, dst += w, frac += f.dfrac) *dst = f.cmap[f.texcol[(frac >> 16) & mask]];
     } else {
-      for (int y = y0; y < y1; ++y, dst += w, frac += dfrac) {
-        *dst = cmap[texcol[(frac >> 16) % static_cast<std::uint32_t>(th)]];
-      }
+      for (int y = y0; y < y1; ++y, dst += w, frac += f.dfrac) *dst = f.cmap[f.texcol[(frac >> 16) % th]];
     }
   }
 }
 
-void DoomRenderer::draw_flats(const DoomScene& scene) {
+std::uint8_t DoomRenderer::wall_texel(const ColumnFill& f, int k) const {
+  const std::uint32_t v = f.frac + static_cast<std::uint32_t>(k) * f.dfrac;  // the fill's running sum
+  const std::uint32_t r = tex_pow2_ ? (v >> 16) & (tex_h_ - 1) : (v >> 16) % tex_h_;
+  return f.cmap[f.texcol[r]];
+}
+
+void DoomRenderer::setup_flats(const DoomScene& scene) {
   const DoomMap& map = *scene.map;
   const int w = width_, vh = view_height_;
   const double cy = center_y_, eye = scene.view_z;
@@ -336,35 +361,25 @@ void DoomRenderer::draw_flats(const DoomScene& scene) {
   const int lightnum = (map.light >> kLightSegShift) + scene.extralight;
   const std::uint8_t* floor_flat = map_->floor[(scene.level_tic / 8) % 3];
   const std::uint8_t* ceiling_flat = map_->ceiling;
-  std::uint8_t* frame = frame_.data();
+  spans_.clear();
   // One horizontal span of row y from column x1 to x2 (R_MapPlane): the row's depth is constant, so
   // the light is too and the world position steps linearly across the row.
   auto span = [&](int y, int x1, int x2, bool floor) {
-    std::span<const std::uint16_t> cols;
-    if (sparse_) {
-      cols = cols_in(y, x1, x2);
-      if (cols.empty()) return;
-    }
     const double rel = floor ? (y + 0.5 - cy) : (cy - (y + 0.5));
     const double height = floor ? eye - map.floor_z : map.ceiling_z - eye;
     const double depth = height * focal_y_ / std::max(rel, 0.25);
-    const std::uint8_t* cmap = art_->colormap(z_light(lightnum, depth)).data();
-    const std::uint8_t* flat = floor ? floor_flat : ceiling_flat;
+    SpanFill f;
+    f.y = static_cast<std::uint16_t>(y);
+    f.x1 = static_cast<std::uint16_t>(x1);
+    f.x2 = static_cast<std::uint16_t>(x2);
+    f.cmap = art_->colormap(z_light(lightnum, depth)).data();
+    f.flat = floor ? floor_flat : ceiling_flat;
     // Flats are world-aligned: column = x & 63, row = -y & 63 (ds_xfrac = viewx + ..., ds_yfrac = -viewy - ...).
-    std::uint32_t xf = to_fixed(scene.view_x + depth * ray_x_[static_cast<std::size_t>(x1)]);
-    std::uint32_t yf = to_fixed(-(scene.view_y + depth * ray_y_[static_cast<std::size_t>(x1)]));
-    const std::uint32_t xs = to_fixed(depth * s / focal_x_);  // d(ray_x)/dx = s / focal_x
-    const std::uint32_t ys = to_fixed(depth * c / focal_x_);  // -d(ray_y)/dx = c / focal_x
-    std::uint8_t* dst = frame + static_cast<std::size_t>(y) * static_cast<std::size_t>(w);
-    if (sparse_) {
-      for (const std::uint16_t x : cols) {
-        const std::uint32_t k = static_cast<std::uint32_t>(x - x1);  // steps of the fill's running sums
-        const std::uint32_t xfx = xf + k * xs, yfx = yf + k * ys;
-        dst[x] = cmap[flat[((yfx >> 10) & (63 * 64)) | ((xfx >> 16) & 63)]];
-      }
-      return;
-    }
-    for (int x = x1; x <= x2; ++x, xf += xs, yf += ys) dst[x] = cmap[flat[((yf >> 10) & (63 * 64)) | ((xf >> 16) & 63)]];
+    f.xf = to_fixed(scene.view_x + depth * ray_x_[static_cast<std::size_t>(x1)]);
+    f.yf = to_fixed(-(scene.view_y + depth * ray_y_[static_cast<std::size_t>(x1)]));
+    f.xs = to_fixed(depth * s / focal_x_);  // d(ray_x)/dx = s / focal_x
+    f.ys = to_fixed(depth * c / focal_x_);  // -d(ray_y)/dx = c / focal_x
+    spans_.push_back(f);
   };
   // R_MakeSpans over the columns: a row's span opens where the plane starts covering it and closes
   // where it stops, which handles the non-convex map's uneven wall heights.
@@ -382,9 +397,38 @@ void DoomRenderer::draw_flats(const DoomScene& scene) {
     for (int y = prev; y < cur; ++y) span_start_[static_cast<std::size_t>(y)] = x;
     prev = cur;
   }
+  // Each row's spans, for pixel(): a row's spans do not overlap (each pixel of a flat is in one).
+  const std::size_t h = static_cast<std::size_t>(height_);
+  row_span_first_.assign(h + 1, 0);
+  for (const SpanFill& f : spans_) ++row_span_first_[f.y + 1u];
+  for (std::size_t y = 0; y < h; ++y) row_span_first_[y + 1] += row_span_first_[y];
+  row_spans_.resize(spans_.size());
+  sparse_cursor_.assign(row_span_first_.begin(), row_span_first_.end() - 1);
+  for (std::uint32_t k = 0; k < spans_.size(); ++k) row_spans_[sparse_cursor_[spans_[k].y]++] = k;
 }
 
-void DoomRenderer::draw_sprites(const DoomScene& scene) {
+std::uint8_t DoomRenderer::flat_texel(const SpanFill& f, int x) {
+  const std::uint32_t k = static_cast<std::uint32_t>(x - f.x1);  // steps of the fill's running sums
+  const std::uint32_t xfx = f.xf + k * f.xs, yfx = f.yf + k * f.ys;
+  return f.cmap[f.flat[((yfx >> 10) & (63 * 64)) | ((xfx >> 16) & 63)]];
+}
+
+void DoomRenderer::draw_flats() {
+  std::uint8_t* frame = frame_.data();
+  const std::size_t w = static_cast<std::size_t>(width_);
+  for (const SpanFill& f : spans_) {
+    std::uint8_t* dst = frame + f.y * w;
+    if (sparse_) {
+      for (const std::uint16_t x : cols_in(f.y, f.x1, f.x2)) dst[x] = flat_texel(f, x);
+      continue;
+    }
+    std::uint32_t xf = f.xf, yf = f.yf;
+    for (int x = f.x1; x <= f.x2; ++x, xf += f.xs, yf += f.ys)
+      dst[x] = f.cmap[f.flat[((yf >> 10) & (63 * 64)) | ((xf >> 16) & 63)]];
+  }
+}
+
+void DoomRenderer::setup_sprites(const DoomScene& scene) {
   const double c = std::cos(scene.view_angle), s = std::sin(scene.view_angle);
   order_.clear();
   constexpr double kMinZ = 4.0;  // Doom's MINZ: things closer than this are not drawn
@@ -397,10 +441,10 @@ void DoomRenderer::draw_sprites(const DoomScene& scene) {
   std::sort(order_.begin(), order_.end(), [](const SpriteOrder& a, const SpriteOrder& b) {
     return a.depth != b.depth ? a.depth > b.depth : a.index < b.index;
   });
-  const int w = width_, vh = view_height_;
+  const int w = width_;
   const double cy = center_y_;
   const int lightnum = (scene.map->light >> kLightSegShift) + scene.extralight;
-  std::uint8_t* frame = frame_.data();
+  vis_.clear();
   for (const SpriteOrder& o : order_) {
     const SceneThing& t = scene.things[o.index];
     const SpriteFrame* fr = art_->sprite_frame(t.sprite, t.frame);
@@ -415,53 +459,80 @@ void DoomRenderer::draw_sprites(const DoomScene& scene) {
       a -= 2.0 * kPi * std::floor(a / (2.0 * kPi));
       rot = std::min(7, static_cast<int>(a / (kPi / 4.0)));
     }
-    const Picture& p = art_->picture(fr->picture[static_cast<std::size_t>(rot)]);
-    const bool flip = fr->flip[static_cast<std::size_t>(rot)];
-    const double depth = o.depth;
+    VisSprite v;
+    v.pic = &art_->picture(fr->picture[static_cast<std::size_t>(rot)]);
+    v.flip = fr->flip[static_cast<std::size_t>(rot)];
+    const Picture& p = *v.pic;
+    v.depth = o.depth;
     const double lateral = -dx * s + dy * c;
-    const double xscale = focal_x_ / depth, yscale = focal_y_ / depth;
+    const double xscale = focal_x_ / v.depth;
+    v.yscale = focal_y_ / v.depth;
     const double xc = w / 2.0 - lateral * xscale;
     // The picture's origin (left offset) sits on the thing; mirrored, the offset counts from the right.
-    const double x_left = xc - (flip ? p.width - p.left_offset : p.left_offset) * xscale;
-    const double top = cy - (t.z + p.top_offset - scene.view_z) * yscale;
-    const int x0 = std::max(0, static_cast<int>(std::ceil(x_left - 0.5)));
-    const int x1 = std::min(w, static_cast<int>(std::ceil(x_left + p.width * xscale - 0.5)));
-    if (x0 >= x1) continue;
-    const std::uint8_t* cmap = art_->colormap(t.fullbright ? 0 : scale_light(lightnum, depth)).data();
-    const double inv_x = 1.0 / xscale;
-    const std::uint32_t dfrac = to_fixed(1.0 / yscale);
-    const std::size_t ph = static_cast<std::size_t>(p.height);
-    for (int x = x0; x < x1; ++x) {
-      if (depth >= wall_depth_[static_cast<std::size_t>(x)]) continue;  // behind the wall in this column
+    v.x_left = xc - (v.flip ? p.width - p.left_offset : p.left_offset) * xscale;
+    v.top = cy - (t.z + p.top_offset - scene.view_z) * v.yscale;
+    v.x0 = std::max(0, static_cast<int>(std::ceil(v.x_left - 0.5)));
+    v.x1 = std::min(w, static_cast<int>(std::ceil(v.x_left + p.width * xscale - 0.5)));
+    if (v.x0 >= v.x1) continue;
+    v.cmap = art_->colormap(t.fullbright ? 0 : scale_light(lightnum, v.depth)).data();
+    v.inv_x = 1.0 / xscale;
+    v.dfrac = to_fixed(1.0 / v.yscale);
+    vis_.push_back(v);
+  }
+}
+
+DoomRenderer::PostColumn DoomRenderer::sprite_column(const VisSprite& v, int x) const {
+  const Picture& p = *v.pic;
+  int col = static_cast<int>((x + 0.5 - v.x_left) * v.inv_x);
+  col = std::clamp(col, 0, p.width - 1);
+  if (v.flip) col = p.width - 1 - col;
+  const int ct = p.col_top[static_cast<std::size_t>(col)], cb = p.col_bottom[static_cast<std::size_t>(col)];
+  PostColumn pc;
+  if (ct >= cb) return pc;
+  pc.y0 = std::max(0, static_cast<int>(std::ceil(v.top + ct * v.yscale - 0.5)));
+  pc.y1 = std::min(view_height_, static_cast<int>(std::ceil(v.top + cb * v.yscale - 0.5)));
+  const std::size_t ph = static_cast<std::size_t>(p.height);
+  pc.pix = p.pixels.data() + static_cast<std::size_t>(col) * ph;
+  pc.opq = p.opaque.data() + static_cast<std::size_t>(col) * ph;
+  pc.frac = to_fixed((pc.y0 + 0.5 - v.top) / v.yscale);
+  pc.dfrac = v.dfrac;
+  pc.rows = ph;
+  pc.cmap = v.cmap;
+  return pc;
+}
+
+void DoomRenderer::draw_posts(const PostColumn& pc, int x) {
+  const std::size_t w = static_cast<std::size_t>(width_);
+  if (sparse_) {
+    for (const std::uint16_t y : rows_in(x, pc.y0, pc.y1)) {
+      const std::size_t r = pc.row(y);
+      if (pc.opq[r]) frame_[static_cast<std::size_t>(y) * w + static_cast<std::size_t>(x)] = pc.cmap[pc.pix[r]];
+    }
+    return;
+  }
+  std::uint8_t* dst = frame_.data() + static_cast<std::size_t>(pc.y0) * w + static_cast<std::size_t>(x);
+  std::uint32_t frac = pc.frac;
+  for (int y = pc.y0; y < pc.y1; ++y, dst += w, frac += pc.dfrac) {
+    const std::size_t r = std::min<std::size_t>(frac >> 16, pc.rows - 1);
+    if (pc.opq[r]) *dst = pc.cmap[pc.pix[r]];
+  }
+}
+
+void DoomRenderer::draw_sprites() {
+  for (const VisSprite& v : vis_) {
+    for (int x = v.x0; x < v.x1; ++x) {
+      if (v.depth >= wall_depth_[static_cast<std::size_t>(x)]) continue;  // behind the wall in this column
       if (sparse_ && !column_named(static_cast<std::size_t>(x))) continue;
-      int col = static_cast<int>((x + 0.5 - x_left) * inv_x);
-      col = std::clamp(col, 0, p.width - 1);
-      if (flip) col = p.width - 1 - col;
-      const int ct = p.col_top[static_cast<std::size_t>(col)], cb = p.col_bottom[static_cast<std::size_t>(col)];
-      if (ct >= cb) continue;
-      const int y0 = std::max(0, static_cast<int>(std::ceil(top + ct * yscale - 0.5)));
-      const int y1 = std::min(vh, static_cast<int>(std::ceil(top + cb * yscale - 0.5)));
-      const std::uint8_t* pix = p.pixels.data() + static_cast<std::size_t>(col) * ph;
-      const std::uint8_t* opq = p.opaque.data() + static_cast<std::size_t>(col) * ph;
-      std::uint32_t frac = to_fixed((y0 + 0.5 - top) / yscale);
-      if (sparse_) {
-        for (const std::uint16_t y : rows_in(x, y0, y1)) {
-          const std::size_t r = std::min<std::size_t>((frac + static_cast<std::uint32_t>(y - y0) * dfrac) >> 16, ph - 1);
-          if (opq[r]) frame[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)] = cmap[pix[r]];
-        }
-        continue;
-      }
-      std::uint8_t* dst = frame + static_cast<std::size_t>(y0) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
-      for (int y = y0; y < y1; ++y, dst += w, frac += dfrac) {
-        const std::size_t r = std::min<std::size_t>(frac >> 16, ph - 1);
-        if (opq[r]) *dst = cmap[pix[r]];
-      }
+      const PostColumn pc = sprite_column(v, x);
+      if (pc.pix != nullptr) draw_posts(pc, x);
     }
   }
 }
 
-void DoomRenderer::draw_weapon(const DoomScene& scene) {
+void DoomRenderer::setup_weapon(const DoomScene& scene) {
+  psp_count_ = 0;
   const SceneWeapon& wp = scene.weapon;
+  if (!wp.visible) return;
   const Picture* gun = pics_.gun[std::min<std::size_t>(wp.frame, 4)];
   const Picture* flash = wp.flash ? pics_.flash : nullptr;
   // psprites are lit by the brightest scale step of the sector light (spritelights[MAXLIGHTSCALE-1]);
@@ -475,35 +546,93 @@ void DoomRenderer::draw_weapon(const DoomScene& scene) {
   for (int layer = 0; layer < 2; ++layer) {
     const Picture* p = layer == 0 ? gun : flash;
     if (p == nullptr) continue;
-    const std::uint8_t* cmap = art_->colormap(layer == 0 ? gun_map : 0).data();
-    const double x_left = w / 2.0 + (wp.sx - 160.0 - p->left_offset) * xs;
-    const double top = center_y_ + (wp.sy - p->top_offset - 100.0) * ys;
-    const int x0 = std::max(0, static_cast<int>(std::ceil(x_left - 0.5)));
-    const int x1 = std::min(w, static_cast<int>(std::ceil(x_left + p->width * xs - 0.5)));
-    const int y0 = std::max(0, static_cast<int>(std::ceil(top - 0.5)));
-    const int y1 = std::min(vh, static_cast<int>(std::ceil(top + p->height * ys - 0.5)));
-    const std::size_t ph = static_cast<std::size_t>(p->height);
-    for (int x = x0; x < x1; ++x) {
+    PspFill& f = psp_[static_cast<std::size_t>(psp_count_++)];
+    f.pic = p;
+    f.cmap = art_->colormap(layer == 0 ? gun_map : 0).data();
+    f.xs = xs;
+    f.x_left = w / 2.0 + (wp.sx - 160.0 - p->left_offset) * xs;
+    f.top = center_y_ + (wp.sy - p->top_offset - 100.0) * ys;
+    f.x0 = std::max(0, static_cast<int>(std::ceil(f.x_left - 0.5)));
+    f.x1 = std::min(w, static_cast<int>(std::ceil(f.x_left + p->width * xs - 0.5)));
+    f.y0 = std::max(0, static_cast<int>(std::ceil(f.top - 0.5)));
+    f.y1 = std::min(vh, static_cast<int>(std::ceil(f.top + p->height * ys - 0.5)));
+    f.frac = to_fixed(std::max(0.0, (f.y0 + 0.5 - f.top) / ys));
+    f.dfrac = to_fixed(1.0 / ys);
+  }
+}
+
+DoomRenderer::PostColumn DoomRenderer::weapon_column(const PspFill& f, int x) const {
+  const Picture& p = *f.pic;
+  const int col = std::clamp(static_cast<int>((x + 0.5 - f.x_left) / f.xs), 0, p.width - 1);
+  const std::size_t ph = static_cast<std::size_t>(p.height);
+  PostColumn pc;
+  pc.y0 = f.y0;
+  pc.y1 = f.y1;
+  pc.pix = p.pixels.data() + static_cast<std::size_t>(col) * ph;
+  pc.opq = p.opaque.data() + static_cast<std::size_t>(col) * ph;
+  pc.frac = f.frac;
+  pc.dfrac = f.dfrac;
+  pc.rows = ph;
+  pc.cmap = f.cmap;
+  return pc;
+}
+
+void DoomRenderer::draw_weapon() {
+  for (int layer = 0; layer < psp_count_; ++layer) {
+    const PspFill& f = psp_[static_cast<std::size_t>(layer)];
+    for (int x = f.x0; x < f.x1; ++x) {
       if (sparse_ && !column_named(static_cast<std::size_t>(x))) continue;
-      const int col = std::clamp(static_cast<int>((x + 0.5 - x_left) / xs), 0, p->width - 1);
-      const std::uint8_t* pix = p->pixels.data() + static_cast<std::size_t>(col) * ph;
-      const std::uint8_t* opq = p->opaque.data() + static_cast<std::size_t>(col) * ph;
-      std::uint32_t frac = to_fixed(std::max(0.0, (y0 + 0.5 - top) / ys));
-      const std::uint32_t dfrac = to_fixed(1.0 / ys);
-      if (sparse_) {
-        for (const std::uint16_t y : rows_in(x, y0, y1)) {
-          const std::size_t r = std::min<std::size_t>((frac + static_cast<std::uint32_t>(y - y0) * dfrac) >> 16, ph - 1);
-          if (opq[r]) frame_[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)] = cmap[pix[r]];
-        }
-        continue;
-      }
-      std::uint8_t* dst = frame_.data() + static_cast<std::size_t>(y0) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
-      for (int y = y0; y < y1; ++y, dst += w, frac += dfrac) {
-        const std::size_t r = std::min<std::size_t>(frac >> 16, ph - 1);
-        if (opq[r]) *dst = cmap[pix[r]];
+      draw_posts(weapon_column(f, x), x);
+    }
+  }
+}
+
+std::uint8_t DoomRenderer::pixel(std::uint32_t i) {
+  const std::size_t w = static_cast<std::size_t>(width_);
+  const int x = static_cast<int>(i % w), y = static_cast<int>(i / w);
+  if (y >= view_height_) {  // the status bar, looked up in the 320x32 bar as draw_status_bar does
+    if (!bar_valid_ || !same_hud(bar_hud_, hud_)) compose_status_bar(hud_);
+    return bar_[static_cast<std::size_t>(bar_y_[static_cast<std::size_t>(y - view_height_)]) * 320 +
+                static_cast<std::size_t>(bar_x_[static_cast<std::size_t>(x)])];
+  }
+  // The plane or wall under the pixel: exactly one of them covers it (draw_walls, draw_flats).
+  const std::size_t xi = static_cast<std::size_t>(x);
+  std::uint8_t v = 0;
+  const int y0 = ceiling_end_[xi], y1 = floor_start_[xi];
+  if (y >= y0 && y < y1) {
+    v = wall_texel(col_fill_[xi], y - y0);
+  } else {
+    for (std::uint32_t k = row_span_first_[static_cast<std::size_t>(y)]; k < row_span_first_[static_cast<std::size_t>(y) + 1]; ++k) {
+      const SpanFill& f = spans_[row_spans_[k]];
+      if (f.x1 <= x && x <= f.x2) {
+        v = flat_texel(f, x);
+        break;
       }
     }
   }
+  // Sprites far to near, then the psprites: the last opaque post over the pixel is what shows.
+  for (const VisSprite& s : vis_) {
+    if (x < s.x0 || x >= s.x1 || s.depth >= wall_depth_[xi]) continue;
+    const PostColumn pc = sprite_column(s, x);
+    if (pc.pix == nullptr || y < pc.y0 || y >= pc.y1) continue;
+    const std::size_t r = pc.row(y);
+    if (pc.opq[r]) v = pc.cmap[pc.pix[r]];
+  }
+  for (int layer = 0; layer < psp_count_; ++layer) {
+    const PspFill& f = psp_[static_cast<std::size_t>(layer)];
+    if (x < f.x0 || x >= f.x1 || y < f.y0 || y >= f.y1) continue;
+    const PostColumn pc = weapon_column(f, x);
+    const std::size_t r = pc.row(y);
+    if (pc.opq[r]) v = pc.cmap[pc.pix[r]];
+  }
+  return v;
+}
+
+void DoomRenderer::packed_pixels(std::span<const std::uint32_t> pixels, double* out) {
+  const std::array<double, 256>& lut = art_->packed_palette(palette_);
+  const std::uint32_t n = static_cast<std::uint32_t>(frame_.size());
+  for (const std::uint32_t i : pixels)
+    if (i < n) out[i] = lut[pixel(i)];
 }
 
 void DoomRenderer::draw_picture_320(const Picture* p, int x, int y) {

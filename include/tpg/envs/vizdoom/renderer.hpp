@@ -17,6 +17,7 @@
 // point texture steps are sums of a constant in 32-bit arithmetic, so a pixel's step count times the
 // constant lands exactly where the fill's running sum does.
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -46,6 +47,15 @@ class DoomRenderer {
   void set_pixels(std::span<const std::uint32_t> pixels);
   /// Back to full frames (the default).
   void set_all_pixels() { sparse_ = false; }
+
+  /// Frames on demand (issue 34): prepare() does render()'s set-up for the scene (walls per column,
+  /// the flats' spans, the sprites' and psprites' placement) and draws nothing; pixel(i) is then the
+  /// palette index render() would draw at row-major index i, and packed_pixels writes the packed
+  /// values of the named pixels into out (indices past the frame ignored). Each pixel costs a few
+  /// lookups, so a decision that reads a few hundred pixels does not pay for the frame.
+  void prepare(const DoomScene& scene);
+  std::uint8_t pixel(std::uint32_t i);
+  void packed_pixels(std::span<const std::uint32_t> pixels, double* out);
   /// Whether render() draws only the pixels of set_pixels.
   bool sparse() const { return sparse_; }
 
@@ -88,11 +98,64 @@ class DoomRenderer {
     std::uint32_t index;
   };
 
+  /// A wall column's fill: texture column, colormap and the 16.16 texture row at its first row and per row.
+  struct ColumnFill {
+    const std::uint8_t* texcol = nullptr;
+    const std::uint8_t* cmap = nullptr;
+    std::uint32_t frac = 0, dfrac = 0;
+  };
+  /// One span of a flat (R_MapPlane): row y from x1 to x2, world position at x1 and per column.
+  struct SpanFill {
+    std::uint16_t y, x1, x2;
+    std::uint32_t xf, yf, xs, ys;
+    const std::uint8_t* cmap;
+    const std::uint8_t* flat;
+  };
+  /// A sprite placed in the frame (R_ProjectSprite), in drawing order.
+  struct VisSprite {
+    const Picture* pic;
+    bool flip;
+    int x0, x1;  ///< columns [x0, x1)
+    double depth, x_left, inv_x, top, yscale;
+    std::uint32_t dfrac;
+    const std::uint8_t* cmap;
+  };
+  /// A psprite layer (gun, then flash) placed in the frame (R_DrawPSprite).
+  struct PspFill {
+    const Picture* pic;
+    const std::uint8_t* cmap;
+    double xs, x_left, top;
+    int x0, x1, y0, y1;
+    std::uint32_t frac, dfrac;
+  };
+  /// One column of a picture's posts in the frame: rows [y0, y1), the 16.16 picture row at y0 and per row.
+  struct PostColumn {
+    const std::uint8_t* pix = nullptr;
+    const std::uint8_t* opq = nullptr;
+    const std::uint8_t* cmap = nullptr;
+    int y0 = 0, y1 = 0;
+    std::uint32_t frac = 0, dfrac = 0;
+    std::size_t rows = 0;
+    /// The picture row at frame row y: the fill's running sum after y - y0 steps.
+    std::size_t row(int y) const {
+      return std::min<std::size_t>((frac + static_cast<std::uint32_t>(y - y0) * dfrac) >> 16, rows - 1);
+    }
+  };
+
   void prepare_map(const DoomMap& map);
-  void draw_walls(const DoomScene& scene);
-  void draw_flats(const DoomScene& scene);
-  void draw_sprites(const DoomScene& scene);
-  void draw_weapon(const DoomScene& scene);
+  void setup_walls(const DoomScene& scene);
+  void setup_flats(const DoomScene& scene);
+  void setup_sprites(const DoomScene& scene);
+  void setup_weapon(const DoomScene& scene);
+  void draw_walls();
+  void draw_flats();
+  void draw_sprites();
+  void draw_weapon();
+  std::uint8_t wall_texel(const ColumnFill& f, int k) const;
+  static std::uint8_t flat_texel(const SpanFill& f, int x);
+  PostColumn sprite_column(const VisSprite& v, int x) const;
+  PostColumn weapon_column(const PspFill& f, int x) const;
+  void draw_posts(const PostColumn& pc, int x);
   void draw_status_bar(const SceneHud& hud);
   /// Composes the 320x32 bar for `hud` (bar_); scale_status_bar maps it to the frame's size (bar_scaled_).
   void compose_status_bar(const SceneHud& hud);
@@ -138,6 +201,19 @@ class DoomRenderer {
 
   std::unique_ptr<MapTables> map_;
   std::vector<WallView> walls_;
+
+  // The frame's set-up (prepare): what the fills and pixel() draw from.
+  std::vector<ColumnFill> col_fill_;
+  std::uint32_t tex_h_ = 1;
+  bool tex_pow2_ = true;
+  std::vector<SpanFill> spans_;
+  std::vector<std::uint32_t> row_span_first_;  ///< height + 1 offsets into row_spans_
+  std::vector<std::uint32_t> row_spans_;       ///< indices into spans_, by row
+  std::vector<VisSprite> vis_;
+  std::array<PspFill, 2> psp_{};
+  int psp_count_ = 0;
+  bool hud_visible_ = false;
+  SceneHud hud_{};
 
   // Sparse frames: the named pixels, and the same as rows per column and columns per row (CSR).
   bool sparse_ = false;
