@@ -16,6 +16,9 @@
 // start mid-episode (and pay for the champion's replays and their prefixes) alternate with TPGr ones.
 // --full-frames renders every observation in full (tpg::set_sparse_observations(false)): what every
 // generation cost before issue 34, for a before/after in one run; the runs' files are the same.
+// --no-profile leaves the time split off: the clock reads of the split (per memory write, per pixel
+// request) cost about a tenth of a ViZDoom generation, so the wall times to compare are taken
+// without it; the split's columns are then 0.
 // Not a Google Benchmark: each generation is one measurement, and generations differ by design.
 
 #include <fmt/format.h>
@@ -40,7 +43,7 @@ namespace {
 [[noreturn]] void usage(const std::string& why) {
   fmt::print(stderr,
              "bench_thesis_scale: {}\nusage: bench_thesis_scale CONFIG [--generations N] [--threads T] [--sbb-mix] "
-             "[--full-frames] [--json FILE] [--resume RUN_DIR]\n"
+             "[--full-frames] [--no-profile] [--json FILE] [--resume RUN_DIR]\n"
              "  (with --resume, CONFIG is '-': the run's own config)\n",
              why);
   std::exit(2);
@@ -59,7 +62,7 @@ int main(int argc, char** argv) {
   if (argc < 2) usage("missing CONFIG");
   std::string config_path = argv[1], json_path;
   std::uint32_t generations = 8, threads = 1;
-  bool sbb_mix = false, full_frames = false;
+  bool sbb_mix = false, full_frames = false, profile = true;
   std::string resume;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
@@ -75,6 +78,8 @@ int main(int argc, char** argv) {
       sbb_mix = true;
     else if (a == "--full-frames")
       full_frames = true;
+    else if (a == "--no-profile")
+      profile = false;
     else if (a == "--json")
       json_path = next();
     else if (a == "--resume")
@@ -98,11 +103,12 @@ int main(int argc, char** argv) {
   std::filesystem::remove_all(out);
   if (!resume.empty()) std::filesystem::copy(resume, out, std::filesystem::copy_options::recursive);
 
-  tpg::step_profile::enabled = true;
+  tpg::step_profile::enabled = profile;
   tpg::set_sparse_observations(!full_frames);
   nlohmann::json rows = nlohmann::json::array();
-  fmt::print("# {} N={} e={} frames={} threads={}{}{}\n", config_path, cfg.evo.N, cfg.evo.e, cfg.frames, threads,
-             sbb_mix ? " (sbb-mix: G_sbb=2, g_fail=0)" : "", full_frames ? " (full frames)" : "");
+  fmt::print("# {} N={} e={} frames={} threads={}{}{}{}\n", config_path, cfg.evo.N, cfg.evo.e, cfg.frames, threads,
+             sbb_mix ? " (sbb-mix: G_sbb=2, g_fail=0)" : "", full_frames ? " (full frames)" : "",
+             profile ? "" : " (no profile)");
   fmt::print(
       "gen  pop    phase  wall_s   cpu_s   eval_s  steps     cpu_us/step physics%  render%  env_rest%  agent%  "
       "memory%  loop%  evolution%  decisions  task\n");
@@ -117,7 +123,7 @@ int main(int argc, char** argv) {
       const tpg::GenerationStats st = t.run_generation();
       const tpg::step_profile::Totals& p = tpg::step_profile::totals();
       const double physics = p.physics_ns * 1e-9, render = p.render_ns * 1e-9, env = p.env_ns * 1e-9,
-                   agent = p.agent_ns * 1e-9, memory = p.memory_ns * 1e-9;
+                   agent = p.agent_ns * 1e-9, memory = p.memory_ns * 1e-9, fill = p.fill_ns * 1e-9;
       const std::uint32_t task = t.current_task();
       // Shares of the generation's CPU time (all threads). Evolution is the single-threaded rest of the
       // generation outside the backend and the traced episodes; what physics, env, agent and evolution
@@ -125,13 +131,15 @@ int main(int argc, char** argv) {
       const double evolution = std::max(0.0, st.wall_s - st.eval_wall_s - st.trace_wall_s);
       const double total = std::max(st.cpu_s, env + agent + evolution);
       const double loop = total - env - agent - evolution;
-      const std::uint64_t steps = p.steps;
+      const std::uint64_t steps = profile ? p.steps.load() : st.env_steps;
       fmt::print(
           "{:<4} {:<6} {:<6} {:<8.2f} {:<7.2f} {:<7.2f} {:<9} {:<11.2f} {:<9.1f} {:<8.1f} {:<10.1f} {:<7.1f} "
           "{:<8.1f} {:<6.1f} {:<11.1f} {:<10} {}\n",
           st.generation, st.sbb_row ? "sbbr" : "tpg", st.phase, st.wall_s, st.cpu_s, st.eval_wall_s, steps,
-          steps ? total / steps * 1e6 : 0.0, 100 * physics / total, 100 * render / total,
-          100 * (env - physics - render) / total, 100 * (agent - memory) / total, 100 * memory / total,
+          // render%: the renderer inside env steps plus the pixels drawn on demand while deciding (fill,
+          // part of the agent's time, which agent% leaves out).
+          steps ? total / steps * 1e6 : 0.0, 100 * physics / total, 100 * (render + fill) / total,
+          100 * (env - physics - render) / total, 100 * (agent - memory - fill) / total, 100 * memory / total,
           100 * loop / total, 100 * evolution / total, p.decisions.load(), task);
       rows.push_back({{"generation", st.generation},
                       {"population", st.sbb_row ? "sbbr" : "tpg"},
@@ -147,6 +155,7 @@ int main(int argc, char** argv) {
                       {"physics_s", physics},
                       {"render_s", render},
                       {"memory_s", memory},
+                      {"fill_s", fill},
                       {"task", task},
                       {"env_s", env},
                       {"agent_s", agent},

@@ -15,11 +15,25 @@ class RunnerImpl final : public EpisodeRunner {
  public:
   template <class... Args>
   explicit RunnerImpl(const EnvSpec& spec, Args&&... args)
-      : spec_(spec), env_(std::forward<Args>(args)...), obs_(env_.info().observation.dim) {}
+      : spec_(spec), env_(std::forward<Args>(args)...), obs_(env_.info().observation.dim) {
+    source_.env = &env_;
+  }
   const EnvInfo& info() const override { return env_.info(); }
   const EnvSpec& spec() const override { return spec_; }
   EvalResult run(const Policy& policy, const EvalJob& job, MemoryView* memory) override {
     NullTracer t;
+    if constexpr (ObservesOnDemand<E>) {
+      if (sparse_observations() && policy.inputs_known) {
+        // Frames on demand: each step of a decision draws the pixels it reads (issue 34).
+        env_.observe_on_demand();
+        ctx_.set_input_source(&source_);
+        struct Detach {
+          ExecutionContext& c;
+          ~Detach() { c.set_input_source(nullptr); }
+        } detach{ctx_};
+        return with_memory(memory, [&] { return run_episode(env_, policy, ctx_, obs_, job, t); });
+      }
+    }
     observe_for(policy);
     return with_memory(memory, [&] { return run_episode(env_, policy, ctx_, obs_, job, t); });
   }
@@ -38,8 +52,16 @@ class RunnerImpl final : public EpisodeRunner {
     ctx_.set_memory(nullptr);
     // Every member decides on the group's observations: the union of their inputs. A group that
     // splits off plays on its own runner call with its own members' union.
+    bool on_demand = false;
+    if constexpr (ObservesOnDemand<E>) {
+      on_demand = sparse_observations();
+      for (const std::uint32_t m : g.members) on_demand = on_demand && policies[jobs[m].agent.index].inputs_known;
+      if (on_demand) env_.observe_on_demand();
+    }
     if constexpr (ObservesSparsely<E>) {
-      if (sparse_observations()) {
+      if (on_demand) {
+        // Each member's decisions draw what they read (frames on demand, issue 34).
+      } else if (sparse_observations()) {
         inputs_.clear();
         for (const std::uint32_t m : g.members) append_observed_inputs(policies[jobs[m].agent.index], inputs_);
         sort_distinct(inputs_);
@@ -79,6 +101,8 @@ class RunnerImpl final : public EpisodeRunner {
       g.contexts.resize(g.members.size());
       for (std::size_t m = 0; m < g.members.size(); ++m) g.contexts[m].bind(policies[jobs[g.members[m]].agent.index]);
     }
+    // A group that split off may come from another runner: its contexts ask this one's environment.
+    for (ExecutionContext& c : g.contexts) c.set_input_source(on_demand ? &source_ : nullptr);
     act_.resize(nv);
     // The steps the group's members took together before it split off (the last is its own action).
     bool ended = false;
@@ -115,6 +139,7 @@ class RunnerImpl final : public EpisodeRunner {
   // Environments that can write part of an observation get the inputs the agents read
   // (tpg/eval/observed_inputs.hpp); the environment instance outlives the job, so every job sets it.
   void observe_for(const Policy& policy) {
+    ctx_.set_input_source(nullptr);
     if constexpr (ObservesSparsely<E>) {
       if (sparse_observations())
         env_.observe_only(observed_inputs(policy, inputs_));
@@ -209,8 +234,17 @@ class RunnerImpl final : public EpisodeRunner {
     for (SharedGroup& h : leave) spawn(std::move(h));
   }
 
+  // The decision's requests for pixels, answered by the environment (frames on demand).
+  struct FillFromEnv final : InputSource {
+    E* env = nullptr;
+    void need(std::span<const std::uint32_t> inputs) override {
+      if constexpr (ObservesOnDemand<E>) env->fill(inputs);
+    }
+  };
+
   EnvSpec spec_;
   E env_;
+  FillFromEnv source_;
   std::vector<double> obs_;
   ExecutionContext ctx_;
   PendingWrites pending_;

@@ -24,12 +24,53 @@ void append_code_inputs(const ExecInstruction* code, std::uint32_t n, std::vecto
     if ((code[i].code & 1u) != 0 && code[i].code != kNegInput) out.push_back(code[i].src);
 }
 
+// Sorts v[from..] and drops its repeats. Evolved graphs read the same pixels from many programs
+// (a list can be 100,000 entries of a few thousand inputs), so the repeats go first, by a mark per
+// input value in a per-thread table, and only the distinct ones are sorted.
+void sort_unique_tail(std::vector<std::uint32_t>& v, std::size_t from) {
+  thread_local std::vector<std::uint32_t> mark;
+  thread_local std::uint32_t stamp = 0;
+  if (++stamp == 0) {
+    std::fill(mark.begin(), mark.end(), 0u);
+    stamp = 1;
+  }
+  std::size_t out = from;
+  for (std::size_t k = from; k < v.size(); ++k) {
+    const std::uint32_t x = v[k];
+    if (x >= mark.size()) mark.resize(std::max<std::size_t>(x + 1, 2 * mark.size()), 0u);
+    if (mark[x] == stamp) continue;
+    mark[x] = stamp;
+    v[out++] = x;
+  }
+  v.resize(out);
+  std::sort(v.begin() + static_cast<std::ptrdiff_t>(from), v.end());
+}
+
 void fill_inputs(Policy& p) {
   p.inputs.clear();
   append_program_inputs(p, p.inputs);
-  std::sort(p.inputs.begin(), p.inputs.end());
-  p.inputs.erase(std::unique(p.inputs.begin(), p.inputs.end()), p.inputs.end());
+  sort_unique_tail(p.inputs, 0);
   p.inputs.shrink_to_fit();
+  // Per team (its learners' bid programs) and per learner (its action program).
+  p.team_input_first.assign(1, 0);
+  p.team_inputs.clear();
+  for (const Policy::TeamNode& T : p.teams) {
+    const std::size_t from = p.team_inputs.size();
+    for (std::uint32_t k = 0; k < T.count; ++k) {
+      const Policy::LearnerNode& L = p.learners[p.team_learners[T.first + k]];
+      if (L.bid != nullptr) append_code_inputs(L.bid, L.bid_len, p.team_inputs);
+    }
+    sort_unique_tail(p.team_inputs, from);
+    p.team_input_first.push_back(static_cast<std::uint32_t>(p.team_inputs.size()));
+  }
+  p.act_input_first.assign(1, 0);
+  p.act_inputs.clear();
+  for (const Policy::LearnerNode& L : p.learners) {
+    const std::size_t from = p.act_inputs.size();
+    if (L.act != nullptr) append_code_inputs(L.act, L.act_len, p.act_inputs);
+    sort_unique_tail(p.act_inputs, from);
+    p.act_input_first.push_back(static_cast<std::uint32_t>(p.act_inputs.size()));
+  }
   p.inputs_known = true;
 }
 

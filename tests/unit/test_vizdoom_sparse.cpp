@@ -168,17 +168,26 @@ TEST(VizdoomSparse, PixelsOnDemandAreTheFullFramesPixels) {
 TEST(VizdoomSparse, ObserveOnlyWritesTheNamedInputsExactly) {
   std::mt19937_64 rng(11);
   for (const Scenario sc : {Scenario::kDefendCenter, Scenario::kHealthGathering}) {
-    VizdoomEnv a(sc, {}), b(sc, {});
-    std::vector<double> oa(a.info().observation.dim), ob(oa.size());
+    VizdoomEnv a(sc, {}), b(sc, {}), c(sc, {});
+    std::vector<double> oa(a.info().observation.dim), ob(oa.size()), oc(oa.size(), -1.0);
     std::vector<std::uint32_t> in;
     for (int k = 0; k < 500; ++k) in.push_back(static_cast<std::uint32_t>(rng() % oa.size()));
     sort_distinct(in);
     b.observe_only(in);
+    c.observe_on_demand();  // frames on demand: nothing is written until fill
     a.reset(4, oa);
     b.reset(4, ob);
+    c.reset(4, oc);
+    ASSERT_EQ(std::count(oc.begin(), oc.end(), -1.0), static_cast<std::ptrdiff_t>(oc.size()));
     for (int t = 0; t < 60; ++t) {
+      // In two requests, the second overlapping the first (as a decision's teams do), one past the end.
+      const std::vector<std::uint32_t> first(in.begin(), in.begin() + 300), second(in.begin() + 200, in.end());
+      c.fill(first);
+      c.fill(second);
+      c.fill(std::vector<std::uint32_t>{static_cast<std::uint32_t>(oc.size()) + 3});
       for (const std::uint32_t i : in) {
         ASSERT_EQ(oa[i], ob[i]) << a.info().id << " step " << t << " input " << i;
+        ASSERT_EQ(oa[i], oc[i]) << a.info().id << " on demand, step " << t << " input " << i;
       }
       if (t == 40) b.observe_all();
       if (t > 40) {
@@ -186,8 +195,9 @@ TEST(VizdoomSparse, ObserveOnlyWritesTheNamedInputsExactly) {
       }
       Action act;
       act.buttons = rng() & 63u;
-      const StepResult ra = a.step(act, oa), rb = b.step(act, ob);
+      const StepResult ra = a.step(act, oa), rb = b.step(act, ob), rc = c.step(act, oc);
       ASSERT_EQ(ra.reward, rb.reward);
+      ASSERT_EQ(ra.reward, rc.reward);
       if (ra.terminated || ra.truncated) break;
     }
   }
@@ -222,7 +232,8 @@ TEST(ObservedInputs, AreTheInputOperandsOfTheEffectiveCode) {
 }
 
 // A small chapter 5 run (two tasks, the shared population memory, TPGr) trains to the same files
-// whether the runners render full frames or only the agents' pixels.
+// whether the runners render full frames or draw each decision's pixels on demand; and a TPGd run
+// with shared episodes (whose groups of agents decide on one frame) does too.
 TEST(VizdoomSparse, TrainingGivesTheSameFilesWithFullFrames) {
   const std::string text =
       "algorithm = \"tpg\"\naction = \"program\"\nseed = 5\nN = 12\nG = 4\ne = 1\ntau = 2\nR = 2\n"
@@ -246,6 +257,25 @@ TEST(VizdoomSparse, TrainingGivesTheSameFilesWithFullFrames) {
   test::expect_same_run_files(sparse, full, 3);
   fs::remove_all(sparse);
   fs::remove_all(full);
+
+  const RunConfig shared = parse_config(
+      "algorithm = \"tpg\"\naction = \"discrete\"\nseed = 2\nN = 16\nG = 4\ne = 2\nteam_maxInit = 4\n"
+      "prog_maxInit = 64\ncheckpoint_every = 0\nshare_episodes = true\nenv = \"VizdoomBasic-v0\"\n",
+      "shared.toml");
+  const fs::path on = test::fresh_dir("vizdoom_sparse", "shared_on"), off = test::fresh_dir("vizdoom_sparse", "shared_off");
+  {
+    Trainer t(shared, on, 2);
+    t.run();
+  }
+  set_sparse_observations(false);
+  {
+    Trainer t(shared, off, 2);
+    t.run();
+  }
+  set_sparse_observations(true);
+  test::expect_same_run_files(on, off);
+  fs::remove_all(on);
+  fs::remove_all(off);
 }
 
 }  // namespace

@@ -57,6 +57,18 @@ concept ObservesSparsely = requires(E e, std::span<const std::uint32_t> inputs) 
   e.observe_all();
 };
 
+/// An environment whose observation can be drawn on demand (issue 34): after observe_on_demand(),
+/// reset and step prepare the observation and write none of its entries (ViZDoom: the frame's set-up
+/// without its fills); fill(inputs) then writes those entries (any order, repeats are free) into the
+/// observation span the last reset or step was given, exactly as a full observation has them.
+/// observe_all() and observe_only() end it. The episode runner asks for what each step of a
+/// decision reads (InputSource, tpg/graph/policy.hpp), so a decision pays for a few hundred pixels.
+template <class E>
+concept ObservesOnDemand = ObservesSparsely<E> && requires(E e, std::span<const std::uint32_t> inputs) {
+  e.observe_on_demand();
+  e.fill(inputs);
+};
+
 /// Polymorphic environment, for code outside the hot path.
 class Env {
  public:

@@ -116,6 +116,17 @@ class WithPeriodicInputs {
   {
     env_.observe_all();
   }
+  /// The inner environment's observation on demand; the periodic inputs are always written.
+  void observe_on_demand()
+    requires ObservesOnDemand<E>
+  {
+    env_.observe_on_demand();
+  }
+  void fill(std::span<const std::uint32_t> inputs)
+    requires ObservesOnDemand<E>
+  {
+    env_.fill(inputs);  // indices past the inner observation (the periodic inputs) are ignored there
+  }
 
   double progress() const
     requires ReportsProgress<E>

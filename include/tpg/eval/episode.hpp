@@ -116,7 +116,9 @@ EvalResult run_episode(E& env, const Policy& policy, ExecutionContext& ctx, std:
     tot.physics_ns += step_profile::pending_physics_ns;
     tot.render_ns += step_profile::pending_render_ns;
     tot.memory_ns += step_profile::pending_memory_ns;
+    tot.fill_ns += step_profile::pending_fill_ns;
     step_profile::pending_physics_ns = step_profile::pending_render_ns = step_profile::pending_memory_ns = 0;
+    step_profile::pending_fill_ns = 0;
     tot.steps += res.length;
     tot.decisions += ctx.decision_count();
     tot.episodes += 1;

@@ -46,6 +46,28 @@ struct Policy {
   /// and sort the code; a policy built another way has inputs_known false and is scanned on use.
   std::vector<std::uint32_t> inputs;
   bool inputs_known = false;
+  /// The same per step of a decision (frames on demand, issue 34), sorted and distinct: team t's
+  /// bid programs read team_inputs[team_input_first[t] .. team_input_first[t + 1]), learner l's
+  /// action program act_inputs[act_input_first[l] ..]. Filled with `inputs`; empty otherwise.
+  std::vector<std::uint32_t> team_input_first, team_inputs;
+  std::vector<std::uint32_t> act_input_first, act_inputs;
+  std::span<const std::uint32_t> team_reads(std::uint32_t t) const {
+    return {team_inputs.data() + team_input_first[t], team_inputs.data() + team_input_first[t + 1]};
+  }
+  std::span<const std::uint32_t> act_reads(std::uint32_t l) const {
+    return {act_inputs.data() + act_input_first[l], act_inputs.data() + act_input_first[l + 1]};
+  }
+};
+
+/// What a decision asks of an observation drawn on demand (issue 34): before a team's learners bid,
+/// the inputs their bid programs read; before the winner's action program runs, its inputs. After
+/// need(inputs) returns, those entries of the observation hold this step's values.
+class InputSource {
+ public:
+  virtual void need(std::span<const std::uint32_t> inputs) = 0;
+
+ protected:
+  ~InputSource() = default;
 };
 
 /// Appends the inputs of `p`'s programs to `out` (unsorted; tpg/eval/observed_inputs.hpp sorts).
@@ -82,6 +104,9 @@ class ExecutionContext {
   std::uint64_t decision_count() const { return stamp_; }
   /// The indexed memory the programs read and write in the coming decisions (nullptr: none).
   void set_memory(MemoryView* memory) { memory_ = memory; }
+  /// The observation is drawn on demand by `source` (nullptr: the observation is whole). Needs a
+  /// policy with its inputs known (make_policy, make_gp_policy).
+  void set_input_source(InputSource* source) { source_ = source; }
 
   template <class Tracer>
   Decision decide(const Policy& p, const double* obs, Tracer& tracer);
@@ -93,6 +118,7 @@ class ExecutionContext {
   std::vector<double> bid_value_;
   std::uint64_t stamp_ = 0;
   MemoryView* memory_ = nullptr;
+  InputSource* source_ = nullptr;
 };
 
 /// A tracer that records nothing; every call compiles away.
@@ -114,6 +140,7 @@ Decision ExecutionContext::decide(const Policy& p, const double* obs, Tracer& tr
     const Policy::LearnerNode& L = p.learners[0];
     double* r = regs_.data() + L.act_regs;
     if (zero) std::fill(r, r + p.act_registers, 0.0);
+    if (source_ != nullptr) source_->need(p.act_reads(0));
     execute(L.act, L.act_len, r, obs, memory_);
     if constexpr (Tracer::kEnabled) tracer.action_program(0);
     return Decision{0, r, 0};
@@ -123,6 +150,7 @@ Decision ExecutionContext::decide(const Policy& p, const double* obs, Tracer& tr
     team_visit_[team] = stamp_;
     if constexpr (Tracer::kEnabled) tracer.visit(team);
     const Policy::TeamNode& T = p.teams[team];
+    if (source_ != nullptr) source_->need(p.team_reads(team));
     std::uint32_t best = kNoId;
     double best_bid = -std::numeric_limits<double>::infinity();
     for (std::uint32_t k = 0; k < T.count; ++k) {
@@ -155,6 +183,7 @@ Decision ExecutionContext::decide(const Policy& p, const double* obs, Tracer& tr
     if (W.type == ActionType::kAtomic) return Decision{best, nullptr, W.atomic};
     double* r = regs_.data() + W.act_regs;
     if (zero) std::fill(r, r + p.act_registers, 0.0);
+    if (source_ != nullptr) source_->need(p.act_reads(best));
     execute(W.act, W.act_len, r, obs, memory_);
     if constexpr (Tracer::kEnabled) tracer.action_program(best);
     return Decision{best, r, 0};

@@ -19,6 +19,9 @@ struct Totals {
   std::atomic<std::uint64_t> physics_ns{0};  ///< inside b2World::Step (BipedalWalker)
   std::atomic<std::uint64_t> render_ns{0};   ///< inside the renderer and the packed observation (ViZDoom)
   std::atomic<std::uint64_t> memory_ns{0};   ///< inside indexed-memory writes (part of agent_ns)
+  /// Pixels drawn on demand while deciding (ViZDoom's frames on demand, issue 34; part of agent_ns,
+  /// not of render_ns, which is the renderer's time inside Env::reset and Env::step).
+  std::atomic<std::uint64_t> fill_ns{0};
   std::atomic<std::uint64_t> env_ns{0};      ///< inside Env::reset and Env::step, physics included
   std::atomic<std::uint64_t> agent_ns{0};    ///< inside ExecutionContext::decide + output mapping
   std::atomic<std::uint64_t> steps{0};       ///< env steps, replayed prefixes included
@@ -33,7 +36,7 @@ inline Totals& totals() {
 
 inline void reset() {
   Totals& t = totals();
-  t.physics_ns = t.render_ns = t.memory_ns = t.env_ns = t.agent_ns = t.steps = t.decisions = t.episodes = 0;
+  t.physics_ns = t.render_ns = t.memory_ns = t.fill_ns = t.env_ns = t.agent_ns = t.steps = t.decisions = t.episodes = 0;
 }
 
 /// Physics time (every b2World::Step, the reset's settling step included) of this thread not yet flushed (environments
@@ -42,6 +45,7 @@ inline thread_local std::uint64_t pending_physics_ns = 0;
 /// Likewise the renderer's time (ViZDoom) and the memory writes' time of this thread.
 inline thread_local std::uint64_t pending_render_ns = 0;
 inline thread_local std::uint64_t pending_memory_ns = 0;
+inline thread_local std::uint64_t pending_fill_ns = 0;
 
 inline bool on() { return enabled.load(std::memory_order_relaxed); }
 

@@ -88,6 +88,7 @@ DoomRenderer::DoomRenderer(std::shared_ptr<const DoomArt> art, int width, int he
   wall_index_.resize(w);
   wall_u_.resize(w);
   col_fill_.resize(w);
+  row_magic_ = (std::uint64_t{1} << 40) / w + 1;
   ceiling_end_.resize(w);
   floor_start_.resize(w);
   span_start_.resize(h);
@@ -216,6 +217,7 @@ void DoomRenderer::prepare(const DoomScene& scene) {
   setup_weapon(scene);
   hud_visible_ = scene.hud.visible;
   hud_ = scene.hud;
+  bar_checked_ = false;
 }
 
 void DoomRenderer::setup_walls(const DoomScene& scene) {
@@ -475,6 +477,10 @@ void DoomRenderer::setup_sprites(const DoomScene& scene) {
     v.x1 = std::min(w, static_cast<int>(std::ceil(v.x_left + p.width * xscale - 0.5)));
     if (v.x0 >= v.x1) continue;
     v.cmap = art_->colormap(t.fullbright ? 0 : scale_light(lightnum, v.depth)).data();
+    // Rows no column of the picture can leave (sprite_column's y0, y1 with ct = 0, cb = height, one
+    // row of margin): pixel() passes over the sprite outside them without placing its column.
+    v.y_min = static_cast<int>(std::floor(v.top - 0.5)) - 1;
+    v.y_max = static_cast<int>(std::ceil(v.top + p.height * v.yscale - 0.5)) + 1;
     v.inv_x = 1.0 / xscale;
     v.dfrac = to_fixed(1.0 / v.yscale);
     vis_.push_back(v);
@@ -588,10 +594,15 @@ void DoomRenderer::draw_weapon() {
 }
 
 std::uint8_t DoomRenderer::pixel(std::uint32_t i) {
-  const std::size_t w = static_cast<std::size_t>(width_);
-  const int x = static_cast<int>(i % w), y = static_cast<int>(i / w);
+  // Row and column by a multiply: exact for every index of a frame (i < 2^24, width <= 4096, so
+  // the rounding error i / 2^40 stays under 1 / width); a division per pixel cost more than the rest.
+  const int y = static_cast<int>((static_cast<std::uint64_t>(i) * row_magic_) >> 40);
+  const int x = static_cast<int>(i - static_cast<std::uint32_t>(y) * static_cast<std::uint32_t>(width_));
   if (y >= view_height_) {  // the status bar, looked up in the 320x32 bar as draw_status_bar does
-    if (!bar_valid_ || !same_hud(bar_hud_, hud_)) compose_status_bar(hud_);
+    if (!bar_checked_) {  // once per frame, not per pixel
+      if (!bar_valid_ || !same_hud(bar_hud_, hud_)) compose_status_bar(hud_);
+      bar_checked_ = true;
+    }
     return bar_[static_cast<std::size_t>(bar_y_[static_cast<std::size_t>(y - view_height_)]) * 320 +
                 static_cast<std::size_t>(bar_x_[static_cast<std::size_t>(x)])];
   }
@@ -612,7 +623,7 @@ std::uint8_t DoomRenderer::pixel(std::uint32_t i) {
   }
   // Sprites far to near, then the psprites: the last opaque post over the pixel is what shows.
   for (const VisSprite& s : vis_) {
-    if (x < s.x0 || x >= s.x1 || s.depth >= wall_depth_[xi]) continue;
+    if (x < s.x0 || x >= s.x1 || y < s.y_min || y >= s.y_max || s.depth >= wall_depth_[xi]) continue;
     const PostColumn pc = sprite_column(s, x);
     if (pc.pix == nullptr || y < pc.y0 || y >= pc.y1) continue;
     const std::size_t r = pc.row(y);
@@ -626,6 +637,17 @@ std::uint8_t DoomRenderer::pixel(std::uint32_t i) {
     if (pc.opq[r]) v = pc.cmap[pc.pix[r]];
   }
   return v;
+}
+
+void DoomRenderer::packed_pixels_once(std::span<const std::uint32_t> pixels, std::uint32_t* marks, std::uint32_t mark,
+                                      double* out) {
+  const std::array<double, 256>& lut = art_->packed_palette(palette_);
+  const std::uint32_t n = static_cast<std::uint32_t>(frame_.size());
+  for (const std::uint32_t i : pixels) {
+    if (i >= n || marks[i] == mark) continue;
+    marks[i] = mark;
+    out[i] = lut[pixel(i)];
+  }
 }
 
 void DoomRenderer::packed_pixels(std::span<const std::uint32_t> pixels, double* out) {

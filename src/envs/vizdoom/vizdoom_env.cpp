@@ -86,22 +86,49 @@ void VizdoomEnv::observe(std::span<double> obs) {
   // Timed only when a benchmark switches step_profile on (one predictable branch otherwise).
   const bool prof = step_profile::on();
   const std::uint64_t t0 = prof ? step_profile::now_ns() : 0;
-  renderer_->render(scene_);
-  renderer_->packed(obs);
+  if (on_demand_) {
+    renderer_->prepare(scene_);
+    demand_obs_ = obs.data();
+    if (++frame_number_ == 0) {  // after 2^32 frames: every pixel's mark could be this frame's
+      std::fill(filled_.begin(), filled_.end(), 0u);
+      frame_number_ = 1;
+    }
+  } else {
+    renderer_->render(scene_);
+    renderer_->packed(obs);
+  }
   if (prof) step_profile::pending_render_ns += step_profile::now_ns() - t0;
+}
+
+void VizdoomEnv::observe_on_demand() {
+  on_demand_ = true;
+  filled_.resize(info_.observation.dim, 0u);
+  // No pixel of the next frame is filled yet whatever this frame's number was.
+  demand_obs_ = nullptr;
+}
+
+void VizdoomEnv::fill(std::span<const std::uint32_t> inputs) {
+  const bool prof = step_profile::on();
+  const std::uint64_t t0 = prof ? step_profile::now_ns() : 0;
+  renderer_->packed_pixels_once(inputs, filled_.data(), frame_number_, demand_obs_);
+  if (prof) step_profile::pending_fill_ns += step_profile::now_ns() - t0;
 }
 
 void VizdoomEnv::observe_only(std::span<const std::uint32_t> inputs) {
   // An agent that reads a third of the frame or more is drawn in full: a sparse fill then visits
   // nearly every column and row anyway and costs more per pixel than the full one (docs/benchmarks.md
   // section 11). The named pixels are the same either way.
+  on_demand_ = false;
   if (inputs.size() * 3 >= info_.observation.dim)
     renderer_->set_all_pixels();
   else
     renderer_->set_pixels(inputs);
 }
 
-void VizdoomEnv::observe_all() { renderer_->set_all_pixels(); }
+void VizdoomEnv::observe_all() {
+  on_demand_ = false;
+  renderer_->set_all_pixels();
+}
 
 void VizdoomEnv::reset(std::uint64_t seed, std::span<double> obs) {
   game_->new_episode(seed);

@@ -56,6 +56,10 @@ class DoomRenderer {
   void prepare(const DoomScene& scene);
   std::uint8_t pixel(std::uint32_t i);
   void packed_pixels(std::span<const std::uint32_t> pixels, double* out);
+  /// packed_pixels for the pixels whose marks[i] is not `mark`, which it then sets to `mark`: each
+  /// pixel is drawn once per frame however many steps of a decision ask for it (VizdoomEnv::fill).
+  void packed_pixels_once(std::span<const std::uint32_t> pixels, std::uint32_t* marks, std::uint32_t mark,
+                          double* out);
   /// Whether render() draws only the pixels of set_pixels.
   bool sparse() const { return sparse_; }
 
@@ -116,6 +120,7 @@ class DoomRenderer {
     const Picture* pic;
     bool flip;
     int x0, x1;  ///< columns [x0, x1)
+    int y_min, y_max;  ///< rows outside [y_min, y_max) are in no column's posts
     double depth, x_left, inv_x, top, yscale;
     std::uint32_t dfrac;
     const std::uint8_t* cmap;
@@ -214,6 +219,8 @@ class DoomRenderer {
   int psp_count_ = 0;
   bool hud_visible_ = false;
   SceneHud hud_{};
+  bool bar_checked_ = false;    ///< pixel() has brought bar_ up to hud_ in this frame
+  std::uint64_t row_magic_ = 0;  ///< 2^40 / width + 1: pixel()'s row of an index by a multiply
 
   // Sparse frames: the named pixels, and the same as rows per column and columns per row (CSR).
   bool sparse_ = false;

@@ -57,6 +57,13 @@ class VizdoomEnv {
   void observe_only(std::span<const std::uint32_t> inputs);
   /// Full frames again (the default).
   void observe_all();
+  /// Frames on demand (ObservesOnDemand, tpg/envs/env.hpp): reset and step prepare the frame
+  /// (DoomRenderer::prepare) and write no pixel; fill(inputs) writes the named pixels of this frame
+  /// into the observation the last reset or step was given (each pixel once per frame; indices past
+  /// the frame are ignored). renderer()'s frame buffer is not drawn meanwhile. observe_all() and
+  /// observe_only() end it.
+  void observe_on_demand();
+  void fill(std::span<const std::uint32_t> inputs);
 
   vizdoom::Scenario scenario() const { return scenario_; }
   const vizdoom::ScenarioConfig& config() const { return vizdoom::scenario_config(scenario_); }
@@ -76,6 +83,11 @@ class VizdoomEnv {
   std::unique_ptr<vizdoom::DoomGame> game_;
   std::unique_ptr<vizdoom::DoomRenderer> renderer_;
   vizdoom::DoomScene scene_;
+  // Frames on demand: the observation being filled, this frame's number and each pixel's last.
+  bool on_demand_ = false;
+  double* demand_obs_ = nullptr;
+  std::uint32_t frame_number_ = 0;
+  std::vector<std::uint32_t> filled_;
 };
 
 #define TPG_VIZDOOM_ENV(Type, Scen)                                                                     \
