@@ -29,6 +29,17 @@ CLI::App* add_generalize_subcommand(CLI::App& app, GeneralizeArgs& a) {
                   "training left, chain 0 of RUN/memory.json (trained); each episode from its own copy")
       ->check(CLI::IsMember({"cold", "trained"}))
       ->capture_default_str();
+  sub->add_option("--candidates", a.candidates,
+                  "Each run's candidates: RUN/top/ as training ranked it (top: eq. 4.3 over the last R windows), or "
+                  "the final population of RUN/checkpoint.json scored on every task and ranked by the sum of eq. 4.2 "
+                  "over all T tasks (every-task; ranking.csv)")
+      ->check(CLI::IsMember({"top", "every-task"}))
+      ->capture_default_str();
+  sub->add_option("--rank-episodes", a.options.rank_episodes,
+                  "With --candidates every-task: episodes per task and root on the ranking seeds 2^31.. (0 = the "
+                  "run's e)")
+      ->check(CLI::Range(0u, 1000u))
+      ->capture_default_str();
   add_evaluation_options(*sub, a.options.threads, a.backend);
   return sub;
 }
@@ -39,6 +50,7 @@ int cmd_generalize(const GeneralizeArgs& args) {
     namespace fs = std::filesystem;
     tpg::GeneralizationOptions options = args.options;
     options.memory = args.memory == "trained" ? tpg::HeldOutMemory::kTrained : tpg::HeldOutMemory::kCold;
+    options.candidates = args.candidates == "every-task" ? tpg::Candidates::kEveryTask : tpg::Candidates::kTop;
     tpg::validate(options);
     std::vector<fs::path> dirs(args.runs.begin(), args.runs.end());
     const std::vector<std::string> names = tpg::unique_run_names(dirs);
@@ -53,6 +65,10 @@ int cmd_generalize(const GeneralizeArgs& args) {
                         d.string(), d.string()));
       folders.push_back(tpg::read_run_folder(d, args.options.top));
       const tpg::RunFolder& f = folders.back();
+      if (options.candidates == tpg::Candidates::kEveryTask && !fs::exists(d / "checkpoint.json"))
+        throw tpg::FileError(fmt::format("{}: not found; --candidates every-task ranks the final population, which "
+                                         "the run's checkpoint holds",
+                                         (d / "checkpoint.json").string()));
       if (!f.config.curriculum.on())
         throw tpg::FileError(
             fmt::format("{}: a single-task run (env '{}'); `tpg generalize` needs curriculum runs "
@@ -69,7 +85,8 @@ int cmd_generalize(const GeneralizeArgs& args) {
     std::vector<tpg::RunGeneralization> runs;
     for (std::size_t i = 0; i < folders.size(); ++i) {
       const tpg::RunFolder& f = folders[i];
-      warn_fewer_than_top("generalize", f, args.options.top, "assessing champion.json alone");
+      if (options.candidates == tpg::Candidates::kTop)
+        warn_fewer_than_top("generalize", f, args.options.top, "assessing champion.json alone");
       fmt::print(stderr, "generalizing {} ({} generations, {} agents x {} tasks x {} episodes) ...\n", f.dir.string(),
                  f.generations(), std::min<std::size_t>(f.top.size(), args.options.top),
                  f.config.curriculum.tasks.size(), args.options.episodes);
@@ -89,6 +106,11 @@ int cmd_generalize(const GeneralizeArgs& args) {
     tpg::write_file_atomic(out / "returns.csv", tpg::generalization_returns_csv(runs, args.options.seed));
     tpg::write_file_atomic(out / "generalization.json", tpg::generalization_json(runs, options));
     tpg::write_file_atomic(out / "table.csv", tpg::generalization_table_csv(tpg::generalization_table(runs)));
+    if (options.candidates == tpg::Candidates::kEveryTask) {
+      std::string ranking = "run,rank,team,training_fitness,task,env,mean,F,sum\n";
+      for (const tpg::RunGeneralization& r : runs) ranking += tpg::ranking_csv_rows(r.name, r.tasks, r.ranking);
+      tpg::write_file_atomic(out / "ranking.csv", ranking);
+    }
     fmt::print(stderr,
                "wrote {} (scores.csv, returns.csv, generalization.json, table.csv); Table 5.2 with its Wilcoxon tests: "
                "/usr/bin/python3 scripts/vizdoom_report.py {}\n",

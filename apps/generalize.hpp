@@ -18,6 +18,7 @@ struct GeneralizeArgs {
   std::string out;
   std::string backend = "thread";
   std::string memory = "cold";
+  std::string candidates = "top";
   tpg::GeneralizationOptions options;
 };
 

@@ -12,6 +12,7 @@
 
 #include "tpg/envs/registry.hpp"
 #include "tpg/eval/summary.hpp"
+#include "tpg/evolve/curriculum.hpp"
 #include "tpg/io/files.hpp"
 #include "tpg/rng/streams.hpp"
 
@@ -37,6 +38,67 @@ nlohmann::json env_params_json(const EnvSpec& e) {
 }
 
 }  // namespace
+
+const char* to_string(Candidates c) { return c == Candidates::kEveryTask ? "every-task" : "top"; }
+
+std::vector<RankedRoot> rank_on_every_task(const CheckpointData& run, const std::filesystem::path& file,
+                                           std::uint32_t episodes, HeldOutMemory memory, EvaluationBackend& backend) {
+  const CurriculumConfig& cur = run.config.curriculum;
+  if (!cur.on())
+    throw FileError(fmt::format("{}: a single-task run; ranking on every task needs a curriculum ([[tasks]])",
+                                file.string()));
+  // The memory condition of the held-out episodes: each episode from a cold memory, or from its own
+  // copy of the population memory as training left it (the checkpoint's chain 0).
+  const std::vector<double>* start = nullptr;
+  if (memory == HeldOutMemory::kTrained && run.config.memory.scope == MemoryScope::kPopulation &&
+      !run.memory_chains.empty())
+    start = &run.memory_chains.front();
+  const SeedRange seeds{kRankSeeds, episodes};
+  std::vector<TeamId> roots = run.graph.roots();
+  std::sort(roots.begin(), roots.end());
+  std::vector<RankedRoot> out;
+  for (const TeamId r : roots) {
+    // Only roots training assessed: the last generation's children have played nothing yet.
+    if (!run.graph.team(r).fitness) continue;
+    AgentFile f;
+    f.config = run.config;
+    f.graph = extract_agent(run.graph, r);
+    f.root = r;
+    RankedRoot rr;
+    rr.root = r;
+    const Team& t = run.graph.team(r);
+    rr.training_fitness = t.fitness ? *t.fitness : std::numeric_limits<double>::quiet_NaN();
+    for (const EnvSpec& task : cur.tasks) {
+      f.config.env = task;
+      rr.mean.push_back(summarize(evaluate_returns(f, seeds, backend, nullptr, start)).mean);
+    }
+    out.push_back(std::move(rr));
+  }
+  // Eq. 4.2 per task over the population, eq. 4.3 over the T tasks.
+  for (std::size_t g = 0; g < cur.tasks.size(); ++g) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const RankedRoot& rr : out) {
+      lo = std::min(lo, rr.mean[g]);
+      hi = std::max(hi, rr.mean[g]);
+    }
+    for (RankedRoot& rr : out) {
+      rr.F.push_back(normalized_task_score(rr.mean[g], hi, lo, cur.norm));
+      rr.sum += rr.F.back();
+    }
+  }
+  std::stable_sort(out.begin(), out.end(), [](const RankedRoot& a, const RankedRoot& b) { return a.sum > b.sum; });
+  return out;
+}
+
+std::string ranking_csv_rows(const std::string& run, const std::vector<EnvSpec>& tasks,
+                             const std::vector<RankedRoot>& ranked) {
+  std::string s;
+  for (std::size_t i = 0; i < ranked.size(); ++i)
+    for (std::size_t g = 0; g < tasks.size(); ++g)
+      s += fmt::format("{},{},{},{},{},{},{},{},{}\n", run, i + 1, ranked[i].root, ranked[i].training_fitness, g,
+                       tasks[g].id, ranked[i].mean[g], ranked[i].F[g], ranked[i].sum);
+  return s;
+}
 
 void validate(const GeneralizationOptions& o) {
   if (o.episodes == 0) throw std::invalid_argument("--episodes: must be at least 1");
@@ -74,13 +136,35 @@ RunGeneralization generalize_run(const RunFolder& run, const std::string& name, 
     const EvalMemory layout(run.config);
     trained = read_memory_snapshot(file, layout.layout()->columns, layout.layout()->rows).at(0);
   }
-  for (std::size_t k = 0; k < run.top.size() && k < o.top; ++k) {
-    AgentFile f = read_agent_file(run.top[k]);
+  // The candidates: RUN/top/, or the final population ranked on every task.
+  std::vector<AgentFile> every_task;
+  std::size_t candidates = run.top.size();
+  if (o.candidates == Candidates::kEveryTask) {
+    const std::filesystem::path file = run.dir / "checkpoint.json";
+    const CheckpointData cp = read_checkpoint(file);
+    if (!(cp.config.curriculum.tasks == cur.tasks))
+      throw FileError(fmt::format("{}: its tasks differ from the curriculum of the run's config.toml", file.string()));
+    r.ranking = rank_on_every_task(cp, file, o.rank_episodes ? o.rank_episodes : cp.config.evo.e, o.memory, backend);
+    for (std::size_t k = 0; k < r.ranking.size() && k < o.top; ++k) {
+      AgentFile f;
+      f.config = cp.config;
+      f.graph = extract_agent(cp.graph, r.ranking[k].root);
+      f.root = r.ranking[k].root;
+      f.generation = cp.generation;
+      every_task.push_back(std::move(f));
+    }
+    candidates = every_task.size();
+  }
+  for (std::size_t k = 0; k < candidates && k < o.top; ++k) {
+    const bool from_top = o.candidates == Candidates::kTop;
+    AgentFile f = from_top ? read_agent_file(run.top[k]) : every_task[k];
     if (!(f.config.curriculum.tasks == cur.tasks))
       throw FileError(fmt::format("{}: its tasks differ from the curriculum of the run's config.toml", run.top[k].string()));
     AgentGeneralization a;
     a.rank = static_cast<std::uint32_t>(k + 1);
-    a.file = run.top[k].lexically_normal();
+    a.file = from_top ? run.top[k].lexically_normal()
+                      : (run.dir / fmt::format("checkpoint.json#team{}", f.root)).lexically_normal();
+    if (!from_top) a.rank_sum = r.ranking[k].sum;
     const Team& root = f.graph.team(f.root);
     a.training_fitness = root.fitness ? *root.fitness : std::numeric_limits<double>::quiet_NaN();
     // Every task on the same seeds, each episode from its own cold memory (as `tpg eval`) or its own
@@ -246,8 +330,10 @@ std::string generalization_json(const std::vector<RunGeneralization>& runs, cons
       json per = json::array();
       for (const ReturnSummary& m : a.summary)
         per.push_back({{"mean", m.mean}, {"sd", m.std}, {"median", m.median}, {"min", m.min}, {"max", m.max}});
-      agents.push_back(
-          {{"rank", a.rank}, {"file", a.file.generic_string()}, {"training_fitness", num(a.training_fitness)}, {"tasks", per}});
+      json ja = {{"rank", a.rank}, {"file", a.file.generic_string()}, {"training_fitness", num(a.training_fitness)},
+                 {"tasks", per}};
+      if (std::isfinite(a.rank_sum)) ja["rank_sum"] = a.rank_sum;  // candidates ranked on every task
+      agents.push_back(std::move(ja));
     }
     jr.push_back({{"name", r.name},
                   {"dir", r.dir},
@@ -261,6 +347,12 @@ std::string generalization_json(const std::vector<RunGeneralization>& runs, cons
             {"version", 1},
             {"options", {{"episodes", o.episodes}, {"seed", o.seed}, {"top", o.top}, {"memory", to_string(o.memory)}}},
             {"runs", jr}};
+  // Written only when not the default, so that files of the default protocol stay as they were.
+  if (o.candidates == Candidates::kEveryTask) {
+    j["options"]["candidates"] = to_string(o.candidates);
+    j["options"]["rank_episodes"] = o.rank_episodes;
+    j["options"]["rank_seed"] = kRankSeeds;
+  }
   return j.dump(1) + "\n";
 }
 

@@ -15,6 +15,9 @@
 #include <random>
 #include <sstream>
 #include <thread>
+#include <map>
+#include "tpg/envs/registry.hpp"
+#include "tpg/io/files.hpp"
 
 #include "test_util.hpp"
 
@@ -232,6 +235,94 @@ TEST(Cli, GeneralizeHeldOutMemoryColdOrTrained) {
   EXPECT_EQ(o.status, 2) << o.text;
   EXPECT_NE(o.text.find("memory.json: not found; --memory trained"), std::string::npos) << o.text;
   EXPECT_NE(run_tpg("generalize " + run + " --out " + (dir / "gen_y").string() + " --memory warm").status, 0);
+  fs::remove_all(dir);
+}
+
+// Candidates ranked on every task (issue 35 item 3): every root of the final population plays every
+// task on the ranking seeds; ranking.csv holds the population with each task's mean, its eq. 4.2 F
+// (recomputed here from the means) and their sum, best first; the candidates generalized are the
+// first --top of it, each scoring what `tpg eval` gives the same agent.
+TEST(Cli, GeneralizeCandidatesRankedOnEveryTask) {
+  const fs::path dir = tpg::test::empty_dir("cli", "generalize_every_task");
+  write_text(dir / "c.toml",
+             "N = 12\nG = 3\ne = 2\ntau = 1\nframes = 40\nseed = 3\nprog_maxInit = 24\nactProg_maxInit = 24\n"
+             "curriculum_norm = \"minmax\"\n"
+             "[[tasks]]\nenv = \"Pendulum-v1\"\nenv_params = { g = 10.0 }\n"
+             "[[tasks]]\nenv = \"Pendulum-v1\"\nenv_params = { g = 2.0 }\n"
+             "[[tasks]]\nenv = \"Pendulum-v1\"\nenv_params = { g = 5.0 }\n");
+  ASSERT_EQ(run_tpg("train " + (dir / "c.toml").string() + " --out " + (dir / "run").string()).status, 0);
+  const fs::path out = dir / "gen";
+  const CliOutput o = run_tpg("generalize " + (dir / "run").string() + " --out " + out.string() +
+                              " --episodes 2 --seed 1 --top 3 --candidates every-task --rank-episodes 2");
+  ASSERT_EQ(o.status, 0) << o.text;
+  // ranking.csv: the assessed population, 3 rows each, best first.
+  std::istringstream in(read_text(out / "ranking.csv"));
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "run,rank,team,training_fitness,task,env,mean,F,sum");
+  std::map<int, std::vector<double>> mean, F;
+  std::map<int, double> sum;
+  std::map<int, long> team;
+  while (std::getline(in, line)) {
+    std::vector<std::string> c;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) c.push_back(cell);
+    ASSERT_EQ(c.size(), 9u) << line;
+    const int rank = std::stoi(c[1]);
+    mean[rank].push_back(std::stod(c[6]));
+    F[rank].push_back(std::stod(c[7]));
+    sum[rank] = std::stod(c[8]);
+    team[rank] = std::stol(c[2]);
+  }
+  // The roots training assessed (with a fitness), not the children of the last refill.
+  const tpg::CheckpointData cp = tpg::read_checkpoint(dir / "run" / "checkpoint.json");
+  std::size_t assessed = 0;
+  for (const tpg::TeamId r : cp.graph.roots()) assessed += cp.graph.team(r).fitness.has_value();
+  ASSERT_LT(assessed, cp.graph.roots().size());
+  ASSERT_EQ(mean.size(), assessed);
+  for (const auto& [r, t] : team) EXPECT_TRUE(cp.graph.team(static_cast<tpg::TeamId>(t)).fitness.has_value()) << t;
+  for (int g = 0; g < 3; ++g) {
+    double lo = 1e300, hi = -1e300;
+    for (const auto& [r, m] : mean) {
+      lo = std::min(lo, m[static_cast<std::size_t>(g)]);
+      hi = std::max(hi, m[static_cast<std::size_t>(g)]);
+    }
+    for (const auto& [r, m] : mean)
+      EXPECT_NEAR(F[r][static_cast<std::size_t>(g)], hi > lo ? (m[static_cast<std::size_t>(g)] - lo) / (hi - lo) : 1.0,
+                  1e-9);
+  }
+  for (int r = 1; r <= static_cast<int>(assessed); ++r) {
+    EXPECT_NEAR(sum[r], F[r][0] + F[r][1] + F[r][2], 1e-9) << r;
+    if (r > 1) EXPECT_GE(sum[r - 1], sum[r]) << r;
+  }
+  // The candidates are ranking's first three, named by the checkpoint's team; each plays what
+  // `tpg eval` of the same agent gives (its agent file written from the checkpoint here).
+  const auto j = nlohmann::json::parse(read_text(out / "generalization.json"));
+  EXPECT_EQ(j["options"]["candidates"], "every-task");
+  const auto& agents = j["runs"][0]["agents"];
+  ASSERT_EQ(agents.size(), 3u);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NE(agents[k]["file"].get<std::string>().find(fmt::format("checkpoint.json#team{}", team[k + 1])),
+              std::string::npos)
+        << agents[k];
+    EXPECT_NEAR(agents[k]["rank_sum"].get<double>(), sum[k + 1], 1e-9);
+  }
+  tpg::AgentFile best;
+  best.config = cp.config;
+  best.graph = tpg::extract_agent(cp.graph, static_cast<tpg::TeamId>(team[1]));
+  best.root = static_cast<tpg::TeamId>(team[1]);
+  tpg::EnvInfo info = tpg::env_info(cp.config.env);
+  write_text(dir / "best.json", tpg::agent_file_json(best, info));
+  const CliOutput e = run_tpg("eval " + (dir / "best.json").string() + " --episodes 2 --seed 1 --json");
+  ASSERT_EQ(e.status, 0) << e.text;
+  const auto je = nlohmann::json::parse(e.text.substr(e.text.find('{')));
+  EXPECT_NEAR(agents[0]["tasks"][1]["mean"].get<double>(), je["tasks"][1]["mean"].get<double>(), 1e-12);
+  // Without the checkpoint there is no population to rank.
+  fs::remove(dir / "run" / "checkpoint.json");
+  const CliOutput m = run_tpg("generalize " + (dir / "run").string() + " --out " + (dir / "gen2").string() +
+                              " --candidates every-task");
+  EXPECT_EQ(m.status, 2) << m.text;
+  EXPECT_NE(m.text.find("checkpoint.json: not found; --candidates every-task"), std::string::npos) << m.text;
   fs::remove_all(dir);
 }
 

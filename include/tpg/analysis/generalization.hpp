@@ -8,11 +8,13 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "tpg/analysis/champion_selection.hpp"
 #include "tpg/analysis/run_folder.hpp"
+#include "tpg/io/files.hpp"
 
 namespace tpg {
 
@@ -23,8 +25,25 @@ namespace tpg {
 enum class HeldOutMemory : std::uint8_t { kCold, kTrained };
 const char* to_string(HeldOutMemory m);
 
+/// Where a run's candidates come from (issue 35 item 3). kTop: RUN/top/ as training wrote it, ranked
+/// by eq. 4.3 over the last R windows at the final generation, so a task drawn in none of them did not
+/// rank them (the committed study: seeds 1 and 4 never ranked on Basic or Defend the Center).
+/// kEveryTask: a post-training step (thesis 5.5.2, "the top 20 agents are identified from training"):
+/// every root of the final population (RUN/checkpoint.json) that training assessed (the survivors of
+/// the last truncation; the children of the last refill have played nothing) plays `rank_episodes` episodes of every
+/// task on the ranking seeds (kRankSeeds: in the training seeds' range, never a held-out seed), with
+/// the memory condition of `memory`; per task the mean returns are normalised by eq. 4.2 with the
+/// run's curriculum_norm, and the candidates are the roots with the best sum over all T tasks (eq.
+/// 4.3 with one window per task; ties to the lower uid).
+enum class Candidates : std::uint8_t { kTop, kEveryTask };
+const char* to_string(Candidates c);
+/// The ranking seeds' first: the bottom of the training range (tpg/rng/streams.hpp).
+inline constexpr std::uint64_t kRankSeeds = std::uint64_t{1} << 31;
+
 struct GeneralizationOptions {
   HeldOutMemory memory = HeldOutMemory::kCold;
+  Candidates candidates = Candidates::kTop;
+  std::uint32_t rank_episodes = 0;  ///< kEveryTask: episodes per task and root (0 = the run's e)
   std::uint32_t episodes = 50;  ///< initialisations per task (thesis 5.5.2: 50)
   std::uint64_t seed = 0;       ///< first held-out seed; every agent plays seeds [seed, seed + episodes) on every task
   std::uint32_t top = 20;       ///< agents per run (thesis 5.5.2: the top 20)
@@ -34,6 +53,22 @@ struct GeneralizationOptions {
 /// seeds (>= kTrainSeedBase).
 void validate(const GeneralizationOptions& o);
 
+/// A root of the final population scored on every task (Candidates::kEveryTask).
+struct RankedRoot {
+  TeamId root = kNoId;
+  double training_fitness = 0;   ///< NaN when it has none
+  std::vector<double> mean;      ///< [task]: mean return on the ranking seeds
+  std::vector<double> F;         ///< [task]: eq. 4.2 over the population's means
+  double sum = 0;                ///< eq. 4.3 over the T tasks
+};
+/// Scores every root of the checkpoint's population on every task and ranks them, best first (see
+/// Candidates::kEveryTask). Throws FileError for a single-task run.
+std::vector<RankedRoot> rank_on_every_task(const CheckpointData& run, const std::filesystem::path& file,
+                                           std::uint32_t episodes, HeldOutMemory memory, EvaluationBackend& backend);
+/// ranking.csv rows of one run: run,rank,team,training_fitness,task,env,mean,F,sum.
+std::string ranking_csv_rows(const std::string& run, const std::vector<EnvSpec>& tasks,
+                             const std::vector<RankedRoot>& ranked);
+
 /// One top agent of a run on every task.
 struct AgentGeneralization {
   std::uint32_t rank = 0;  ///< 1-based rank by training fitness (top/agent_<rank>.json)
@@ -42,6 +77,7 @@ struct AgentGeneralization {
   std::vector<std::vector<double>> returns;    ///< [task][episode], seed order
   std::vector<std::vector<std::uint32_t>> lengths;
   std::vector<ReturnSummary> summary;          ///< [task]; summary[g].mean is s_i(g)
+  double rank_sum = std::numeric_limits<double>::quiet_NaN();  ///< kEveryTask: RankedRoot::sum
 };
 
 struct RunGeneralization {
@@ -52,6 +88,7 @@ struct RunGeneralization {
   std::uint32_t generations = 0;
   std::vector<EnvSpec> tasks;  ///< the curriculum, in task-id order
   std::vector<AgentGeneralization> agents;
+  std::vector<RankedRoot> ranking;  ///< kEveryTask: the whole population, best first
 };
 
 /// Plays the protocol on one curriculum run folder (a single-task run is refused with a FileError).
