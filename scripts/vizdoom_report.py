@@ -373,7 +373,12 @@ def held(log, task_id, col):
     return y
 
 
-def task_figures(doc, short, out, plt):
+def task_figures(doc, short, out, plt, bands="sd"):
+    """Figures 5.1-5.5. bands: "sd", the champion's mean +- its SD over its episodes (log.csv's champ_sd;
+    the default); "minmax", the max-to-min of the champion's mean over the runs of a type. The thesis's
+    shading is the champion's own max-to-min over its evaluations, which log.csv does not keep (only
+    their mean and SD), so neither is exactly it: "sd" is the same spread measured otherwise, "minmax"
+    the thesis's kind of band over what we have several of, independent runs."""
     for g, s in enumerate(short):
         if s not in FIGURE:
             continue
@@ -390,8 +395,13 @@ def task_figures(doc, short, out, plt):
             x = np.arange(n)
             ax.plot(x, pop, color=COLOR[t], label=f"{LABEL[t]} population mean ({len(rs)} runs)")
             ax.plot(x, np.nanmean(cm, axis=0), color=COLOR[t], ls="--", label=f"{LABEL[t]} champion mean")
-            ax.fill_between(x, np.nanmean(cm - csd, axis=0), np.nanmean(cm + csd, axis=0), color=COLOR[t],
-                            alpha=0.2)
+            if bands == "minmax":
+                with np.errstate(all="ignore"):
+                    lo, hi = np.nanmin(cm, axis=0), np.nanmax(cm, axis=0)
+                ax.fill_between(x, lo, hi, color=COLOR[t], alpha=0.2)
+            else:
+                ax.fill_between(x, np.nanmean(cm - csd, axis=0), np.nanmean(cm + csd, axis=0), color=COLOR[t],
+                                alpha=0.2)
             drawn += 1
         if not drawn:
             plt.close(fig)
@@ -399,8 +409,9 @@ def task_figures(doc, short, out, plt):
             continue
         ax.set_xlabel("generation")
         ax.set_ylabel("task score (return)")
+        band = "max-to-min of the champion mean over runs" if bands == "minmax" else "champion mean +- SD"
         ax.set_title(f"Figure {FIGURE[s].replace('_', '.')}: {TITLE[s]}\n(mean over runs of the last recorded "
-                     "window; band: champion mean +- SD)", fontsize=10)
+                     f"window; band: {band})", fontsize=10)
         ax.legend(fontsize=7)
         ax.grid(alpha=0.3)
         fig.tight_layout()
@@ -438,6 +449,9 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("gen_dir", help="output folder of `tpg generalize`")
     ap.add_argument("--out", help="where tables and figures go (default: gen_dir)")
+    ap.add_argument("--bands", choices=("sd", "minmax"), default="sd",
+                    help="Figures 5.1-5.5's shading: the champion's mean +- SD (default) or the max-to-min of the "
+                         "champion's mean over the runs of a type (Figure 5.6 always shows min-max over runs)")
     args = ap.parse_args(argv)
     out = args.out or args.gen_dir
     os.makedirs(out, exist_ok=True)
@@ -455,7 +469,7 @@ def main(argv=None):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     training_table(doc, short, out)
-    task_figures(doc, short, out, plt)
+    task_figures(doc, short, out, plt, args.bands)
     complexity_figure(doc, out, plt)
     for w in wil:
         print(f"{w[0]:>8} {w[1]}: TPGr wins {w[4]} of {w[4] + w[5]}, W+ {w[6]:.1f} W- {w[7]:.1f}, "

@@ -110,6 +110,22 @@ class Report(unittest.TestCase):
         for name in ("fig_5_1_b", "fig_5_2_dtc", "fig_5_3_dtl", "fig_5_4_hg", "fig_5_5_tc", "fig_5_6_complexity"):
             self.assertGreater(os.path.getsize(os.path.join(self.root, name + ".png")), 1000, name)
 
+    def test_minmax_bands_draw_other_figures(self):
+        # --bands minmax shades Figures 5.1-5.5 by the champion mean's max-to-min over runs: other pixels
+        # than the default's SD band; Figure 5.6 is the same either way.
+        other = os.path.join(self.root, "minmax")
+        with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+            report.main([self.root])
+            report.main([self.root, "--out", other, "--bands", "minmax"])
+        def png(d, name):
+            with open(os.path.join(d, name + ".png"), "rb") as f:
+                return f.read()
+        self.assertNotEqual(png(self.root, "fig_5_1_b"), png(other, "fig_5_1_b"))
+        self.assertEqual(png(self.root, "fig_5_6_complexity"), png(other, "fig_5_6_complexity"))
+        with self.assertRaises(SystemExit):
+            with contextlib.redirect_stderr(io.StringIO()):
+                report.main([self.root, "--bands", "range"])
+
     def test_held_curve_carries_the_last_window_forward(self):
         log = {"generation": np.arange(6), "task": np.array([1, 1, 0, 0, 1, 1]),
                "x": np.array([1.0, 2.0, 3.0, 4.0, 5.0, 6.0])}
