@@ -213,15 +213,25 @@ void apply_env_params(tpg::EnvSpec& spec, const std::vector<std::string>& env_pa
   for (const std::string& kv : env_params) {
     const std::string before = tpg::set_env_param(spec, kv);
     const std::string key = kv.substr(0, kv.find('='));
+    std::string was = "was " + before;
+    if (before.empty()) {
+      // Not in the spec: the environment's default applied, which today's defaults may name.
+      tpg::EnvSpec d = spec;
+      d.params.erase(key);
+      tpg::fill_env_param_defaults(d, false);
+      const auto it = d.params.find(key);
+      was = it != d.params.end() ? "the default was " + tpg::env_param_text(key, it->second)
+                                 : "was the environment's default";
+    }
     fmt::print(stderr, "tpg: {}: env parameter {} = {} (--env-param; {})\n", what, key,
-               tpg::env_param_text(key, spec.params.at(key)), before.empty() ? "not set before" : "was " + before);
+               tpg::env_param_text(key, spec.params.at(key)), was);
   }
 }
 
 void add_backend_option(CLI::App& sub, std::string& backend) {
   sub.add_option("--backend", backend,
-                 "Where episodes are played: thread (this machine) or mpi (under mpirun: rank 0 evolves, the other "
-                 "ranks play; results are the same)")
+                 "Where episodes are played: thread (this machine) or mpi (under mpirun: rank 0 runs the command, "
+                 "the other ranks play its episodes; results are the same)")
       ->check(CLI::IsMember({"thread", "mpi"}))
       ->capture_default_str();
 }

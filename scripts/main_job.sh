@@ -10,6 +10,7 @@ scripts/setup.sh
 scripts/build.sh
 out=${1:-runs/main}
 seed=${2:-}
+if [ -e "$out" ]; then echo "main_job: replacing $out (the output of an earlier run)"; fi
 rm -rf "$out"
 start=$(date +%s)
 build/tpg train configs/bipedal/main_tpgr.toml --out "$out" ${seed:+--seed "$seed"}

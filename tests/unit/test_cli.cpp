@@ -401,7 +401,14 @@ TEST(Cli, EnvParamOverridesARecordedEnvParameter) {
   EXPECT_NE(plain.text, over.text);
   const CliOutput play = run_tpg("play BipedalWalker-v3 --policy heuristic --episodes 1 --env-param physics=2.4.1");
   EXPECT_EQ(play.status, 0) << play.text;
-  EXPECT_NE(play.text.find("env parameter physics = 2.4.1 (--env-param; not set before)"), std::string::npos);
+  EXPECT_NE(play.text.find("env parameter physics = 2.4.1 (--env-param; the default was 2.3.10)"), std::string::npos)
+      << play.text;
+  // A parameter no default names (ViZDoom's atomic_actions is 0 unless set).
+  const CliOutput doom = run_tpg("play VizdoomBasic-v0 --policy idle --episodes 1 --env-param atomic_actions=combinations");
+  EXPECT_EQ(doom.status, 0) << doom.text;
+  EXPECT_NE(doom.text.find("env parameter atomic_actions = combinations (--env-param; was the environment's default)"),
+            std::string::npos)
+      << doom.text;
   const CliOutput bad = run_tpg("eval " + champion + " --episodes 1 --env-param physics=2.4");
   EXPECT_NE(bad.status, 0);
   EXPECT_NE(bad.text.find("expected one of \"2.3\", \"2.4.1\""), std::string::npos) << bad.text;
