@@ -243,16 +243,19 @@ void add_runs_and_out_options(CLI::App& sub, std::vector<std::string>& runs, con
 }
 
 void add_count_option(CLI::App& sub, const std::string& name, std::uint32_t& count, const std::string& help) {
-  sub.add_option(name, count, help)->check(CLI::Range(1u, std::numeric_limits<std::uint32_t>::max()));
+  sub.add_option(name, count, help)
+      ->check(CLI::Range(1u, std::numeric_limits<std::uint32_t>::max()))
+      ->capture_default_str();
 }
 
 void add_seed_option(CLI::App& sub, const std::string& name, std::uint64_t& seed, const std::string& help) {
-  sub.add_option(name, seed, help)->check(integer_in(0, kMaxSeed));
+  sub.add_option(name, seed, help)->check(integer_in(0, kMaxSeed))->capture_default_str();
 }
 
 void add_evaluation_options(CLI::App& sub, int& threads, std::string& backend) {
   sub.add_option("--threads", threads, "Evaluation threads (0 = all cores); results do not depend on it")
-      ->check(CLI::Range(0, 1024));
+      ->check(CLI::Range(0, 1024))
+      ->capture_default_str();
   add_backend_option(sub, backend);
 }
 

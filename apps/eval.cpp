@@ -11,8 +11,8 @@ namespace tpg_app {
 CLI::App* add_eval_subcommand(CLI::App& app, EvalArgs& a) {
   auto* eval = app.add_subcommand("eval", "Play a champion file on seeds S..S+N-1");
   eval->add_option("champion", a.champion, "champion.json (self-describing)")->required()->check(CLI::ExistingFile);
-  eval->add_option("--episodes", a.episodes, "Number of episodes")->check(integer_in(1, kU32Max));
-  eval->add_option("--seed", a.seed, "First Gymnasium seed")->check(integer_in(0, kMaxSeed));
+  eval->add_option("--episodes", a.episodes, "Number of episodes")->check(integer_in(1, kU32Max))->capture_default_str();
+  eval->add_option("--seed", a.seed, "First Gymnasium seed")->check(integer_in(0, kMaxSeed))->capture_default_str();
   eval->add_flag("--json", a.json, "One JSON object: returns, lengths, mean, std, median, min, max");
   eval->add_option("--memory", a.memory_file,
                    "A memory agent: start every episode from chain 0 of this memory.json (default: a cold memory)")

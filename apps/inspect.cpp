@@ -21,7 +21,7 @@ CLI::App* add_inspect_subcommand(CLI::App& app, InspectArgs& a) {
   auto* inspect = app.add_subcommand("inspect", "Complexity of a champion and a Graphviz drawing");
   inspect->add_option("champion", a.champion, "champion.json")->required()->check(CLI::ExistingFile);
   inspect->add_option("--dot", a.dot, "Write a Graphviz DOT file")->check(output_path());
-  inspect->add_option("--seed", a.seed, "Seed of the traced episode")->check(integer_in(0, kMaxSeed));
+  inspect->add_option("--seed", a.seed, "Seed of the traced episode")->check(integer_in(0, kMaxSeed))->capture_default_str();
   return inspect;
 }
 

@@ -404,8 +404,8 @@ CLI::App* add_play_subcommand(CLI::App& app, PlayArgs& a) {
   play->add_option("--policy", a.policy,
                    "random | heuristic (BipedalWalker) | idle, random-atomic, scripted, hold:BUTTON[+BUTTON...] (Vizdoom*) | "
                    "CHAMPION file");
-  play->add_option("--episodes", a.episodes, "Number of episodes")->check(integer_in(1, kU32Max));
-  play->add_option("--seed", a.seed, "First Gymnasium seed")->check(integer_in(0, kMaxSeed));
+  play->add_option("--episodes", a.episodes, "Number of episodes")->check(integer_in(1, kU32Max))->capture_default_str();
+  play->add_option("--seed", a.seed, "First Gymnasium seed")->check(integer_in(0, kMaxSeed))->capture_default_str();
   play->add_flag("--json", a.json, "JSON output");
   play->add_option("--env-param", a.env_params,
                    "KEY=VALUE: an env parameter (a champion's recorded one is overridden), e.g. physics=2.4.1");
