@@ -608,6 +608,7 @@ class Agent {
     return tpg::export_c(file_, o);  // pybind11 raises std::invalid_argument as ValueError
   }
   std::string env_id() const { return file_.config.env.id; }
+  const tpg::RunConfig& config() const { return file_.config; }
   std::vector<std::string> tasks() const {
     std::vector<std::string> t;
     for (const tpg::EnvSpec& e : file_.config.curriculum.tasks) t.push_back(e.id);
@@ -634,6 +635,11 @@ class Agent {
 /// A C++ environment with Gymnasium's API.
 class Env {
  public:
+  /// The environment an agent file records (Agent.make_env): id, parameters and periodic inputs.
+  explicit Env(const tpg::EnvSpec& spec) : spec_(spec) {
+    env_ = tpg::make_env(spec_);
+    obs_.resize(env_->info().observation.dim);
+  }
   Env(const std::string& id, const py::kwargs& params) {
     spec_.id = id;
     for (const auto& [k, v] : params) {
@@ -829,6 +835,21 @@ PYBIND11_MODULE(tpgr, m) {
       .def("dot", &Agent::dot, "The graph as Graphviz text")
       .def("export_c", &Agent::export_c, py::arg("name") = "policy", py::arg("periodic_wrapper") = true,
            "The agent as standalone C99 source, as `tpg export --lang c` writes it (docs/export.md)")
+      .def(
+          "make_env",
+          [](const Agent& a, const py::object& task) {
+            const tpg::RunConfig& c = a.config();
+            const std::size_t n = c.curriculum.on() ? c.curriculum.tasks.size() : 1;
+            const auto t = static_cast<std::size_t>(integer_arg(task, "task", 0, static_cast<std::int64_t>(n) - 1));
+            const tpg::EnvSpec& spec = c.curriculum.on() ? c.curriculum.tasks[t] : c.env;
+            if (tpg::is_external_env_id(spec.id) && !tpg::is_env_id(spec.id))
+              throw py::value_error("make_env: the agent was trained on the Python environment " + spec.id +
+                                    "; make that environment yourself and play it with load(path, env=...)");
+            return std::make_unique<Env>(spec);
+          },
+          py::arg("task") = 0,
+          "The environment the agent was trained on, as its file records it (id, env_params, periodic inputs; "
+          "task `task` of a curriculum), so `agent.act(obs)` gets the observations it expects")
       .def_property_readonly("env_id", &Agent::env_id)
       .def_property_readonly("tasks", &Agent::tasks)
       .def_property_readonly("algorithm", &Agent::algorithm)

@@ -153,6 +153,23 @@ class Tpgr(unittest.TestCase):
                 self.assertEqual([r for r, _ in got], want["returns"])
                 self.assertEqual([n for _, n in got], want["lengths"])
 
+    def test_make_env_is_the_agents_recorded_environment(self):
+        # A walker champion trained with the harness's periodic inputs and physics "2.3": make_env gives
+        # its 30-value observation and physics without the user naming them, and plays as `tpg eval`.
+        champion = os.path.join(DATA, "bipedal", "main_job_agents", "main_seed1.json")
+        agent = tpgr.load(champion)
+        env = agent.make_env()
+        self.assertEqual(env.observation_space.shape, agent.observation_space.shape)
+        want = json.loads(tpg("eval", champion, "--episodes", "1", "--seed", "4", "--json"))
+        self.assertEqual(play(agent, env, 4)[0], want["returns"][0])
+        for name in ("pendulum", "cartpole"):
+            a = tpgr.load(self.champions[name])
+            self.assertEqual(a.make_env().id, a.env_id)
+        with self.assertRaises(ValueError):
+            agent.make_env(task=1)
+        with self.assertRaises(TypeError):
+            agent.make_env(task="0")
+
     def test_make_equals_tpg_play(self):
         # A multi-button ViZDoom task with the idle policy (no button), a Box task played by a champion.
         want = json.loads(tpg("play", "VizdoomBasic-v0", "--policy", "idle", "--episodes", "2", "--seed", "3", "--json"))
