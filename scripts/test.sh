@@ -5,7 +5,7 @@
 # libFuzzer run of each file reader (scripts/fuzz.sh, whose harnesses the sanitizer build holds).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/setup.sh
+scripts/setup.sh --test
 scripts/build.sh
 ctest --test-dir build --output-on-failure -j "$(nproc)"
 if [ "${TPG_SKIP_SANITIZE:-0}" != 1 ]; then
