@@ -105,6 +105,9 @@ int train_on(const TrainArgs& args, std::unique_ptr<tpg::EvaluationBackend> back
   fmt::print(stderr, "tpg {}: training {} ({} {}) on {} into {}, generations {}..{}\n", tpg::code_version(),
              tpg::to_string(trainer->config().algorithm), tpg::to_string(trainer->config().action),
              tpg::to_string(trainer->config().profile), on, trainer->out_dir().string(), first, total);
+  if (trainer->config().saving.max_env_steps != 0)
+    fmt::print(stderr, "tpg: a budget of {} environment steps ends the run (max_env_steps; G = {} is a ceiling)\n",
+               trainer->config().saving.max_env_steps, total);
   const std::uint64_t budget = trainer->config().saving.max_env_steps, steps0 = trainer->env_steps();
   trainer->run(&g_stop, [&](const tpg::GenerationStats& s) {
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -115,7 +118,8 @@ int train_on(const TrainArgs& args, std::unique_ptr<tpg::EvaluationBackend> back
     std::string steps;
     if (budget != 0) {
       const std::uint64_t now = trainer->env_steps();
-      steps = fmt::format("  steps {:.2f}/{:.2f}M", now / 1e6, budget / 1e6);
+      steps = budget >= 100000 ? fmt::format("  steps {:.2f}/{:.2f}M", now / 1e6, budget / 1e6)
+                               : fmt::format("  steps {}/{}", now, budget);
       if (now > steps0) eta = std::min(eta, el / static_cast<double>(now - steps0) *
                                                 static_cast<double>(budget > now ? budget - now : 0));
       fraction = std::max(fraction, std::min(1.0, now / static_cast<double>(budget)));
@@ -128,9 +132,12 @@ int train_on(const TrainArgs& args, std::unique_ptr<tpg::EvaluationBackend> back
             ? fmt::format("mean {:>7.3f}  task {} score best {:>9.3f} mean {:>9.3f}", s.fit_mean, s.task, s.task_best,
                           s.task_mean)
             : fmt::format("mean {:>10.3f}  champ {:>9.3f}", s.fit_mean, s.champ_mean);
+    // With a step budget G is only a ceiling: the generation is shown without it (the steps count down).
+    const std::string gen = budget != 0 ? fmt::format("gen {:>5}", s.generation + 1)
+                                        : fmt::format("gen {:>5}/{}", s.generation + 1, total);
     const std::string line =
-        fmt::format("gen {:>5}/{}  best {:>10.3f}  {}  roots {:>4}  teams {:>5}{}  {:.2f}s/gen  ETA {}", s.generation + 1,
-                    total, s.best_ever, what, s.roots, s.teams, steps, s.wall_s, hms(eta));
+        fmt::format("{}  best {:>10.3f}  {}  roots {:>4}  teams {:>5}{}  {:.2f}s/gen  ETA {}", gen, s.best_ever, what,
+                    s.roots, s.teams, steps, s.wall_s, hms(eta));
     if (tty) {
       const int width = 30;
       const int filled = static_cast<int>(width * fraction);
