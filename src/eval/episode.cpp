@@ -22,18 +22,6 @@ class RunnerImpl final : public EpisodeRunner {
   const EnvSpec& spec() const override { return spec_; }
   EvalResult run(const Policy& policy, const EvalJob& job, MemoryView* memory) override {
     NullTracer t;
-    if constexpr (ObservesOnDemand<E>) {
-      if (sparse_observations() && policy.inputs_known) {
-        // Frames on demand: each step of a decision draws the pixels it reads (issue 34).
-        env_.observe_on_demand();
-        ctx_.set_input_source(&source_);
-        struct Detach {
-          ExecutionContext& c;
-          ~Detach() { c.set_input_source(nullptr); }
-        } detach{ctx_};
-        return with_memory(memory, [&] { return run_episode(env_, policy, ctx_, obs_, job, t); });
-      }
-    }
     observe_for(policy);
     return with_memory(memory, [&] { return run_episode(env_, policy, ctx_, obs_, job, t); });
   }
@@ -52,6 +40,7 @@ class RunnerImpl final : public EpisodeRunner {
     ctx_.set_memory(nullptr);
     // Every member decides on the group's observations: the union of their inputs. A group that
     // splits off plays on its own runner call with its own members' union.
+    // With frames on demand each member's decisions draw what they read (issue 34).
     bool on_demand = false;
     if constexpr (ObservesOnDemand<E>) {
       on_demand = sparse_observations();
@@ -59,14 +48,12 @@ class RunnerImpl final : public EpisodeRunner {
       if (on_demand) env_.observe_on_demand();
     }
     if constexpr (ObservesSparsely<E>) {
-      if (on_demand) {
-        // Each member's decisions draw what they read (frames on demand, issue 34).
-      } else if (sparse_observations()) {
+      if (!on_demand && sparse_observations()) {
         inputs_.clear();
         for (const std::uint32_t m : g.members) append_observed_inputs(policies[jobs[m].agent.index], inputs_);
         sort_distinct(inputs_);
         env_.observe_only(inputs_);
-      } else {
+      } else if (!on_demand) {
         env_.observe_all();
       }
     }
@@ -136,10 +123,18 @@ class RunnerImpl final : public EpisodeRunner {
   ~RunnerImpl() override = default;
 
  private:
-  // Environments that can write part of an observation get the inputs the agents read
-  // (tpg/eval/observed_inputs.hpp); the environment instance outlives the job, so every job sets it.
+  // Environments that can draw their observation on demand draw what each step of a decision reads
+  // (issue 34); those that can write part of it get the inputs the agent can read
+  // (tpg/eval/observed_inputs.hpp). The environment instance outlives the job, so every job sets it.
   void observe_for(const Policy& policy) {
     ctx_.set_input_source(nullptr);
+    if constexpr (ObservesOnDemand<E>) {
+      if (sparse_observations() && policy.inputs_known) {
+        env_.observe_on_demand();
+        ctx_.set_input_source(&source_);
+        return;
+      }
+    }
     if constexpr (ObservesSparsely<E>) {
       if (sparse_observations())
         env_.observe_only(observed_inputs(policy, inputs_));

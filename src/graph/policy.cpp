@@ -47,11 +47,9 @@ void sort_unique_tail(std::vector<std::uint32_t>& v, std::size_t from) {
 }
 
 void fill_inputs(Policy& p) {
-  p.inputs.clear();
-  append_program_inputs(p, p.inputs);
-  sort_unique_tail(p.inputs, 0);
-  p.inputs.shrink_to_fit();
-  // Per team (its learners' bid programs) and per learner (its action program).
+  // Per team (its learners' bid programs) and per learner (its action program); every learner of the
+  // policy is in one of its teams (a GP agent has no teams and no bid program), so `inputs` is the
+  // union of the two lists.
   p.team_input_first.assign(1, 0);
   p.team_inputs.clear();
   for (const Policy::TeamNode& T : p.teams) {
@@ -71,6 +69,10 @@ void fill_inputs(Policy& p) {
     sort_unique_tail(p.act_inputs, from);
     p.act_input_first.push_back(static_cast<std::uint32_t>(p.act_inputs.size()));
   }
+  p.inputs.assign(p.team_inputs.begin(), p.team_inputs.end());
+  p.inputs.insert(p.inputs.end(), p.act_inputs.begin(), p.act_inputs.end());
+  sort_unique_tail(p.inputs, 0);
+  p.inputs.shrink_to_fit();
   p.inputs_known = true;
 }
 

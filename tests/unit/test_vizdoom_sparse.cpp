@@ -117,7 +117,7 @@ TEST(VizdoomSparse, NamedPixelsAreTheFullFramesPixels) {
 }
 
 // Frames on demand: after prepare(), pixel(i) is the full frame's palette index at every pixel and
-// packed_pixels its packed value, in every scenario at both widths, both sims and both status bars,
+// packed_pixels_once writes its packed value, in every scenario at both widths, both sims and both status bars,
 // with random buttons (sprites, flashes, the gun and its flash, the bar's digits and face change).
 TEST(VizdoomSparse, PixelsOnDemandAreTheFullFramesPixels) {
   const auto art = vizdoom::default_art();
@@ -146,7 +146,8 @@ TEST(VizdoomSparse, PixelsOnDemandAreTheFullFramesPixels) {
           ASSERT_EQ(wrong, 0u) << env.info().id << " width " << w << " sim " << sim << " step " << t;
           const std::vector<std::uint32_t> set = pixel_set(t, w, h, rng);
           std::fill(packed_lazy.begin(), packed_lazy.end(), -1.0);
-          lazy.packed_pixels(set, packed_lazy.data());
+          std::vector<std::uint32_t> marks(packed_lazy.size(), 0u);
+          lazy.packed_pixels_once(set, marks.data(), 1, packed_lazy.data());
           for (const std::uint32_t i : set)
             if (i < packed_lazy.size()) {
               ASSERT_EQ(packed_lazy[i], packed_full[i]) << env.info().id << " step " << t << " pixel " << i;

@@ -650,13 +650,6 @@ void DoomRenderer::packed_pixels_once(std::span<const std::uint32_t> pixels, std
   }
 }
 
-void DoomRenderer::packed_pixels(std::span<const std::uint32_t> pixels, double* out) {
-  const std::array<double, 256>& lut = art_->packed_palette(palette_);
-  const std::uint32_t n = static_cast<std::uint32_t>(frame_.size());
-  for (const std::uint32_t i : pixels)
-    if (i < n) out[i] = lut[pixel(i)];
-}
-
 void DoomRenderer::draw_picture_320(const Picture* p, int x, int y) {
   // V_DrawPatch into the 320x32 status-bar buffer (y in 320x200 screen rows, ST_Y = 168).
   if (p == nullptr) return;

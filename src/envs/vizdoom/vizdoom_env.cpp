@@ -102,8 +102,8 @@ void VizdoomEnv::observe(std::span<double> obs) {
 
 void VizdoomEnv::observe_on_demand() {
   on_demand_ = true;
+  // The next reset or step starts a frame with a new number, so no pixel of it counts as filled.
   filled_.resize(info_.observation.dim, 0u);
-  // No pixel of the next frame is filled yet whatever this frame's number was.
   demand_obs_ = nullptr;
 }
 

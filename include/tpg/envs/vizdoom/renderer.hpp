@@ -50,14 +50,13 @@ class DoomRenderer {
 
   /// Frames on demand (issue 34): prepare() does render()'s set-up for the scene (walls per column,
   /// the flats' spans, the sprites' and psprites' placement) and draws nothing; pixel(i) is then the
-  /// palette index render() would draw at row-major index i, and packed_pixels writes the packed
-  /// values of the named pixels into out (indices past the frame ignored). Each pixel costs a few
-  /// lookups, so a decision that reads a few hundred pixels does not pay for the frame.
+  /// palette index render() would draw at row-major index i. Each pixel costs a few lookups, so a
+  /// decision that reads a few hundred pixels does not pay for the frame.
   void prepare(const DoomScene& scene);
   std::uint8_t pixel(std::uint32_t i);
-  void packed_pixels(std::span<const std::uint32_t> pixels, double* out);
-  /// packed_pixels for the pixels whose marks[i] is not `mark`, which it then sets to `mark`: each
-  /// pixel is drawn once per frame however many steps of a decision ask for it (VizdoomEnv::fill).
+  /// Writes into out[i] the packed value of each named pixel i whose marks[i] is not `mark`, and sets
+  /// marks[i] to `mark` (indices past the frame ignored): each pixel is drawn once per frame however
+  /// many steps of a decision ask for it (VizdoomEnv::fill).
   void packed_pixels_once(std::span<const std::uint32_t> pixels, std::uint32_t* marks, std::uint32_t mark,
                           double* out);
   /// Whether render() draws only the pixels of set_pixels.
