@@ -144,3 +144,53 @@ TEST(BipedalGait, EvalJsonReportsThemPerEpisode) {
   }
   EXPECT_EQ(j.at("gait_mean").at("falls").get<int>(), falls);
 }
+
+// The training penalty shin_flat_penalty (not the original's) changes the reward and nothing else:
+// the same actions give the same observations, and each step's reward is the plain one minus the
+// penalty for each lower leg lying flat then (a fall's -100 stays -100). Bad values are refused.
+TEST(BipedalGait, ShinFlatPenaltyChargesFlatShinsOnly) {
+  tpg::BipedalWalker a({{"physics", tpg::kBipedalPhysics23}});
+  tpg::BipedalWalker b({{"physics", tpg::kBipedalPhysics23}, {"shin_flat_penalty", 0.25}});
+  std::vector<double> oa(24), ob(24);
+  a.reset(0, oa);
+  b.reset(0, ob);
+  // main_seed1's recorded actions scoot on a flat shin; zero torque ends in a fall.
+  tpg::AgentFile f = tpg::read_agent_file(kAgents + "main_seed1.json");
+  f.config.env.params["physics"] = tpg::kBipedalPhysics23;
+  const tpg::Policy p = tpg::agent_policy(f.graph, f.root, f.config);
+  auto runner = tpg::make_runner(f.config.env);
+  tpg::EvalJob job;
+  job.env = f.config.env;
+  job.seed = 0;
+  job.max_steps = 400;
+  job.record_actions = true;
+  const tpg::EvalResult r = runner->run(p, job);
+  std::size_t charged = 0;
+  for (std::size_t t = 0; t + 1 < r.length; ++t) {
+    tpg::Action act;
+    act.continuous = std::span<const double>(r.actions.data() + 4 * t, 4);
+    const tpg::StepResult sa = a.step(act, oa), sb = b.step(act, ob);
+    ASSERT_EQ(oa, ob) << "step " << t;
+    std::size_t flat = 0;
+    for (std::size_t leg : {2u, 4u}) flat += tpg::bipedal_lies_flat(a.body_state(leg).angle);
+    EXPECT_DOUBLE_EQ(sb.reward, sa.reward - 0.25 * static_cast<double>(flat)) << "step " << t;
+    charged += flat;
+    if (sa.terminated) break;
+  }
+  EXPECT_GT(charged, 100u) << "main_seed1 scoots on a flat shin";
+  tpg::BipedalWalker c({{"shin_flat_penalty", 1.0}}), d;
+  c.reset(3, oa);
+  d.reset(3, ob);
+  const std::vector<double> zero(4, 0.0);
+  tpg::Action act;
+  act.continuous = zero;
+  for (int t = 0; t < 400; ++t) {
+    const tpg::StepResult sc = c.step(act, oa), sd = d.step(act, ob);
+    if (sd.terminated) {
+      EXPECT_EQ(sc.reward, -100.0);
+      EXPECT_EQ(sd.reward, -100.0);
+      break;
+    }
+  }
+  EXPECT_THROW(tpg::BipedalWalker({{"shin_flat_penalty", -1.0}}), std::invalid_argument);
+}

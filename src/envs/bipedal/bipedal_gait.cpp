@@ -23,13 +23,6 @@ double terrain_height(const BipedalWalkerBase& env, double x) {
   return ty[i - 1] + t * (ty[i] - ty[i - 1]);
 }
 
-// A body whose angle is 0 stands upright (the legs are vertical boxes): its tilt from the vertical,
-// folded to [0, pi/2], is within kShinFlatDegrees of horizontal when above 90 - kShinFlatDegrees.
-bool lies_flat(double angle) {
-  const double tilt = std::acos(std::min(1.0, std::fabs(std::cos(angle))));
-  return tilt >= (90.0 - kShinFlatDegrees) * 3.14159265358979323846 / 180.0;
-}
-
 }  // namespace
 
 void BipedalGaitMeter::reset(const BipedalWalkerBase& env, std::array<bool, 2> ground_contact) {
@@ -55,7 +48,7 @@ void BipedalGaitMeter::sample(const BipedalWalkerBase& env, std::array<bool, 2> 
   angle_ += std::fabs(hull.angle);
   last_x_ = hull.x;
   for (std::size_t k = 0; k < 2; ++k) {  // lower legs: bodies 2 and 4
-    flat_[k] += lies_flat(env.body_state(2 + 2 * k).angle);
+    flat_[k] += bipedal_lies_flat(env.body_state(2 + 2 * k).angle);
     ground_[k] += ground_contact[k];
   }
   ++states_;

@@ -9,6 +9,7 @@
 
 #include <box2d/box2d.h>
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <stdexcept>
@@ -406,7 +407,13 @@ struct BipedalWalkerBase::Impl {
 BipedalWalkerBase::BipedalWalkerBase(const char* id, bool hardcore, std::uint32_t max_episode_steps,
                                      const std::map<std::string, double>& params)
     : hardcore_(hardcore) {
-  classic_detail::check_params(id, params, {"physics"});
+  classic_detail::check_params(id, params, {"physics", "shin_flat_penalty"});
+  if (const auto it = params.find("shin_flat_penalty"); it != params.end()) {
+    if (!(it->second >= 0.0 && std::isfinite(it->second)))
+      throw std::invalid_argument(std::string(id) + ": parameter 'shin_flat_penalty' is a finite number >= 0, not " +
+                                  std::to_string(it->second));
+    shin_flat_penalty_ = it->second;
+  }
   if (const auto it = params.find("physics"); it != params.end()) {
     if (it->second == kBipedalPhysics23)
       physics_ = BipedalPhysics::k23;
@@ -472,8 +479,17 @@ StepResult BipedalWalkerBase::step(const Action& a, std::span<double> obs) {
   m.apply_action(a.continuous);
   m.physics.step(*m.world);
   StepResult r = m.finish(a.continuous, obs);
+  // Training shaping, not the original's (shin_flat_penalty, 0 unless set): a fall's -100 stays -100.
+  if (shin_flat_penalty_ > 0.0 && !fallen())
+    for (const std::size_t k : {std::size_t{1}, std::size_t{3}})
+      if (bipedal_lies_flat(m.legs[k]->GetAngle())) r.reward -= shin_flat_penalty_;
   r.truncated = ++elapsed_ >= info_.max_episode_steps;
   return r;
+}
+
+bool bipedal_lies_flat(double angle) {
+  const double tilt = std::acos(std::min(1.0, std::fabs(std::cos(angle))));
+  return tilt >= (90.0 - kShinFlatDegrees) * 3.14159265358979323846 / 180.0;
 }
 
 void BipedalWalkerBase::physics_step_only(std::span<const double> action) {

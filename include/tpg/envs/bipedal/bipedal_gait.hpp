@@ -32,9 +32,6 @@ struct BipedalGait {
   double distance = 0.0;
 };
 
-/// The angle within which a shin counts as lying flat.
-inline constexpr double kShinFlatDegrees = 20.0;
-
 /// Accumulates BipedalGait over one episode: reset() after env.reset, step() after every env.step,
 /// each with the lower legs' ground contact then (the observation's flags, or the scene's).
 class BipedalGaitMeter {

@@ -95,6 +95,13 @@ struct BipedalScene {
 /// champion files and the command line write the name ("2.3", "2.4.1"; tpg/envs/registry.hpp).
 /// k2310 is k23 with Box2D 2.3's position iterations as well (docs/fidelity.md, mechanism 4).
 enum class BipedalPhysics : std::uint8_t { k23, k241, k2310 };
+
+/// The angle within which a shin counts as lying flat (the gait figures and the training penalty
+/// below).
+inline constexpr double kShinFlatDegrees = 20.0;
+/// Whether a body at this angle lies within kShinFlatDegrees of horizontal. A body whose angle is 0
+/// stands upright (the legs are vertical boxes); its tilt from the vertical is folded to [0, pi/2].
+bool bipedal_lies_flat(double angle);
 inline constexpr double kBipedalPhysics23 = 23;
 inline constexpr double kBipedalPhysics241 = 241;
 inline constexpr double kBipedalPhysics2310 = 2310;
@@ -165,11 +172,16 @@ class BipedalWalkerBase {
   EnvInfo info_;
   bool hardcore_ = false;
   BipedalPhysics physics_ = BipedalPhysics::k2310;
+  double shin_flat_penalty_ = 0.0;
   std::uint32_t elapsed_ = 0;
   std::unique_ptr<Impl> impl_;
 };
 
-/// BipedalWalker-v3: grass only. Parameter: physics (BipedalPhysics; default "2.3").
+/// BipedalWalker-v3: grass only. Parameters: physics (BipedalPhysics; default "2.3.10" since issue 33,
+/// "2.4.1" for agent files from before issue 12: tpg/envs/registry.hpp), and shin_flat_penalty (>= 0,
+/// default 0: a reward of minus this much per lower leg lying within kShinFlatDegrees of horizontal,
+/// every step; not the original's, for shaping training only, through [[train_env_params]]:
+/// docs/semantics.md, "Training variants").
 class BipedalWalker : public BipedalWalkerBase {
  public:
   static constexpr const char* kId = "BipedalWalker-v3";
@@ -178,7 +190,7 @@ class BipedalWalker : public BipedalWalkerBase {
       : BipedalWalkerBase(kId, false, kMaxEpisodeSteps, params) {}
 };
 
-/// BipedalWalkerHardcore-v3: grass with stumps, stairs and pits. Parameter: physics, as above.
+/// BipedalWalkerHardcore-v3: grass with stumps, stairs and pits. Parameters as above.
 class BipedalWalkerHardcore : public BipedalWalkerBase {
  public:
   static constexpr const char* kId = "BipedalWalkerHardcore-v3";
