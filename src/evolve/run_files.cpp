@@ -235,6 +235,30 @@ void Trainer::write_top_agents() const {
   write_file_atomic(out_dir_ / "champion.json", top_agent_json(0));
 }
 
+std::vector<std::uint64_t> Trainer::snapshots_due(std::uint64_t before, std::uint64_t after) const {
+  std::vector<std::uint64_t> due;
+  for (const std::uint64_t s : config_.saving.snapshot_env_steps)
+    if (before < s && s <= after) due.push_back(s);
+  return due;
+}
+
+// A snapshot is a run folder that `tpg analyze`, `tpg eval` and `tpg report` read as any other. Its
+// files are written whole and atomically; a run stopped before its next checkpoint redoes the
+// generation on resume and writes the same bytes again.
+void Trainer::write_snapshot(std::uint64_t steps, const std::vector<AgentFile>& ranked) const {
+  const std::filesystem::path dir = out_dir_ / "snapshots" / fmt::format("steps_{}", steps);
+  std::filesystem::create_directories(dir / "top");
+  write_file_atomic(dir / "config.toml", to_toml(config_));  // the run's config now (G as --generations set it)
+  write_file_atomic(dir / "log.csv", read_file(out_dir_ / "log.csv"));
+  for (std::size_t i = 0; i < ranked.size(); ++i) {
+    AgentFile f = ranked[i];
+    f.config = config_;
+    const std::string text = agent_file_json(f, env_);
+    write_file_atomic(dir / "top" / fmt::format("agent_{}.json", i + 1), text);
+    if (i == 0) write_file_atomic(dir / "champion.json", text);
+  }
+}
+
 void Trainer::write_champion(std::size_t k) {
   const std::vector<TeamId> ranked = rank_roots(graph_);
   if (ranked.empty()) return;

@@ -123,10 +123,14 @@ GenerationStats Trainer::run_generation() {
   count_sbb_material(st);
   env_steps_ += st.env_steps;
   ++generation_;
+  // Snapshots due now keep the ranking of this generation, which a restart below would clear.
+  const std::vector<std::uint64_t> snapshots = snapshots_due(env_steps_ - st.env_steps, env_steps_);
+  const std::vector<AgentFile> ranked = snapshots.empty() ? std::vector<AgentFile>{} : top_;
   maybe_restart(st);  // restarts.cpp
   st.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   st.cpu_s = cpu_seconds() - cpu0;
   append_log(st);  // run_files.cpp
+  for (const std::uint64_t s : snapshots) write_snapshot(s, ranked);  // run_files.cpp
   if (config_.checkpoint_every > 0 && generation_ % config_.checkpoint_every == 0) save_checkpoint();
   return st;
 }

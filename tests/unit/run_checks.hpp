@@ -47,6 +47,18 @@ inline void expect_same_run_files(const std::filesystem::path& a, const std::fil
     const std::string agent = "agent_" + std::to_string(k) + ".json";
     EXPECT_EQ(read_file(a / "top" / agent), read_file(b / "top" / agent)) << b << " top/" << agent;
   }
+  // Snapshots (snapshot_env_steps): every file of each, logs timing aside.
+  EXPECT_EQ(std::filesystem::exists(a / "snapshots"), std::filesystem::exists(b / "snapshots")) << b;
+  if (std::filesystem::exists(a / "snapshots"))
+    for (const auto& e : std::filesystem::recursive_directory_iterator(a / "snapshots")) {
+      if (!e.is_regular_file()) continue;
+      const std::filesystem::path other = b / std::filesystem::relative(e.path(), a);
+      ASSERT_TRUE(std::filesystem::exists(other)) << other;
+      if (e.path().filename() == "log.csv")
+        EXPECT_EQ(log_without_timing(e.path()), log_without_timing(other)) << other;
+      else
+        EXPECT_EQ(read_file(e.path()), read_file(other)) << other;
+    }
 }
 
 /// Trains `cfg` to `stop` generations with `part_threads` threads in a fresh folder, resumes it with

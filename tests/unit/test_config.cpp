@@ -397,11 +397,13 @@ TEST(Config, ToTomlWritesEveryKeyOnce) {
   // So do the progress elites.
   const std::vector<std::string> saving_keys{"no_progress_steps", "no_progress_distance", "no_progress_reward",
                                              "racing_episodes", "progress_elites", "progress_elites_no_falls",
-                                             "max_env_steps", "share_episodes", "restart_steps", "restart_below"};
+                                             "max_env_steps", "snapshot_env_steps", "share_episodes",
+                                             "restart_steps", "restart_below"};
   const std::string saving = tpg::to_toml(
       parse("env = \"BipedalWalker-v3\"\ne = 3\nno_progress_steps = 50\nno_progress_distance = 0.25\n"
             "no_progress_reward = -100\nracing_episodes = 1\nprogress_elites = 2\nprogress_elites_no_falls = true\n"
-            "max_env_steps = 1000\nshare_episodes = true\nrestart_steps = 500\nrestart_below = 50"));
+            "max_env_steps = 1000\nsnapshot_env_steps = [100]\nshare_episodes = true\nrestart_steps = 500\n"
+            "restart_below = 50"));
   for (const std::string& key : saving_keys) {
     const std::string pattern = "\n" + key + " = ";
     const auto first = saving.find(pattern);

@@ -111,7 +111,7 @@ TEST(ConfigKeys, DefaultsAreTheParsersDefaults) {
 TEST(ConfigKeys, ToTomlWritesInTheTablesOrder) {
   const std::vector<std::string> configs{
       "env = \"BipedalWalker-v3\"\nops = \"memory\"\nno_progress_steps = 50\nno_progress_distance = 0.25\n"
-      "no_progress_reward = -100\nmax_env_steps = 1000\nprogress_elites = 2\nprogress_elites_no_falls = true\n"
+      "no_progress_reward = -100\nmax_env_steps = 1000\nsnapshot_env_steps = [10, 500]\nprogress_elites = 2\nprogress_elites_no_falls = true\n"
       "top_k = 7\naction = \"discrete\"\n[[train_env_params]]\nphysics = \"2.4.1\"\n",
       "env = \"BipedalWalker-v3\"\ne = 3\nracing_episodes = 1\nshare_episodes = true\nrestart_steps = 500\n"
       "restart_below = 50\n",

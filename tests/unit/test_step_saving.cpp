@@ -295,6 +295,71 @@ TEST(StepSaving, StepBudgetStopsAfterTheGenerationThatSpendsItAndResumes) {
   fs::remove_all(free_run);
 }
 
+// Snapshots (snapshot_env_steps; issue 33 item 2): the snapshot of a longer run at S steps is the run
+// folder that a run with max_env_steps = S ends with: the same log rows (timing aside) and the same
+// agents (graph, root, generation), differing only in the recorded config. A snapshot changes nothing
+// in the run itself, and resume writes it again as it was.
+TEST(StepSaving, SnapshotsAreTheShorterBudgetsRunFolders) {
+  RunConfig cfg = parse_config(kWalkerTpgr, "test.toml");
+  cfg.evo.G = 50;
+  cfg.checkpoint_every = 1;
+  const fs::path probe = test::fresh_dir("saving", "snap_probe");
+  RunConfig free = cfg;
+  free.evo.G = 5;
+  run_to_end(free, probe, 2);
+  std::vector<std::uint64_t> steps;
+  for (const std::string& s : log_column(probe / "log.csv", "env_steps")) steps.push_back(std::stoull(s));
+  ASSERT_EQ(steps.size(), 5u);
+  const std::uint64_t two = steps[0] + steps[1], four = two + steps[2] + steps[3];
+  // Snapshot at two generations' steps plus one (reached in the third), the budget at four.
+  RunConfig longer = cfg;
+  longer.saving.max_env_steps = four;
+  longer.saving.snapshot_env_steps = {two + 1};
+  RunConfig shorter = cfg;
+  shorter.saving.max_env_steps = two + 1;
+  const fs::path a = test::fresh_dir("saving", "snap_long"), b = test::fresh_dir("saving", "snap_short");
+  run_to_end(longer, a, 2);
+  run_to_end(shorter, b, 1);
+  const fs::path snap = a / "snapshots" / ("steps_" + std::to_string(two + 1));
+  ASSERT_TRUE(fs::is_directory(snap / "top"));
+  EXPECT_EQ(test::log_without_timing(snap / "log.csv"), test::log_without_timing(b / "log.csv"));
+  EXPECT_EQ(log_column(snap / "log.csv", "env_steps").size(), 3u);
+  EXPECT_EQ(read_file(snap / "config.toml"), read_file(a / "config.toml"));
+  std::size_t agents = 0;
+  for (std::size_t k = 1; fs::exists(b / "top" / ("agent_" + std::to_string(k) + ".json")); ++k, ++agents) {
+    const std::string name = "agent_" + std::to_string(k) + ".json";
+    const AgentFile x = read_agent_file(snap / "top" / name), y = read_agent_file(b / "top" / name);
+    EXPECT_EQ(x.root, y.root) << name;
+    EXPECT_EQ(x.generation, y.generation) << name;
+    EXPECT_EQ(agent_file_json(x, env_info(x.config.env)), agent_file_json(AgentFile{x.config, y.graph, y.root,
+                                                                                      y.generation, y.code_version},
+                                                                            env_info(x.config.env)))
+        << name;
+  }
+  EXPECT_GT(agents, 0u);
+  EXPECT_EQ(read_file(snap / "champion.json"), read_file(snap / "top" / "agent_1.json"));
+  // The run with the snapshot is the run without it (but for the key in its config).
+  RunConfig unsnapped = longer;
+  unsnapped.saving.snapshot_env_steps.clear();
+  const fs::path c = test::fresh_dir("saving", "snap_none");
+  run_to_end(unsnapped, c, 1);
+  EXPECT_EQ(test::log_without_timing(a / "log.csv"), test::log_without_timing(c / "log.csv"));
+  EXPECT_FALSE(fs::exists(c / "snapshots"));
+  // Stopped after two generations and resumed: the snapshot is written (again) byte for byte.
+  test::expect_resume_identical(longer, a, "saving", 2);
+  // Bad lists are refused with the key named.
+  for (const auto& [text, what] :
+       {std::pair{"max_env_steps = 100\nsnapshot_env_steps = [50, 50]\n", "is out of range"},
+        std::pair{"max_env_steps = 100\nsnapshot_env_steps = [100]\n", "is out of range"},
+        std::pair{"snapshot_env_steps = [10]\n", "max_env_steps is 0"},
+        std::pair{"max_env_steps = 100\nsnapshot_env_steps = [1.5]\n", "has the wrong type"}}) {
+    const std::string msg = test::thrown<ConfigError>([&] { parse_config(std::string("env = \"CartPole-v1\"\n") + text, "s.toml"); });
+    EXPECT_NE(msg.find("snapshot_env_steps"), std::string::npos) << msg;
+    EXPECT_NE(msg.find(what), std::string::npos) << msg;
+  }
+  for (const fs::path& d : {probe, a, b, c}) fs::remove_all(d);
+}
+
 // Shared episodes are exact: the run that plays every agent alone and the run that steps agents
 // together while their actions agree write the same champion, checkpoint and log, but for
 // config_toml (the key itself) and the steps spent, which are fewer overall and never more in a

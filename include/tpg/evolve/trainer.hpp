@@ -93,6 +93,12 @@ class Trainer {
   /// The ranking stored by write_champion as RUN/top/agent_{1..k}.json, and agent_1 again as
   /// champion.json; written with every checkpoint, for the post-training selection (thesis 6.4.2).
   void write_top_agents() const;
+  /// The snapshot step counts (StepSavingConfig::snapshot_env_steps) that a generation which took
+  /// the run's steps from `before` to `after` reaches: those in (before, after].
+  std::vector<std::uint64_t> snapshots_due(std::uint64_t before, std::uint64_t after) const;
+  /// RUN/snapshots/steps_<steps>/: the run's config (config.toml) and log.csv as they are now, and `ranked` as top/ and
+  /// champion.json (nothing of them before the first TPG generation has ranked roots).
+  void write_snapshot(std::uint64_t steps, const std::vector<AgentFile>& ranked) const;
 
   /// Hitchhiker removal over every root's trace on the current generation's first training seed
   /// (run automatically every g_hh generations); returns the number of (team, learner) removals.

@@ -19,7 +19,7 @@ struct ConfigKey {
   /// op names; kRampancy: [freq, r_min, r_max]; kTable: [env_params]; kTasks: [[tasks]] tables;
   /// kTables: an array of parameter tables ([[train_env_params]]).
   enum class Type : std::uint8_t {
-    kEnum, kEnvId, kOps, kInteger, kNumber, kBoolean, kRampancy, kTable, kTasks, kTables
+    kEnum, kEnvId, kOps, kInteger, kNumber, kBoolean, kRampancy, kTable, kTasks, kTables, kIntegers
   };
 
   std::string_view name;

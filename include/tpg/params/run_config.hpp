@@ -144,6 +144,12 @@ struct StepSavingConfig {
   /// run that has found walkers (long episodes) does fewer generations than one whose agents stand.
   /// The steps are the run's own, so where it stops is the same for every thread count. 0 = off.
   std::uint64_t max_env_steps = 0;
+  /// Snapshots (issue 33 item 2: a budget curve from one run): after the first generation whose end
+  /// brings the run's steps to at least S, for each S here (increasing, each below max_env_steps),
+  /// RUN/snapshots/steps_<S>/ gets config.toml, log.csv, champion.json and top/ as they are then. A
+  /// snapshot changes nothing in the run; it is the state a run with max_env_steps = S would end
+  /// in, except where a restart's rule looks at the budget left (RestartConfig). Empty = none.
+  std::vector<std::uint64_t> snapshot_env_steps;
   /// Shared episodes (exact): the agents of a batch that play the same episode are stepped together
   /// while they choose the same actions (bit for bit), so each distinct course of the episode is
   /// simulated once; where an agent's action differs, its course is replayed from the reset and goes

@@ -177,6 +177,12 @@ constexpr auto kTable = std::to_array<ConfigKey>({
             "racing: new agents play r episodes first and stop there if they cannot survive truncation"),
     integer("max_env_steps", kSaving, 0, kMaxSteps, "0 (off) or an integer in [1, 1e15] (environment steps)", "0",
             "a step budget: training stops after the generation that brings log.csv's env_steps to it"),
+    other("snapshot_env_steps", kSaving, Type::kIntegers,
+          "an array of at most 64 increasing integers in [1, max_env_steps) (environment steps; needs "
+          "max_env_steps)",
+          "[]",
+          "snapshots: after the generation that brings env_steps to each, RUN/snapshots/steps_<S>/ gets the "
+          "run folder as it is then (config.toml, log.csv, champion.json, top/), for budget curves from one run"),
     // ---- Shared episodes ----
     boolean("share_episodes", kShared, "false",
             "agents that play the same episode are stepped together while their actions agree; every result "

@@ -65,6 +65,8 @@ const char* type_name(ConfigKey::Type t) {
       return "tasks";
     case ConfigKey::Type::kTables:
       return "tables";
+    case ConfigKey::Type::kIntegers:
+      return "integer list";
   }
   return "?";
 }

@@ -13,6 +13,25 @@ std::vector<EnvSpec> run_envs(const RunConfig& c) {
   return c.curriculum.on() ? c.curriculum.tasks : std::vector<EnvSpec>{c.env};
 }
 
+constexpr std::size_t kMaxSnapshots = 64;
+
+// snapshot_env_steps: an array of integers, read as rampancy is; the order and range against
+// max_env_steps are checked in check_step_saving.
+void read_snapshots(const KeyReader& r, std::vector<std::uint64_t>& out) {
+  const toml::node* n = r.find("snapshot_env_steps");
+  if (!n) return;
+  const std::string_view expect = r.entry("snapshot_env_steps").expect;
+  const toml::array* a = n->as_array();
+  if (!a || (!a->empty() && !a->is_homogeneous(toml::node_type::integer))) r.wrong_type("snapshot_env_steps", *n, expect);
+  if (a->size() > kMaxSnapshots) r.out_of_range("snapshot_env_steps", render(*n), expect);
+  out.clear();
+  for (const toml::node& v : *a) {
+    const std::int64_t s = v.value<std::int64_t>().value_or(0);
+    if (s < 1) r.out_of_range("snapshot_env_steps", render(*n), expect);
+    out.push_back(static_cast<std::uint64_t>(s));
+  }
+}
+
 }  // namespace
 
 void read_step_saving(const KeyReader& r, RunConfig& c) {
@@ -22,6 +41,7 @@ void read_step_saving(const KeyReader& r, RunConfig& c) {
   r.get("no_progress_reward", sv.no_progress_reward);
   r.get("racing_episodes", sv.racing_episodes);
   r.get("max_env_steps", sv.max_env_steps);
+  read_snapshots(r, sv.snapshot_env_steps);
   r.get("share_episodes", sv.share_episodes);
   r.get("restart_steps", c.restart.restart_steps);
   r.get("restart_below", c.restart.restart_below);
@@ -43,6 +63,15 @@ void check_step_saving(const KeyReader& r, const RunConfig& c) {
         r.fail(fmt::format("key 'no_progress_steps' = {} needs an environment that reports progress; \"{}\" does "
                            "not (those that do: BipedalWalker-v3, BipedalWalkerHardcore-v3)",
                            sv.no_progress_steps, e.id));
+  if (!sv.snapshot_env_steps.empty()) {
+    const std::string expect(r.entry("snapshot_env_steps").expect);
+    if (sv.max_env_steps == 0)
+      r.fail("key 'snapshot_env_steps' is set but max_env_steps is 0; expected a step budget (the snapshots are "
+             "points on the way to it)");
+    for (std::size_t i = 0; i < sv.snapshot_env_steps.size(); ++i)
+      if (sv.snapshot_env_steps[i] >= sv.max_env_steps || (i > 0 && sv.snapshot_env_steps[i] <= sv.snapshot_env_steps[i - 1]))
+        r.out_of_range("snapshot_env_steps", render(*r.find("snapshot_env_steps")), expect);
+  }
   if (c.niche.progress_elites != 0) {
     const std::uint32_t kept = p.N - static_cast<std::uint32_t>(std::floor(p.N * p.gap));
     if (c.niche.progress_elites > kept)
@@ -117,6 +146,11 @@ void write_step_saving(TomlWriter& w, const RunConfig& c) {
     if (sv.no_progress_reward != 0) w.line("no_progress_reward", w.d(sv.no_progress_reward));
     w.line("racing_episodes", w.u(sv.racing_episodes));
     if (sv.max_env_steps != 0) w.line("max_env_steps", w.u(sv.max_env_steps));
+    if (!sv.snapshot_env_steps.empty()) {
+      std::string list;
+      for (const std::uint64_t s : sv.snapshot_env_steps) list += (list.empty() ? "" : ", ") + w.u(s);
+      w.line("snapshot_env_steps", "[" + list + "]");
+    }
   }
   if (c.saving.share_episodes) {
     w.heading("Shared episodes (exact: every result as if each agent played alone; fewer env steps)");
