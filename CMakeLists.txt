@@ -43,6 +43,8 @@ find_package(box2d REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(GIFLIB REQUIRED IMPORTED_TARGET libgif)
+# `tpg report` (apps/report.cpp) lays out the champion's graph with Graphviz's library.
+pkg_check_modules(GVC REQUIRED IMPORTED_TARGET libgvc)
 
 # Code version recorded in champion and checkpoint files.
 execute_process(COMMAND git describe --always --dirty --tags
@@ -83,7 +85,8 @@ else()
 endif()
 
 add_executable(tpg apps/main.cpp apps/cli_common.cpp apps/train.cpp apps/eval.cpp apps/play.cpp apps/inspect.cpp apps/export.cpp
-               apps/analyze.cpp apps/generalize.cpp apps/bipedal_fidelity.cpp apps/keys.cpp)
+               apps/analyze.cpp apps/generalize.cpp apps/report.cpp apps/report_html.cpp apps/bipedal_fidelity.cpp
+               apps/keys.cpp)
 # Distributed evaluation (issue 18; docs/distributed.md): Debian's OpenMPI when found, else a stub
 # that says how to get it. Only the tpg command links it, so the library and the Python module do
 # not depend on MPI.
@@ -97,7 +100,7 @@ else()
   add_library(tpg_mpi STATIC src/eval/mpi/mpi_stub.cpp)
   target_link_libraries(tpg_mpi PUBLIC tpg_lib)
 endif()
-target_link_libraries(tpg PRIVATE tpg_lib tpg_mpi CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(tpg PRIVATE tpg_lib tpg_mpi CLI11::CLI11 nlohmann_json::nlohmann_json PkgConfig::GVC)
 # Precompiled third-party headers (CLI11 alone is most of each apps/ file's compile time; the unit
 # tests' gtest likewise, tests/CMakeLists.txt): they keep the README's test command, two full builds
 # on 2 cores, within its time.

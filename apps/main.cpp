@@ -19,6 +19,7 @@
 #include "inspect.hpp"
 #include "keys.hpp"
 #include "play.hpp"
+#include "report.hpp"
 #include "tpg/version.hpp"
 #include "train.hpp"
 
@@ -42,6 +43,8 @@ int main(int argc, char** argv) {
   auto* analyze = tpg_app::add_analyze_subcommand(app, analyze_args);
   tpg_app::GeneralizeArgs generalize_args;
   auto* generalize = tpg_app::add_generalize_subcommand(app, generalize_args);
+  tpg_app::ReportArgs report_args;
+  auto* report = tpg_app::add_report_subcommand(app, report_args);
   tpg_app::BipedalFidelityArgs fidelity_args;
   const auto [bipedal_replay, bipedal_champions] = tpg_app::add_bipedal_fidelity_subcommands(app, fidelity_args);
   tpg_app::KeysArgs keys_args;
@@ -75,6 +78,7 @@ int main(int argc, char** argv) {
     if (*exporter) return tpg_app::cmd_export(export_args);
     if (*analyze) return tpg_app::cmd_analyze(analyze_args);
     if (*generalize) return tpg_app::cmd_generalize(generalize_args);
+    if (*report) return tpg_app::cmd_report(report_args);
     if (*bipedal_replay) return tpg_app::cmd_bipedal_replay(fidelity_args);
     if (*bipedal_champions) return tpg_app::cmd_bipedal_champions(fidelity_args);
     if (*keys) return tpg_app::cmd_keys(keys_args);

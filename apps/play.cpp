@@ -189,7 +189,7 @@ class BipedalFrames {
 // `make_frames(episode_seed)` gives the hook of one episode (operator()(const E&), finish()).
 template <class E, class MakeFrames>
 int render_champion(E env, const tpg::AgentFile& f, std::uint32_t episodes, std::uint64_t seed, bool json,
-                    MakeFrames&& make_frames) {
+                    MakeFrames&& make_frames, bool quiet = false) {
   const tpg::Policy p = tpg::agent_policy(f.graph, f.root, f.config);
   tpg::ExecutionContext ctx;
   std::vector<double> obs(env.info().observation.dim);
@@ -209,7 +209,7 @@ int render_champion(E env, const tpg::AgentFile& f, std::uint32_t episodes, std:
     lengths.push_back(r.length);
     if constexpr (requires { frames.gait(); }) gaits.push_back(frames.gait());
   }
-  print_summary(returns, lengths, json, gaits);
+  if (!quiet) print_summary(returns, lengths, json, gaits);
   return 0;
 }
 
@@ -221,13 +221,13 @@ std::string episode_dir(const std::string& dir, std::uint32_t episodes, std::uin
 
 template <class Walker>
 int render_champion_on(const tpg::AgentFile& f, std::uint32_t episodes, std::uint64_t seed, bool json,
-                       const std::string& dir) {
+                       const std::string& dir, bool quiet = false) {
   const tpg::EnvSpec& spec = f.config.env;
   auto frames = [&](std::uint64_t episode_seed) { return BipedalFrames(episode_dir(dir, episodes, episode_seed)); };
   if (spec.periodic_inputs != tpg::PeriodicInputs::kNone)
     return render_champion(tpg::WithPeriodicInputs<Walker>(spec.periodic_inputs, spec.params), f, episodes, seed, json,
-                           frames);
-  return render_champion(Walker(spec.params), f, episodes, seed, json, frames);
+                           frames, quiet);
+  return render_champion(Walker(spec.params), f, episodes, seed, json, frames, quiet);
 }
 
 bool is_vizdoom(const std::string& env_id) { return env_id.rfind("Vizdoom", 0) == 0 && tpg::is_env_id(env_id); }
@@ -348,14 +348,14 @@ int play_vizdoom(const tpg::EnvSpec& spec, const std::string& policy, std::uint3
 
 // A champion trained on a ViZDoom scenario, rendered as render_champion does for the walker.
 int render_vizdoom_champion(const tpg::AgentFile& f, std::uint32_t episodes, std::uint64_t seed, bool json,
-                            const std::string& dir) {
+                            const std::string& dir, bool quiet = false) {
   if (f.config.env.periodic_inputs != tpg::PeriodicInputs::kNone)
     throw std::invalid_argument("--render of a ViZDoom champion with periodic inputs is not supported");
   tpg::VizdoomEnv env(vizdoom_scenario(f.config.env.id), f.config.env.params);
   const std::uint32_t frame_skip = env.frame_skip();
   return render_champion(std::move(env), f, episodes, seed, json, [&](std::uint64_t episode_seed) {
     return VizdoomFrames(dir, episodes, episode_seed, frame_skip);
-  });
+  }, quiet);
 }
 
 // Uniform random actions from the stream (seed, kEnvAction) of each episode's seed.
@@ -414,6 +414,19 @@ CLI::App* add_play_subcommand(CLI::App& app, PlayArgs& a) {
                    "(DIR/episode_<seed>/ for several episodes)")
       ->check(output_path());
   return play;
+}
+
+bool render_agent_episode(const tpg::AgentFile& f, std::uint64_t seed, const std::string& dir) {
+  const std::string& id = f.config.env.id;
+  if (is_vizdoom(id)) {
+    if (f.config.env.periodic_inputs != tpg::PeriodicInputs::kNone) return false;
+    render_vizdoom_champion(f, 1, seed, false, dir, true);
+    return true;
+  }
+  if (id == tpg::BipedalWalker::kId) return render_champion_on<tpg::BipedalWalker>(f, 1, seed, false, dir, true), true;
+  if (id == tpg::BipedalWalkerHardcore::kId)
+    return render_champion_on<tpg::BipedalWalkerHardcore>(f, 1, seed, false, dir, true), true;
+  return false;
 }
 
 int cmd_play(const PlayArgs& args) {

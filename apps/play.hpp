@@ -6,6 +6,9 @@
 #include <string>
 #include <vector>
 
+namespace tpg {
+struct AgentFile;
+}
 namespace CLI {
 class App;
 }
@@ -26,5 +29,9 @@ struct PlayArgs {
 CLI::App* add_play_subcommand(CLI::App& app, PlayArgs& args);
 /// Runs it: the summary of the episodes' returns (frames written into --render's folder).
 int cmd_play(const PlayArgs& args);
+/// One episode of the agent on `seed` rendered into `dir` as `tpg play --render` renders it (frame
+/// PNGs, strip.png or sheet.png, episode.gif), printing no summary; false (and nothing written) when
+/// its environment has no renderer (only BipedalWalker and ViZDoom have one).
+bool render_agent_episode(const tpg::AgentFile& f, std::uint64_t seed, const std::string& dir);
 
 }  // namespace tpg_app

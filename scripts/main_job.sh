@@ -2,7 +2,8 @@
 # The main job: install, build, train TPGr on BipedalWalker-v3 (configs/bipedal/main_tpgr.toml: 15 M
 # environment steps, about 4.5 minutes on 2 cores), select the champion among the run's top 5 agents
 # on 100 held-out episodes (seeds 1000..1099; thesis 6.4.2), score it on 100 other held-out seeds
-# (0..99), render one of its episodes (frames, strip.png, episode.gif) and draw its graph.
+# (0..99), render one of its episodes (frames, strip.png, episode.gif), draw its graph and write
+# the run's report (report.html).
 #   scripts/main_job.sh [OUT] [SEED]     (default runs/main, the config's seed 1)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -32,4 +33,6 @@ stage "rendering its episode on seed 0 and drawing its graph"
 build/tpg play BipedalWalker-v3 --policy "$out/selected.json" --episodes 1 --seed 0 --render "$out/render"
 build/tpg inspect "$out/selected.json" --dot "$out/champion.dot"
 dot -Tpng "$out/champion.dot" -o "$out/champion.png"
-echo "champion: $out/selected.json (training champion: $out/champion.json); render: $out/render/ (strip.png, episode.gif); graph: $out/champion.png"
+stage "writing the run's report (one HTML file: curves, selection and test, graph, episode)"
+build/tpg report "$out"
+echo "champion: $out/selected.json (training champion: $out/champion.json); render: $out/render/ (strip.png, episode.gif); graph: $out/champion.png; report: $out/report.html"

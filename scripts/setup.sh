@@ -3,13 +3,14 @@
 #   scripts/setup.sh          what the tpg command and the Python module need to build and run (the
 #                             main job: scripts/main_job.sh)
 #   scripts/setup.sh --test   that and the test chain: GoogleTest, Google Benchmark, clang and its
-#                             sanitizer runtime, valgrind, OpenMPI, scipy and matplotlib (the reports)
+#                             sanitizer runtime, valgrind, OpenMPI, scipy and matplotlib (the reports),
+#                             Chromium (the report test opens the HTML headless)
 set -euo pipefail
 packages=(
   build-essential cmake ninja-build git pkg-config
   libtbb-dev libfmt-dev nlohmann-json3-dev libtomlplusplus-dev libcli11-dev
   libbox2d-dev libcairo2-dev libgif-dev
-  python3-dev pybind11-dev python3-numpy graphviz
+  python3-dev pybind11-dev python3-numpy graphviz libgraphviz-dev
   freedoom
 )
 case "${1:-}" in
@@ -20,6 +21,7 @@ case "${1:-}" in
       python3-matplotlib python3-scipy valgrind
       clang libclang-rt-14-dev
       libopenmpi-dev openmpi-bin
+      chromium
     );;
   *) echo "scripts/setup.sh: unknown argument '$1'; expected nothing or --test" >&2; exit 2;;
 esac
