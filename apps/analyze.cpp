@@ -45,11 +45,9 @@ int cmd_analyze(const AnalyzeArgs& args) {
       warn_fewer_than_top("analyze", f, args.options.top, "selecting among champion.json alone");
       fmt::print(stderr, "analyzing {} ({}, {} generations, {} candidates) ...\n", f.dir.string(),
                  tpg::to_string(f.type), f.generations(), f.top.size());
-      runs.push_back(tpg::analyze_run(f, names[i], args.options, *backend));
+      runs.push_back(tpg::analyze_run(f, names[i], args.options, *backend,
+                                      [](const std::string& line) { fmt::print(stderr, "  {}\n", line); }));
       const tpg::RunAnalysis& a = runs.back();
-      for (const tpg::CandidateScore& c : a.candidates)
-        fmt::print(stderr, "  rank {}: select mean {:9.3f} median {:9.3f} sd {:8.3f}{}\n", c.rank, c.summary.mean,
-                   c.summary.median, c.summary.std, c.rank == a.champion().rank ? "  <- selected" : "");
       fmt::print(stderr, "  test seeds {}..{}: mean {:9.3f} median {:9.3f} sd {:8.3f}\n", args.options.test_seed,
                  args.options.test_seed + args.options.episodes - 1, a.test.mean, a.test.median, a.test.std);
       fs::create_directories(out / a.name);

@@ -133,7 +133,10 @@ void validate(const AnalysisOptions& o) {
 }
 
 RunAnalysis analyze_run(const RunFolder& run, const std::string& name, const AnalysisOptions& o,
-                        EvaluationBackend& backend) {
+                        EvaluationBackend& backend, const std::function<void(const std::string&)>& progress) {
+  const auto say = [&](const std::string& line) {
+    if (progress) progress(line);
+  };
   validate(o);
   // The chapter 6 protocol plays one environment; a curriculum run's agents are judged on every task
   // (the chapter 5 protocol, thesis 5.5.2), which this analysis does not do: refuse rather than score
@@ -159,6 +162,9 @@ RunAnalysis analyze_run(const RunFolder& run, const std::string& name, const Ana
 
   // Thesis 6.4.2: every top agent plays the same 100 held-out episodes; the best mean is selected.
   std::vector<AgentFile> agents;
+  const std::size_t candidates = std::min<std::size_t>(run.top.size(), o.top);
+  say(fmt::format("selection: {} candidates, {} episodes each (seeds {}..{})", candidates, o.episodes, sel.first,
+                  sel.end() - 1));
   for (std::size_t k = 0; k < run.top.size() && k < o.top; ++k) {
     agents.push_back(read_agent_file(run.top[k]));
     const AgentFile& f = agents.back();
@@ -172,10 +178,14 @@ RunAnalysis analyze_run(const RunFolder& run, const std::string& name, const Ana
     c.training_fitness = root.fitness ? *root.fitness : std::numeric_limits<double>::quiet_NaN();
     c.returns = evaluate_returns(f, sel, backend);
     c.summary = summarize(c.returns);
+    say(fmt::format("  rank {} of {}: select mean {:9.3f} median {:9.3f} sd {:8.3f}", c.rank, candidates, c.summary.mean,
+                    c.summary.median, c.summary.std));
     a.candidates.push_back(std::move(c));
   }
   a.selected = select_best(a.candidates);
   const AgentFile& champ = agents[a.selected];
+  say(fmt::format("selected rank {}; test: {} episodes (seeds {}..{}), traced", a.champion().rank, o.episodes,
+                  test.first, test.end() - 1));
 
   // The selected champion again on disjoint seeds, traced: its unbiased score and what it used.
   TracedEvaluation t = evaluate_traced(champ, test, o.threads);

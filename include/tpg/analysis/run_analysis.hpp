@@ -61,9 +61,11 @@ struct RunAnalysis {
   const CandidateScore& champion() const { return candidates[selected]; }
 };
 
-/// Runs the whole protocol on one run folder. `backend` plays the selection episodes.
+/// Runs the whole protocol on one run folder. `backend` plays the selection episodes. `progress`, if
+/// given, gets a line for a person as each stage starts and ends (each candidate's selection score,
+/// the test), so that a long analysis shows where it is.
 RunAnalysis analyze_run(const RunFolder& run, const std::string& name, const AnalysisOptions& options,
-                        EvaluationBackend& backend);
+                        EvaluationBackend& backend, const std::function<void(const std::string&)>& progress = {});
 
 /// Output names for run folders: their folder names, prefixed by the parent's name where two clash.
 /// Throws std::invalid_argument when names still clash (the same folder given twice).
