@@ -67,6 +67,7 @@ struct Range {
 
 // The frame, ticks, grid and labels of a chart with pixel mapping px(x), py(y).
 struct Frame {
+  Frame(int w, int h) : width(w), height(h) {}
   int width, height, left = 64, right = 16, top = 28, bottom = 44;
   Range x, y;
   double px(double v) const { return left + (v - x.lo) / (x.hi - x.lo) * (width - left - right); }
@@ -142,7 +143,7 @@ std::string data_uri(std::string_view mime, std::span<const std::uint8_t> bytes)
 }
 
 std::string svg_chart(const Chart& c) {
-  Frame f{c.width, c.height};
+  Frame f(c.width, c.height);
   for (const Series& s : c.series)
     for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i)
       if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) {
@@ -209,7 +210,7 @@ std::string svg_chart(const Chart& c) {
 
 std::string svg_strips(const std::string& title, const std::string& y_label, const std::vector<Strip>& strips,
                        int width, int height) {
-  Frame f{width, height};
+  Frame f(width, height);
   f.bottom = 64;
   f.right = 48;  // the last group's label is turned and reaches right
   for (const Strip& s : strips)

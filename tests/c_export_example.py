@@ -36,7 +36,7 @@ class CExportExample(unittest.TestCase):
             for seed in range(5):
                 theta, thetadot = np.random.Generator(np.random.PCG64(seed)).uniform(low=[-np.pi, -1.0],
                                                                                    high=[np.pi, 1.0])
-                out = subprocess.run([os.path.join(tmp, "pendulum"), repr(float(theta)), repr(float(thetadot))],
+                out = subprocess.run([os.path.join(tmp, "runs", "pendulum", "pendulum"), repr(float(theta)), repr(float(thetadot))],
                                      capture_output=True, text=True, check=True).stdout
                 got = float(out.split()[1])
                 want = json.loads(subprocess.run([os.path.join(BUILD, "tpg"), "eval", champion, "--seed", str(seed),
