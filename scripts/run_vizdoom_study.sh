@@ -8,6 +8,8 @@
 #   scripts/run_vizdoom_study.sh build/tpg 2 "tpgd tpgr" 1 2 3 4 5                       # the study
 #   scripts/run_vizdoom_study.sh build/tpg 2 "tpgr_quick_memory_off tpgr_quick_memory_episode" 1 2 3  # ablation
 # A kind is a config name under configs/vizdoom/ without .toml; "_quick" is appended when missing.
+# RUNS=DIR puts the runs under DIR instead of results/vizdoom/runs (the fixed protocol's runs:
+#   RUNS=results/vizdoom/fair scripts/run_vizdoom_study.sh build/tpg 2 "tpgd_fair tpgr_fair" 1 2 3 4 5).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tpg=${1:-build/tpg}
@@ -15,13 +17,14 @@ threads=${2:-$(nproc)}
 kinds=(${3:-tpgd tpgr})
 shift 3 || true
 seeds=("$@")
+runs=${RUNS:-results/vizdoom/runs}
 [ ${#seeds[@]} -gt 0 ] || seeds=(1 2 3 4 5)
 source scripts/lib/run_loop.sh
 for seed in "${seeds[@]}"; do
   for kind in "${kinds[@]}"; do
     cfg=$kind; [[ $cfg == *_quick* ]] || cfg=${kind}_quick
     name=${kind%_quick}; name=${name/_quick_/_}
-    train_run "$tpg" "$threads" "configs/vizdoom/${cfg}.toml" "results/vizdoom/runs/${name}_seed${seed}" "$seed" \
+    train_run "$tpg" "$threads" "configs/vizdoom/${cfg}.toml" "${runs}/${name}_seed${seed}" "$seed" \
       scripts/vizdoom_agents.sh pack
   done
 done

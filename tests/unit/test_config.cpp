@@ -621,6 +621,29 @@ TEST(Config, VizdoomStudyConfigsFollowTable51) {
 // The quick protocol (issue 15): the thesis configs with N 40, G 100, e 3 and nothing else changed;
 // every task drawn at least 4 times (G / tau windows, T per cycle). The memory ablation's arms are the
 // quick TPGr config with only the memory changed.
+// The fixed protocol's quick configs (issue 35): Table 5.1's configs as they are (TPGd over every
+// combination of buttons, the default simulator) at the quick scale, with eq. 4.2 named: "minmax" in
+// <kind>_fair_quick.toml, "ratio" (the thesis text) in <kind>_fair_ratio_quick.toml.
+TEST(Config, VizdoomFairQuickConfigsAreTable51AtTheQuickScale) {
+  const std::filesystem::path dir = std::filesystem::path(TPG_CONFIGS_DIR) / "vizdoom";
+  for (const char* kind : {"tpgd", "tpgr"})
+    for (const auto& [file, norm] : {std::pair{"_fair_quick.toml", tpg::CurriculumNorm::kMinMax},
+                                     std::pair{"_fair_ratio_quick.toml", tpg::CurriculumNorm::kRatio}}) {
+      SCOPED_TRACE(std::string(kind) + file);
+      RunConfig thesis = tpg::load_config(dir / (std::string(kind) + "_thesis.toml"));
+      const RunConfig quick = tpg::load_config(dir / (std::string(kind) + file));
+      EXPECT_EQ(quick.evo.N, 40u);
+      EXPECT_EQ(quick.evo.G, 100u);
+      EXPECT_EQ(quick.evo.e, 3u);
+      EXPECT_EQ(quick.curriculum.norm, norm);
+      thesis.evo.N = quick.evo.N;
+      thesis.evo.G = quick.evo.G;
+      thesis.evo.e = quick.evo.e;
+      thesis.curriculum.norm = norm;
+      EXPECT_EQ(tpg::to_toml(thesis), tpg::to_toml(quick));
+    }
+}
+
 TEST(Config, VizdoomQuickConfigsDifferFromTable51OnlyInScale) {
   const std::filesystem::path dir = std::filesystem::path(TPG_CONFIGS_DIR) / "vizdoom";
   for (const char* kind : {"tpgd", "tpgr"}) {

@@ -348,12 +348,13 @@ TEST(StepSaving, SnapshotsAreTheShorterBudgetsRunFolders) {
   // Stopped after two generations and resumed: the snapshot is written (again) byte for byte.
   test::expect_resume_identical(longer, a, "saving", 2);
   // Bad lists are refused with the key named.
-  for (const auto& [text, what] :
+  for (const auto& [bad, what] :
        {std::pair{"max_env_steps = 100\nsnapshot_env_steps = [50, 50]\n", "is out of range"},
         std::pair{"max_env_steps = 100\nsnapshot_env_steps = [100]\n", "is out of range"},
         std::pair{"snapshot_env_steps = [10]\n", "max_env_steps is 0"},
         std::pair{"max_env_steps = 100\nsnapshot_env_steps = [1.5]\n", "has the wrong type"}}) {
-    const std::string msg = test::thrown<ConfigError>([&] { parse_config(std::string("env = \"CartPole-v1\"\n") + text, "s.toml"); });
+    const std::string text = std::string("env = \"CartPole-v1\"\n") + bad;  // a lambda cannot capture a binding (clang 14)
+    const std::string msg = test::thrown<ConfigError>([&] { parse_config(text, "s.toml"); });
     EXPECT_NE(msg.find("snapshot_env_steps"), std::string::npos) << msg;
     EXPECT_NE(msg.find(what), std::string::npos) << msg;
   }
