@@ -19,7 +19,13 @@ if(TPG_PCH)
   target_precompile_headers(tpg_unit_tests PRIVATE <gtest/gtest.h> <fmt/format.h> <nlohmann/json.hpp> <filesystem>
                             <map> <string> <vector>)
 endif()
-gtest_discover_tests(tpg_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+if(TPG_SANITIZE)
+  # Third-party caches LeakSanitizer would report (tests/lsan.supp says which and why).
+  gtest_discover_tests(tpg_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+else()
+  gtest_discover_tests(tpg_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endif()
 
 # Learning tests: fixed-seed trainings of a minute or less each; left out of the sanitizer build.
 file(GLOB TPG_LEARNING_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/learning/*.cpp)
