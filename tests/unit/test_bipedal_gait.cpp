@@ -194,3 +194,59 @@ TEST(BipedalGait, ShinFlatPenaltyChargesFlatShinsOnly) {
   }
   EXPECT_THROW(tpg::BipedalWalker({{"shin_flat_penalty", -1.0}}), std::invalid_argument);
 }
+
+// shin_flat_end_steps (training shaping, not the original's): the episode ends, terminated with the
+// step's own reward, at the first step where a lower leg has lain flat for k steps in a row, counted
+// independently here from the plain walker's body angles; until then everything is the same.
+TEST(BipedalGait, ShinFlatEndStepsEndsTheEpisodeOnAFlatRun) {
+  constexpr std::uint32_t k = 25;
+  tpg::AgentFile f = tpg::read_agent_file(kAgents + "main_seed1.json");
+  f.config.env.params["physics"] = tpg::kBipedalPhysics23;
+  const tpg::Policy p = tpg::agent_policy(f.graph, f.root, f.config);
+  tpg::EvalJob job;
+  job.env = f.config.env;
+  job.seed = 0;
+  job.max_steps = 600;
+  job.record_actions = true;
+  const tpg::EvalResult r = tpg::make_runner(f.config.env)->run(p, job);
+  tpg::BipedalWalker a({{"physics", tpg::kBipedalPhysics23}});
+  tpg::BipedalWalker b({{"physics", tpg::kBipedalPhysics23}, {"shin_flat_end_steps", double{k}}});
+  std::vector<double> oa(24), ob(24);
+  a.reset(0, oa);
+  b.reset(0, ob);
+  std::array<std::uint32_t, 2> run{};
+  std::int64_t ended = -1;
+  for (std::size_t t = 0; t + 1 < r.length; ++t) {
+    tpg::Action act;
+    act.continuous = std::span<const double>(r.actions.data() + 4 * t, 4);
+    const tpg::StepResult sa = a.step(act, oa), sb = b.step(act, ob);
+    ASSERT_EQ(oa, ob) << "step " << t;
+    EXPECT_EQ(sa.reward, sb.reward) << "step " << t;
+    bool flat_run = false;
+    for (std::size_t side = 0; side < 2; ++side) {
+      run[side] = tpg::bipedal_lies_flat(a.body_state(2 + 2 * side).angle) ? run[side] + 1 : 0;
+      flat_run = flat_run || run[side] >= k;
+    }
+    EXPECT_EQ(sb.terminated, sa.terminated || flat_run) << "step " << t;
+    if (flat_run) {
+      ended = static_cast<std::int64_t>(t);
+      break;
+    }
+    if (sa.terminated) break;
+  }
+  EXPECT_GT(ended, 0) << "main_seed1 lies on a flat shin for 25 steps in a row within 600 steps";
+  // Reset clears the count: the same episode again ends at the same step.
+  b.reset(0, ob);
+  std::int64_t again = -1;
+  for (std::size_t t = 0; t + 1 < r.length; ++t) {
+    tpg::Action act;
+    act.continuous = std::span<const double>(r.actions.data() + 4 * t, 4);
+    if (b.step(act, ob).terminated) {
+      again = static_cast<std::int64_t>(t);
+      break;
+    }
+  }
+  EXPECT_EQ(again, ended);
+  EXPECT_THROW(tpg::BipedalWalker({{"shin_flat_end_steps", 2.5}}), std::invalid_argument);
+  EXPECT_THROW(tpg::BipedalWalker({{"shin_flat_end_steps", -1.0}}), std::invalid_argument);
+}

@@ -103,6 +103,10 @@ struct BipedalWalkerBase::Impl {
   double force_x = 0.0;
   bool has_prev_shaping = false;
   double prev_shaping = 0.0;
+  // shin_flat_end_steps (training shaping, not the original's; 0 = off): the steps each lower leg has
+  // lain flat in a row.
+  std::uint32_t flat_end_steps = 0;
+  std::array<std::uint32_t, 2> flat_run{};
 
   b2Body* body(std::size_t i) const { return i == 0 ? hull : legs.at(i - 1); }
 
@@ -407,7 +411,7 @@ struct BipedalWalkerBase::Impl {
 BipedalWalkerBase::BipedalWalkerBase(const char* id, bool hardcore, std::uint32_t max_episode_steps,
                                      const std::map<std::string, double>& params)
     : hardcore_(hardcore) {
-  classic_detail::check_params(id, params, {"physics", "shin_flat_penalty"});
+  classic_detail::check_params(id, params, {"physics", "shin_flat_penalty", "shin_flat_end_steps"});
   if (const auto it = params.find("shin_flat_penalty"); it != params.end()) {
     if (!(it->second >= 0.0 && std::isfinite(it->second)))
       throw std::invalid_argument(std::string(id) + ": parameter 'shin_flat_penalty' is a finite number >= 0, not " +
@@ -427,6 +431,14 @@ BipedalWalkerBase::BipedalWalkerBase(const char* id, bool hardcore, std::uint32_
                                   std::to_string(it->second));
   }
   impl_ = std::make_unique<Impl>(physics_);
+  // shin_flat_end_steps (an integer >= 0, default 0; not the original's, for training variants only,
+  // docs/semantics.md "Training variants"): see step().
+  if (const auto it = params.find("shin_flat_end_steps"); it != params.end()) {
+    if (!(it->second >= 0.0 && it->second <= 1e6 && it->second == std::floor(it->second)))
+      throw std::invalid_argument(std::string(id) + ": parameter 'shin_flat_end_steps' is an integer in [0, 1000000], not " +
+                                  std::to_string(it->second));
+    impl_->flat_end_steps = static_cast<std::uint32_t>(it->second);
+  }
   info_.id = id;
   // Section 6, spaces (float32 bounds).
   const double pi = to_f32(kPi);
@@ -462,6 +474,7 @@ void BipedalWalkerBase::reset(std::uint64_t seed, std::span<double> obs) {
   m.world->SetContactListener(&m.contacts);
   m.has_prev_shaping = false;
   m.prev_shaping = 0.0;
+  m.flat_run = {};
   m.generate_terrain(hardcore_);
   m.consume_cloud_draws();
   m.create_walker();
@@ -483,6 +496,17 @@ StepResult BipedalWalkerBase::step(const Action& a, std::span<double> obs) {
   if (shin_flat_penalty_ > 0.0 && !fallen())
     for (const std::size_t k : {std::size_t{1}, std::size_t{3}})
       if (bipedal_lies_flat(m.legs[k]->GetAngle())) r.reward -= shin_flat_penalty_;
+  // Training shaping, not the original's (shin_flat_end_steps): the episode ends (terminated, with
+  // this step's reward and no fall's -100) once a lower leg has lain flat for that many steps in a row.
+  if (m.flat_end_steps > 0) {
+    bool end = false;
+    for (std::size_t side = 0; side < 2; ++side) {
+      std::uint32_t& run = m.flat_run[side];
+      run = bipedal_lies_flat(m.legs[2 * side + 1]->GetAngle()) ? run + 1 : 0;
+      end = end || run >= m.flat_end_steps;
+    }
+    if (end) r.terminated = true;
+  }
   r.truncated = ++elapsed_ >= info_.max_episode_steps;
   return r;
 }
