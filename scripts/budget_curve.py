@@ -91,7 +91,12 @@ def main():
         ax.plot(budgets, med, color="black", linewidth=2.5, label="median")
     ax.axhline(268.4, color="grey", linestyle="--", linewidth=1)
     ax.text(ax.get_xlim()[0], 270, " thesis TPGr+SBBr mean, 268.4", color="grey", fontsize=8, va="bottom")
-    ax.set_xlabel("training budget (million environment steps)")
+    ax.set_xscale("log")
+    if budgets:
+        ax.set_xticks(budgets)
+        ax.set_xticklabels([str(b) for b in budgets])
+        ax.minorticks_off()
+    ax.set_xlabel("training budget (million environment steps, log scale)")
     ax.set_ylabel("selected champion's test mean (seeds 0..99)")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
