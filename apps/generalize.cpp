@@ -44,6 +44,17 @@ CLI::App* add_generalize_subcommand(CLI::App& app, GeneralizeArgs& a) {
   return sub;
 }
 
+// Runs assessed together must play the same tasks. ViZDoom's atomic_actions is left out of the
+// comparison: it says how a TPGd agent's atomic action maps to buttons (docs/vizdoom.md), not what
+// the task is, and TPGr agents, whose action programs press the buttons, have none; so TPGd over
+// every combination of buttons and TPGr are compared as the fixed protocol of issue 35 asks. Each
+// run's agents still play under their own run's parameters.
+static bool same_tasks(std::vector<tpg::EnvSpec> a, std::vector<tpg::EnvSpec> b) {
+  for (auto* tasks : {&a, &b})
+    for (tpg::EnvSpec& t : *tasks) t.params.erase("atomic_actions");
+  return a == b;
+}
+
 int cmd_generalize(const GeneralizeArgs& args) {
   // Under MPI only rank 0 reads the runs; the other ranks go straight to playing units.
   return with_backend(args.backend, args.options.threads, [&](std::unique_ptr<tpg::EvaluationBackend> backend) {
@@ -74,7 +85,7 @@ int cmd_generalize(const GeneralizeArgs& args) {
             fmt::format("{}: a single-task run (env '{}'); `tpg generalize` needs curriculum runs "
                         "([[tasks]]); use `tpg analyze` for a single-task run",
                         d.string(), f.config.env.id));
-      if (f.config.curriculum.tasks != folders.front().config.curriculum.tasks)
+      if (!same_tasks(f.config.curriculum.tasks, folders.front().config.curriculum.tasks))
         throw tpg::FileError(
             fmt::format("{}: its tasks differ from those of {}; runs assessed together must share "
                         "their curriculum",

@@ -242,6 +242,32 @@ TEST(Cli, GeneralizeHeldOutMemoryColdOrTrained) {
 // task on the ranking seeds; ranking.csv holds the population with each task's mean, its eq. 4.2 F
 // (recomputed here from the means) and their sum, best first; the candidates generalized are the
 // first --top of it, each scoring what `tpg eval` gives the same agent.
+// TPGd acting over every combination of buttons (atomic_actions, which only decodes its atomic
+// actions) is assessed beside TPGr on the same tasks (issue 35's fixed protocol); tasks that differ
+// otherwise (a timeout) are still refused.
+TEST(Cli, GeneralizeComparesTpgdCombinationsWithTpgr) {
+  const fs::path dir = tpg::test::empty_dir("cli", "generalize_atomic");
+  const std::string base = "N = 6\nG = 2\ne = 1\ntau = 1\nframes = 12\nseed = 2\nprog_maxInit = 8\nactProg_maxInit = 8\n";
+  const auto tasks = [](const std::string& extra, int timeout) {
+    return "[[tasks]]\nenv = \"VizdoomBasic-v0\"\nenv_params = { timeout = " + std::to_string(timeout) + extra +
+           " }\n[[tasks]]\nenv = \"VizdoomDefendCenter-v0\"\nenv_params = { timeout = 300" + extra + " }\n";
+  };
+  write_text(dir / "d.toml", base + "action = \"discrete\"\n" + tasks(", atomic_actions = \"combinations\"", 300));
+  write_text(dir / "r.toml", base + "action = \"program\"\nactProg_regs = 7\n" + tasks("", 300));
+  write_text(dir / "t.toml", base + "action = \"program\"\nactProg_regs = 7\n" + tasks("", 200));
+  for (const char* k : {"d", "r", "t"})
+    ASSERT_EQ(run_tpg("train " + (dir / (std::string(k) + ".toml")).string() + " --out " + (dir / k).string()).status, 0)
+        << k;
+  CliOutput o = run_tpg("generalize " + (dir / "d").string() + " " + (dir / "r").string() + " --out " +
+                        (dir / "gen").string() + " --episodes 1 --top 2");
+  EXPECT_EQ(o.status, 0) << o.text;
+  o = run_tpg("generalize " + (dir / "r").string() + " " + (dir / "t").string() + " --out " + (dir / "gen2").string() +
+              " --episodes 1 --top 2");
+  EXPECT_NE(o.status, 0);
+  EXPECT_NE(o.text.find("its tasks differ from those of"), std::string::npos) << o.text;
+  fs::remove_all(dir);
+}
+
 TEST(Cli, GeneralizeCandidatesRankedOnEveryTask) {
   const fs::path dir = tpg::test::empty_dir("cli", "generalize_every_task");
   write_text(dir / "c.toml",
