@@ -659,6 +659,11 @@ TEST(Config, VizdoomQuickConfigsDifferFromTable51OnlyInScale) {
     thesis.evo.N = quick.evo.N;
     thesis.evo.G = quick.evo.G;
     thesis.evo.e = quick.evo.e;
+    // The thesis-scale configs take eq. 4.2 as min-max (measured, issue 35); the committed quick runs
+    // used the ratio, the thesis text.
+    EXPECT_EQ(thesis.curriculum.norm, tpg::CurriculumNorm::kMinMax);
+    EXPECT_EQ(quick.curriculum.norm, tpg::CurriculumNorm::kRatio);
+    thesis.curriculum.norm = quick.curriculum.norm;
     // The quick configs also pin sim = "1", the simulator their committed runs were made under
     // (docs/vizdoom.md, "Versions"); the thesis-scale ones take the default.
     ASSERT_EQ(thesis.curriculum.tasks.size(), quick.curriculum.tasks.size());
