@@ -10,7 +10,7 @@ cd "$(dirname "$0")/.."
 stage() { echo; echo "== main job: $* ($(date +%H:%M:%S))"; }
 stage "installing the Debian packages it needs (scripts/setup.sh)"
 scripts/setup.sh
-stage "building the tpg command and the Python module (scripts/build.sh main; about 5 minutes on 2 cores the first time)"
+stage "building the tpg command and the Python module (scripts/build.sh main; about 3 minutes on 2 cores the first time)"
 scripts/build.sh main
 out=${1:-runs/main}
 seed=${2:-}
