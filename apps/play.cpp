@@ -254,34 +254,18 @@ class MujocoFrames {
   double x_ = 0.0;
 };
 
-// The MuJoCo tasks by id: play renders them through their common base, whose episodes are the
-// task's own (progress() aside, which rendering does not read).
-constexpr std::pair<const char*, tpg::MujocoTask> kMujocoTasks[] = {
-    {tpg::InvertedPendulum::kId, tpg::MujocoTask::kInvertedPendulum},
-    {tpg::InvertedDoublePendulum::kId, tpg::MujocoTask::kInvertedDoublePendulum},
-    {tpg::Swimmer::kId, tpg::MujocoTask::kSwimmer},
-    {tpg::Hopper::kId, tpg::MujocoTask::kHopper},
-    {tpg::HalfCheetah::kId, tpg::MujocoTask::kHalfCheetah},
-    {tpg::Walker2d::kId, tpg::MujocoTask::kWalker2d},
-    {tpg::Ant::kId, tpg::MujocoTask::kAnt},
-};
-
-const std::pair<const char*, tpg::MujocoTask>* mujoco_task(const std::string& env_id) {
-  for (const auto& t : kMujocoTasks)
-    if (env_id == t.first) return &t;
-  return nullptr;
-}
-
-bool is_mujoco(const std::string& env_id) { return mujoco_task(env_id) != nullptr; }
+bool is_mujoco(const std::string& env_id) { return tpg::mujoco_task_of(env_id).has_value(); }
 
 // A champion trained on a MuJoCo task, rendered as render_champion does for the walker.
 int render_mujoco_champion(const tpg::AgentFile& f, std::uint32_t episodes, std::uint64_t seed, bool json,
                            const std::string& dir, bool quiet = false) {
   if (f.config.env.periodic_inputs != tpg::PeriodicInputs::kNone)
     throw std::invalid_argument("--render of a MuJoCo champion with periodic inputs is not supported");
-  const auto* t = mujoco_task(f.config.env.id);
+  const std::optional<tpg::MujocoTask> t = tpg::mujoco_task_of(f.config.env.id);
   if (!t) throw std::invalid_argument("not a MuJoCo task: " + f.config.env.id);
-  return render_champion(tpg::MujocoEnvBase(t->second, t->first, f.config.env.params), f, episodes, seed, json,
+  // Rendered through the tasks' common base, whose episodes are the task's own (progress() aside,
+  // which rendering does not read).
+  return render_champion(tpg::MujocoEnvBase(*t, tpg::mujoco_task_id(*t), f.config.env.params), f, episodes, seed, json,
                          [&](std::uint64_t episode_seed) {
                            return MujocoFrames(episode_dir(dir, episodes, episode_seed));
                          }, quiet);

@@ -29,6 +29,12 @@ static_assert(ReportsProgress<HalfCheetah> && ReportsProgress<Hopper> && Reports
               ReportsProgress<Swimmer> && ReportsProgress<Ant>);
 static_assert(!ReportsProgress<InvertedPendulum> && !ReportsProgress<InvertedDoublePendulum>);
 static_assert(std::string_view(Walker2d::kId) == "Walker2d-v4" && Ant::kMaxEpisodeSteps == 1000);
+// Every id maps back to its task, and nothing else maps to one.
+static_assert([] {
+  for (const MujocoTask t : kMujocoTasks)
+    if (mujoco_task_of(mujoco_task_id(t)) != t) return false;
+  return !mujoco_task_of("Hopper-v5") && !mujoco_task_of("") && mujoco_task_of(HalfCheetah::kId) == MujocoTask::kHalfCheetah;
+}());
 
 namespace {
 

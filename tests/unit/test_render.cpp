@@ -162,15 +162,8 @@ TEST(Render, MujocoStripAndGif) {
   const fs::path root = tpg::test::fresh_dir("render", "mujoco");
   // The tasks' shared base, built directly (the registered types add nothing to it, and a base
   // pointer to one of them has no virtual destructor to delete through).
-  const std::pair<tpg::MujocoTask, const char*> tasks[] = {
-      {tpg::MujocoTask::kInvertedPendulum, tpg::InvertedPendulum::kId},
-      {tpg::MujocoTask::kInvertedDoublePendulum, tpg::InvertedDoublePendulum::kId},
-      {tpg::MujocoTask::kSwimmer, tpg::Swimmer::kId},
-      {tpg::MujocoTask::kHopper, tpg::Hopper::kId},
-      {tpg::MujocoTask::kHalfCheetah, tpg::HalfCheetah::kId},
-      {tpg::MujocoTask::kWalker2d, tpg::Walker2d::kId},
-      {tpg::MujocoTask::kAnt, tpg::Ant::kId}};
-  for (const auto& [task, id] : tasks) {
+  for (const tpg::MujocoTask task : tpg::kMujocoTasks) {
+    const char* id = tpg::mujoco_task_id(task);
     SCOPED_TRACE(id);
     const bool hopper = task == tpg::MujocoTask::kHopper;
     const std::map<std::string, double> params =

@@ -9,11 +9,14 @@
 // One mjModel per task is loaded once per process and shared read-only; each environment owns its
 // mjData, so environments on different threads never share state.
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 
 #include "tpg/envs/env.hpp"
 
@@ -127,6 +130,18 @@ constexpr const char* mujoco_task_id(MujocoTask task) {
     case MujocoTask::kAnt: return "Ant-v4";
   }
   return "";
+}
+
+/// Every task, in the enum's order (tools and tests that go over all of them).
+inline constexpr std::array<MujocoTask, 7> kMujocoTasks = {
+    MujocoTask::kInvertedPendulum, MujocoTask::kInvertedDoublePendulum, MujocoTask::kSwimmer, MujocoTask::kHopper,
+    MujocoTask::kHalfCheetah,      MujocoTask::kWalker2d,               MujocoTask::kAnt};
+
+/// The task whose Gymnasium id is `id`, if any.
+constexpr std::optional<MujocoTask> mujoco_task_of(std::string_view id) {
+  for (const MujocoTask t : kMujocoTasks)
+    if (id == mujoco_task_id(t)) return t;
+  return std::nullopt;
 }
 
 /// The locomotion tasks move forward along x; the pendulums do not.
