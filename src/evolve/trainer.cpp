@@ -147,7 +147,7 @@ GenerationStats Trainer::run_tpg_generation() {
     const Team& T = graph_.team(r);
     if (cur.on() || config_.evo.reevaluate_survivors || !T.fitness)
       todo.push_back(r);
-    else if (config_.survivors.on() && T.episodes.size() < config_.survivors.survivor_episodes_max)
+    else if (config_.survivors.active(env_steps_) && T.episodes.size() < config_.survivors.survivor_episodes_max)
       survivors.push_back(r);
   }
   const std::uint32_t task = current_task();

@@ -319,7 +319,9 @@ TEST(Cli, GeneralizeCandidatesRankedOnEveryTask) {
   }
   for (int r = 1; r <= static_cast<int>(assessed); ++r) {
     EXPECT_NEAR(sum[r], F[r][0] + F[r][1] + F[r][2], 1e-9) << r;
-    if (r > 1) EXPECT_GE(sum[r - 1], sum[r]) << r;
+    if (r > 1) {
+      EXPECT_GE(sum[r - 1], sum[r]) << r;
+    }
   }
   // The candidates are ranking's first three, named by the checkpoint's team; each plays what
   // `tpg eval` of the same agent gives (its agent file written from the checkpoint here).

@@ -399,12 +399,12 @@ TEST(Config, ToTomlWritesEveryKeyOnce) {
                                              "racing_episodes", "progress_elites", "progress_elites_no_falls",
                                              "max_env_steps", "snapshot_env_steps", "share_episodes",
                                              "restart_steps", "restart_below", "survivor_episodes",
-                                             "survivor_episodes_max"};
+                                             "survivor_episodes_max", "survivor_episodes_from_steps"};
   const std::string saving = tpg::to_toml(
       parse("env = \"BipedalWalker-v3\"\ne = 3\nno_progress_steps = 50\nno_progress_distance = 0.25\n"
             "no_progress_reward = -100\nracing_episodes = 1\nprogress_elites = 2\nprogress_elites_no_falls = true\n"
             "max_env_steps = 1000\nsnapshot_env_steps = [100]\nshare_episodes = true\nrestart_steps = 500\n"
-            "restart_below = 50\nsurvivor_episodes = 1\nsurvivor_episodes_max = 20"));
+            "restart_below = 50\nsurvivor_episodes = 1\nsurvivor_episodes_max = 20\nsurvivor_episodes_from_steps = 400"));
   for (const std::string& key : saving_keys) {
     const std::string pattern = "\n" + key + " = ";
     const auto first = saving.find(pattern);
@@ -475,6 +475,8 @@ reevaluate_survivors = true
   configs.push_back(parse("restart_steps = 1\nrestart_below = -1e9\nmax_env_steps = 7"));
   configs.push_back(parse("env = \"CartPole-v1\"\ne = 2\nracing_episodes = 1\nshare_episodes = true"));
   configs.push_back(parse("e = 3\nsurvivor_episodes = 3\nsurvivor_episodes_max = 65536\nracing_episodes = 2"));
+  configs.push_back(parse("e = 3\nsurvivor_episodes = 1\nsurvivor_episodes_max = 20\nmax_env_steps = 900\n"
+                          "survivor_episodes_from_steps = 899"));
   for (const RunConfig& c : configs) {
     const std::string text = tpg::to_toml(c);
     EXPECT_EQ(parse_config(text, "round-trip.toml"), c) << text;
@@ -813,6 +815,17 @@ TEST(Config, StepSavingOptions) {
                "SBBr phases");
   EXPECT_ERROR("e = 3\nsurvivor_episodes = 1\nsurvivor_episodes_max = 9\nops = \"memory\"", "'survivor_episodes' = 1",
                "indexed memory");
+  // Late survivor episodes: only with survivor episodes on and a step budget they start within.
+  EXPECT_ERROR("max_env_steps = 100\nsurvivor_episodes_from_steps = 5",
+               "'survivor_episodes_from_steps' = 5 is set but survivor_episodes is 0");
+  EXPECT_ERROR("e = 3\nsurvivor_episodes = 1\nsurvivor_episodes_max = 9\nsurvivor_episodes_from_steps = 5",
+               "'survivor_episodes_from_steps'", "without a step budget");
+  EXPECT_ERROR("e = 3\nsurvivor_episodes = 1\nsurvivor_episodes_max = 9\nmax_env_steps = 100\n"
+               "survivor_episodes_from_steps = 100",
+               "'survivor_episodes_from_steps'", "less than max_env_steps = 100");
+  EXPECT_ERROR("e = 3\nsurvivor_episodes = 1\nsurvivor_episodes_max = 9\nmax_env_steps = 100\n"
+               "survivor_episodes_from_steps = -1",
+               "'survivor_episodes_from_steps'");
   EXPECT_ERROR("e = 3\nsurvivor_episodes = 1\nsurvivor_episodes_max = 9\n[[tasks]]\nenv = \"Pendulum-v1\"\n[[tasks]]\n"
                "env = \"Pendulum-v1\"\n",
                "'survivor_episodes' = 1", "curriculum");

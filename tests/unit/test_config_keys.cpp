@@ -114,7 +114,8 @@ TEST(ConfigKeys, ToTomlWritesInTheTablesOrder) {
       "no_progress_reward = -100\nmax_env_steps = 1000\nsnapshot_env_steps = [10, 500]\nprogress_elites = 2\nprogress_elites_no_falls = true\n"
       "top_k = 7\naction = \"discrete\"\n[[train_env_params]]\nphysics = \"2.4.1\"\n",
       "env = \"BipedalWalker-v3\"\ne = 3\nracing_episodes = 1\nshare_episodes = true\nrestart_steps = 500\n"
-      "restart_below = 50\nsurvivor_episodes = 1\nsurvivor_episodes_max = 9\n",
+      "restart_below = 50\nsurvivor_episodes = 1\nsurvivor_episodes_max = 9\nmax_env_steps = 1000\n"
+      "survivor_episodes_from_steps = 500\n",
       "curriculum_norm = \"minmax\"\n[[tasks]]\nenv = \"Pendulum-v1\"\n[[tasks]]\nenv = \"Pendulum-v1\"\n"};
   std::set<std::string> seen;
   for (const std::string& text : configs) {

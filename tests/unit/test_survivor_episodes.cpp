@@ -169,6 +169,52 @@ TEST(SurvivorEpisodes, OffTheFirstGenerationIsTheSameAndLaterOnesDiffer) {
   fs::remove_all(doff);
 }
 
+// survivor_episodes_from_steps: until the run has spent that many steps it is the run without
+// survivor episodes, generation for generation (every root's fitness and record the same); the
+// first generation that starts at or past it grows survivors' records, and the config round-trips.
+TEST(SurvivorEpisodes, LateStartIsTheRunWithoutThemUntilItsStepCount) {
+  RunConfig late = parse_config(kCartPoleSurvivors, "test.toml");
+  late.checkpoint_every = 0;
+  late.saving.max_env_steps = 1'000'000;
+  RunConfig off = late;
+  off.survivors = {};
+  // Past generation 2's steps: found by playing the run without them.
+  const fs::path dprobe = test::fresh_dir("survivors", "probe");
+  {
+    Trainer probe(off, dprobe, 1);
+    probe.run_generation();
+    probe.run_generation();
+    late.survivors.survivor_episodes_from_steps = probe.env_steps() + 1;
+  }
+  const fs::path dl = test::fresh_dir("survivors", "late"), doff = test::fresh_dir("survivors", "off2");
+  Trainer tl(late, dl, 1), toff(off, doff, 1);
+  auto records = [](const Trainer& t) {
+    std::map<std::uint64_t, std::pair<double, std::size_t>> f;
+    for (TeamId r : t.graph().roots())
+      f[t.graph().team(r).meta.uid] = {*t.graph().team(r).fitness, t.graph().team(r).episodes.size()};
+    return f;
+  };
+  std::uint32_t g = 0;
+  for (; g < 4 && tl.env_steps() < late.survivors.survivor_episodes_from_steps; ++g) {
+    tl.run_generation();
+    toff.run_generation();
+    ASSERT_EQ(records(tl), records(toff)) << "generation " << g;
+    ASSERT_EQ(tl.env_steps(), toff.env_steps());
+  }
+  ASSERT_EQ(g, 3u);  // generations 0-2 start below the step count, generation 3 at or past it
+  tl.run_generation();
+  toff.run_generation();
+  std::uint32_t longer = 0;
+  for (TeamId r : tl.graph().roots()) longer += tl.graph().team(r).episodes.size() > late.evo.e;
+  EXPECT_GT(longer, 0u);
+  EXPECT_NE(records(tl), records(toff));
+  EXPECT_EQ(parse_config(read_file(dl / "config.toml"), "config.toml"), late);
+  EXPECT_NE(read_file(dl / "config.toml").find("\nsurvivor_episodes_from_steps = "), std::string::npos);
+  fs::remove_all(dl);
+  fs::remove_all(doff);
+  fs::remove_all(dprobe);
+}
+
 TEST(SurvivorEpisodes, RunsAreThreadIndependentAndResumeByteIdentically) {
   for (const char* text : {kCartPoleSurvivors, kWalkerSurvivors}) {
     const RunConfig cfg = parse_config(text, "test.toml");

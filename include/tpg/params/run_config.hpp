@@ -192,11 +192,17 @@ struct NicheConfig {
 /// survivor_episodes_max episodes rather than e. Without it (the thesis) a survivor keeps the fitness
 /// of the e episodes it played when new. 0 = off; in [1, e] (a survivor plays slots 0..s-1) with
 /// survivor_episodes_max > e. Not with a curriculum (every root replays there), reevaluate_survivors,
-/// SBBr phases or the indexed memory.
+/// SBBr phases or the indexed memory. survivor_episodes_from_steps = S (with a step budget) starts
+/// them only once the run has spent S environment steps: until then the run is the run without
+/// them, step for step, and from then on the records grow ("selection on more episodes late in the
+/// run", issue 33), so the early search keeps its pace and the late one stops crowning lucky gaits.
 struct SurvivorEpisodesConfig {
   std::uint32_t survivor_episodes = 0;
   std::uint32_t survivor_episodes_max = 0;
+  std::uint64_t survivor_episodes_from_steps = 0;  ///< 0 = from the start
   bool on() const { return survivor_episodes != 0; }
+  /// Whether survivors play this generation, the run having spent `steps` before it.
+  bool active(std::uint64_t steps) const { return on() && steps >= survivor_episodes_from_steps; }
   bool operator==(const SurvivorEpisodesConfig&) const = default;
 };
 

@@ -204,6 +204,9 @@ constexpr auto kTable = std::to_array<ConfigKey>({
             "all it has played (up to survivor_episodes_max)"),
     integer("survivor_episodes_max", kSurvivors, 0, 65536, "an integer in [e + 1, 65536]", "",
             "the most episodes a root's record holds; needed exactly when survivor_episodes is on"),
+    integer("survivor_episodes_from_steps", kSurvivors, 0, kMaxSteps,
+            "0 (from the start) or an integer less than max_env_steps", "0",
+            "survivor episodes start once the run has spent this many environment steps (with max_env_steps)"),
     // ---- Curriculum ----
     integer("tau", kCurriculum, 1, 1000000, "an integer in [1, 1000000] (generations per task)", "5",
             "a task every tau TPG generations; only with `tasks`"),

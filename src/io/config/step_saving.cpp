@@ -43,8 +43,19 @@ void check_survivor_episodes(const KeyReader& r, const RunConfig& c) {
                   : std::string("key 'survivor_episodes_max' is set but survivor_episodes is 0; expected "
                                 "survivor_episodes >= 1 (the episodes a survivor plays each generation) or no "
                                 "survivor_episodes_max"));
+  if (!s.on() && s.survivor_episodes_from_steps != 0)
+    r.fail(fmt::format("key 'survivor_episodes_from_steps' = {} is set but survivor_episodes is 0; expected "
+                       "survivor_episodes >= 1 or no survivor_episodes_from_steps",
+                       s.survivor_episodes_from_steps));
   if (!s.on()) return;
   const std::string v = std::to_string(s.survivor_episodes);
+  if (s.survivor_episodes_from_steps != 0 &&
+      (c.saving.max_env_steps == 0 || s.survivor_episodes_from_steps >= c.saving.max_env_steps))
+    r.out_of_range("survivor_episodes_from_steps", std::to_string(s.survivor_episodes_from_steps),
+                   c.saving.max_env_steps == 0
+                       ? std::string("0 (from the start) without a step budget; with max_env_steps, less than it")
+                       : fmt::format("0 (from the start) or an integer less than max_env_steps = {}",
+                                     c.saving.max_env_steps));
   if (s.survivor_episodes > c.evo.e)
     r.out_of_range("survivor_episodes", v, fmt::format("0 (off) or an integer in [1, e] (e = {})", c.evo.e));
   if (s.survivor_episodes_max <= c.evo.e)
@@ -83,6 +94,7 @@ void read_step_saving(const KeyReader& r, RunConfig& c) {
   r.get("progress_elites_no_falls", c.niche.progress_elites_no_falls);
   r.get("survivor_episodes", c.survivors.survivor_episodes);
   r.get("survivor_episodes_max", c.survivors.survivor_episodes_max);
+  r.get("survivor_episodes_from_steps", c.survivors.survivor_episodes_from_steps);
 }
 
 void check_step_saving(const KeyReader& r, const RunConfig& c) {
@@ -207,6 +219,8 @@ void write_step_saving(TomlWriter& w, const RunConfig& c) {
     w.heading("Survivor episodes (opt-in; they change results): survivors play on, fitness over their record");
     w.line("survivor_episodes", w.u(c.survivors.survivor_episodes));
     w.line("survivor_episodes_max", w.u(c.survivors.survivor_episodes_max));
+    if (c.survivors.survivor_episodes_from_steps != 0)
+      w.line("survivor_episodes_from_steps", w.u(c.survivors.survivor_episodes_from_steps));
   }
 }
 
