@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The main job: install, build, train TPGr on BipedalWalker-v3 (configs/bipedal/main_tpgr.toml: 15 M
-# environment steps, about 4.5 minutes on 2 cores), select the champion among the run's top 5 agents
+# environment steps, about 5 minutes on 2 cores), select the champion among the run's top 5 agents
 # on 100 held-out episodes (seeds 1000..1099; thesis 6.4.2), score it on 100 other held-out seeds
 # (0..99), render one of its episodes (frames, strip.png, episode.gif), draw its graph and write
 # the run's report (report.html).
@@ -16,7 +16,7 @@ out=${1:-runs/main}
 seed=${2:-}
 if [ -e "$out" ]; then echo "main_job: replacing $out (the output of an earlier run)"; fi
 rm -rf "$out"
-stage "training TPGr on BipedalWalker-v3 (configs/bipedal/main_tpgr.toml: 15 M steps, about 4.5 minutes on 2 cores) into $out"
+stage "training TPGr on BipedalWalker-v3 (configs/bipedal/main_tpgr.toml: 15 M steps, about 5 minutes on 2 cores) into $out"
 start=$(date +%s)
 build/tpg train configs/bipedal/main_tpgr.toml --out "$out" ${seed:+--seed "$seed"}
 echo "training: $(( $(date +%s) - start )) s"

@@ -71,6 +71,10 @@ for kind in "${kinds[@]}"; do
       selected=$(/usr/bin/python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["runs"][0]["selected"]["file"])' \
         "$work/main/selection/runs.json")
       cp "$selected" "$work/main/selected.json"
+      # The test under both physics, as docs/results.md made the committed test_*.json.
+      "$tpg" eval "$work/main/selected.json" --episodes 100 --seed 0 --json > "$work/main/test_2_3_10.json"
+      "$tpg" eval "$work/main/selected.json" --episodes 100 --seed 0 --json --env-param physics=2.4.1 \
+        > "$work/main/test_2_4_1.json" 2> /dev/null
       compare "$work/main" results/main_job/seed1 '^\./selection/runs\.(csv|json)$'
       cols() { cut -d, -f1,3-10,12- "$1"; }  # all but run_dir and selected_file
       cmp -s <(cols "$work/main/selection/runs.csv") <(cols results/main_job/seed1/selection/runs.csv) &&
