@@ -48,6 +48,25 @@ struct Png {
   }
 };
 
+// A GIF read whole by giflib, closed however the test ends (an ASSERT between open and close
+// would leak it otherwise).
+struct Gif {
+  GifFileType* g = nullptr;
+  bool slurped = false;
+  explicit Gif(const fs::path& p) {
+    int err = 0;
+    g = DGifOpenFileName(p.c_str(), &err);
+    slurped = g != nullptr && DGifSlurp(g) == GIF_OK;
+  }
+  ~Gif() {
+    int err = 0;
+    if (g != nullptr) DGifCloseFile(g, &err);
+  }
+  Gif(const Gif&) = delete;
+  Gif& operator=(const Gif&) = delete;
+  bool ok() const { return slurped; }
+};
+
 // Renders reset + `steps` steps of seed 0 with a fixed gait-ish action.
 std::uint32_t render_episode(const fs::path& dir, bool hardcore, int steps) {
   tpg::BipedalWalkerBase env(hardcore ? "BipedalWalkerHardcore-v3" : "BipedalWalker-v3", hardcore,
@@ -118,17 +137,16 @@ TEST(Render, BipedalFramesStripAndGif) {
     ASSERT_TRUE(in);
     EXPECT_EQ(std::string(magic, 6), "GIF89a");
   }
-  int err = 0;
-  GifFileType* g = DGifOpenFileName((dir / "episode.gif").c_str(), &err);
-  ASSERT_NE(g, nullptr);
-  ASSERT_EQ(DGifSlurp(g), GIF_OK);
-  EXPECT_EQ(g->SWidth, 600);
-  EXPECT_EQ(g->SHeight, 400);
-  EXPECT_EQ(g->ImageCount, 11);
-  GraphicsControlBlock gcb;
-  ASSERT_EQ(DGifSavedExtensionToGCB(g, 0, &gcb), GIF_OK);
-  EXPECT_EQ(gcb.DelayTime, 4);  // 25 fps
-  DGifCloseFile(g, &err);
+  {
+    const Gif gif(dir / "episode.gif");
+    ASSERT_TRUE(gif.ok());
+    EXPECT_EQ(gif.g->SWidth, 600);
+    EXPECT_EQ(gif.g->SHeight, 400);
+    EXPECT_EQ(gif.g->ImageCount, 11);
+    GraphicsControlBlock gcb;
+    ASSERT_EQ(DGifSavedExtensionToGCB(gif.g, 0, &gcb), GIF_OK);
+    EXPECT_EQ(gcb.DelayTime, 4);  // 25 fps
+  }
   fs::remove_all(dir);
 }
 
@@ -182,14 +200,13 @@ TEST(Render, MujocoStripAndGif) {
       rec.record(*env);
     }
     EXPECT_EQ(rec.finish(), 21u);
-    int err = 0;
-    GifFileType* g = DGifOpenFileName((dir / "episode.gif").c_str(), &err);
-    ASSERT_NE(g, nullptr);
-    ASSERT_EQ(DGifSlurp(g), GIF_OK);
-    EXPECT_EQ(g->SWidth, 480);
-    EXPECT_EQ(g->SHeight, 320);
-    EXPECT_EQ(g->ImageCount, 11);  // frames 0, 2, ..., 20
-    DGifCloseFile(g, &err);
+    {
+      const Gif gif(dir / "episode.gif");
+      ASSERT_TRUE(gif.ok());
+      EXPECT_EQ(gif.g->SWidth, 480);
+      EXPECT_EQ(gif.g->SHeight, 320);
+      EXPECT_EQ(gif.g->ImageCount, 11);  // frames 0, 2, ..., 20
+    }
     const Png strip(dir / "strip.png");
     ASSERT_TRUE(strip.ok());
     EXPECT_EQ(strip.width(), 480);  // 20 steps go nowhere: the narrowest strip
