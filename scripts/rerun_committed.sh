@@ -75,7 +75,12 @@ for kind in "${kinds[@]}"; do
       "$tpg" eval "$work/main/selected.json" --episodes 100 --seed 0 --json > "$work/main/test_2_3_10.json"
       "$tpg" eval "$work/main/selected.json" --episodes 100 --seed 0 --json --env-param physics=2.4.1 \
         > "$work/main/test_2_4_1.json" 2> /dev/null
-      compare "$work/main" results/main_job/seed1 '^\./selection/runs\.(csv|json)$'
+      # runs.csv / runs.json / analysis.json name the run's folder, which differs (compared without
+      # it below); main_job.log is scripts/main_job.sh's output, not a file the run writes.
+      compare "$work/main" results/main_job/seed1 '^\./(selection/runs\.(csv|json)|selection/main/analysis\.json|main_job\.log)$'
+      paths() { strip_cv "$1" | sed -E 's#"(run_dir|file)": *"[^"]*"#"\1": X#g'; }
+      cmp -s <(paths "$work/main/selection/main/analysis.json") <(paths results/main_job/seed1/selection/main/analysis.json) &&
+        echo "  same: selection/main/analysis.json apart from run_dir and file" || { echo "  DIFF selection/main/analysis.json"; status=1; }
       cols() { cut -d, -f1,3-10,12- "$1"; }  # all but run_dir and selected_file
       cmp -s <(cols "$work/main/selection/runs.csv") <(cols results/main_job/seed1/selection/runs.csv) &&
         echo "  same: selection/runs.csv apart from run_dir and selected_file" || { echo "  DIFF selection/runs.csv"; status=1; } ;;
