@@ -7,10 +7,12 @@ RUN/selected.json --episodes 100 --seed 0 --json [--env-param physics=2.4.1]`; f
 selected top agent). Whether the population restarted comes from the run's train log: RUN/train.log,
 RUN/main_job.log, RUN.train.log, or for a snapshot (RUN/snapshots/steps_S) the whole run's
 <run>.train.log, counting restarts up to the snapshot's last generation. Prints one markdown row per
-run and the medians.
-    scripts/main_job_table.py RUN...
+run and the medians. With --against RUN..., the second arm's runs are paired with the first's by
+seed: how many pairs each arm wins on the test mean, and the exact two-sided sign test over them.
+    scripts/main_job_table.py RUN... [--against RUN...]
 """
 import json
+import math
 import os
 import re
 import statistics
@@ -39,7 +41,7 @@ def restarts(run, upto):
     return "?"
 
 
-def main(runs):
+def table(runs):
     rows = []
     for run in runs:
         a = json.load(open(os.path.join(run, "test_2_3_10.json")))
@@ -59,6 +61,27 @@ def main(runs):
               f"mean {statistics.mean([a['mean'] for _, a, _, _, _ in rows]):.1f}, "
               f"median falls {med([a['gait_mean']['falls'] for _, a, _, _, _ in rows]):.1f}, "
               f"median under \"2.4.1\" {med([b['mean'] for _, _, b, _, _ in rows]):.1f} ({len(rows)} runs)")
+    return {seed: a["mean"] for seed, a, _, _, _ in rows}
+
+
+def sign_test(first, second):
+    """Pairs by seed; ties count for neither arm. Exact binomial, two-sided."""
+    seeds = sorted(set(first) & set(second))
+    wins = sum(first[s] > second[s] for s in seeds)
+    losses = sum(first[s] < second[s] for s in seeds)
+    n, k = wins + losses, min(wins, losses)
+    p = min(1.0, 2 * sum(math.comb(n, i) for i in range(k + 1)) / 2**n) if n else 1.0
+    print(f"\n{len(seeds)} seed pairs: the first arm's test mean is higher in {wins}, the second's in {losses}; "
+          f"sign test p = {p:.2f} (two-sided)")
+
+
+def main(args):
+    first, second = (args[:args.index("--against")], args[args.index("--against") + 1:]) if "--against" in args \
+        else (args, [])
+    a = table(first)
+    if second:
+        print()
+        sign_test(a, table(second))
 
 
 if __name__ == "__main__":
