@@ -154,6 +154,48 @@ TEST(IndexedMemory, DeferredWritesEqualImmediateWritesBitForBit) {
     }
 }
 
+// A program reads the cells its instructions name, the same few every decision. Reads of five cells
+// (an outer column, written rarely, among them) between writes give, bit for bit, what writes done at
+// once give, the record emptied now and then as an episode's end empties it.
+TEST(IndexedMemory, RepeatedReadsOfTheSameCellsEqualImmediateWrites) {
+  for (const MemoryWrite rule : {MemoryWrite::kColumn, MemoryWrite::kCell}) {
+    SCOPED_TRACE(to_string(rule));
+    const MemoryLayout L = make_memory_layout(100, 8, rule, MemoryProfile::kQuadratic, 0.25, 0.01);
+    std::vector<double> eager(L.cells(), 0.0), lazy(L.cells(), 0.0);
+    MemoryView a{&L, eager.data(), memory_stream(5)};
+    MemoryView b{&L, lazy.data(), memory_stream(5)};
+    PendingWrites pending;
+    b.pending = &pending;
+    const std::uint32_t read_cells[] = {0, 3, 50 * 8 + 1, 49 * 8 + 7, 99 * 8 + 2};
+    Rng script(11);
+    double reg[8];
+    std::size_t reads = 0, differing = 0, changed = 0;
+    std::vector<double> last(std::size(read_cells), 0.0);
+    for (int op = 0; op < 6000; ++op) {
+      if (script.next_uint64() % 3 == 0) {
+        for (double& r : reg) r = script.uniform(-1, 1);
+        memory_write(a, reg, 8);
+        memory_write(b, reg, 8);
+      } else {
+        for (std::size_t i = 0; i < std::size(read_cells); ++i) {
+          const double x = memory_read(a, read_cells[i]), y = memory_read(b, read_cells[i]);
+          ++reads;
+          if (std::bit_cast<std::uint64_t>(x) != std::bit_cast<std::uint64_t>(y)) ++differing;
+          if (x != last[i]) ++changed;
+          last[i] = x;
+        }
+      }
+      if (op % 1000 == 999) memory_flush(b);
+    }
+    EXPECT_EQ(differing, 0u) << "of " << reads << " reads";
+    EXPECT_GT(changed, 100u);  // the cells read do change between reads
+    memory_flush(b);
+    for (std::uint32_t c = 0; c < L.cells(); ++c)
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(eager[c]), std::bit_cast<std::uint64_t>(lazy[c])) << "cell " << c;
+    EXPECT_EQ(a.rng, b.rng);
+  }
+}
+
 TEST(IndexedMemory, SkipAndPeekMatchDrawing) {
   for (std::uint64_t n : {0ull, 1ull, 2ull, 3ull, 799ull, 800ull, 2047ull, 2048ull, 2049ull, 5000ull})
     for (bool buffered : {false, true}) {

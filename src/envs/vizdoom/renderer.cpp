@@ -62,7 +62,23 @@ bool same_hud(const SceneHud& a, const SceneHud& b) {
          a.face_pain == b.face_pain && a.face_look == b.face_look && a.face_ouch == b.face_ouch;
 }
 
-std::uint32_t to_fixed(double v) { return static_cast<std::uint32_t>(static_cast<std::int64_t>(std::floor(v * 65536.0))); }
+// Exact floor and ceil by truncation: std::floor and std::ceil are calls into libm on the x86-64
+// baseline this builds for (no SSE4.1 roundsd), and the per-column and per-pixel code below spent
+// about a third of its time in them. Same results for every argument in range (|v| < 2^63, 2^31).
+std::int64_t floor_i64(double v) {
+  const auto t = static_cast<std::int64_t>(v);  // toward zero: one above the floor for negative non-integers
+  return t - static_cast<std::int64_t>(static_cast<double>(t) > v);
+}
+/// std::clamp(ceil(v), lo, hi) for any finite v (and lo for NaN), without the call and without
+/// converting an out-of-range ceil to int.
+int ceil_clamp(double v, int lo, int hi) {
+  if (!(v > lo)) return lo;
+  if (v >= hi) return hi;
+  const auto t = static_cast<int>(v);  // toward zero: the ceil for negative v, one below it for positive non-integers
+  return t + static_cast<int>(static_cast<double>(t) < v);
+}
+
+std::uint32_t to_fixed(double v) { return static_cast<std::uint32_t>(floor_i64(v * 65536.0)); }
 
 }  // namespace
 
@@ -299,7 +315,7 @@ void DoomRenderer::setup_walls(const DoomScene& scene) {
     const std::size_t xi = static_cast<std::size_t>(x);
     const double depth = wall_depth_[xi];
     if (wall_index_[xi] < 0) {  // nothing hit (view outside the map): flats meet at the horizon
-      const int h = std::clamp(static_cast<int>(std::ceil(cy - 0.5)), 0, vh);
+      const int h = ceil_clamp(cy - 0.5, 0, vh);
       ceiling_end_[xi] = h;
       floor_start_[xi] = h;
       continue;
@@ -307,12 +323,12 @@ void DoomRenderer::setup_walls(const DoomScene& scene) {
     const double top = cy - focal_y_ * (map.ceiling_z - eye) / depth;
     const double bottom = cy - focal_y_ * (map.floor_z - eye) / depth;
     // Rows whose centre lies in [top, bottom).
-    const int y0 = std::clamp(static_cast<int>(std::ceil(top - 0.5)), 0, vh);
-    const int y1 = std::clamp(static_cast<int>(std::ceil(bottom - 0.5)), y0, vh);
+    const int y0 = ceil_clamp(top - 0.5, 0, vh);
+    const int y1 = ceil_clamp(bottom - 0.5, y0, vh);
     ceiling_end_[xi] = y0;
     floor_start_[xi] = y1;
     if (y1 <= y0) continue;
-    int col = static_cast<int>(std::floor(wall_u_[xi])) % tw;
+    int col = static_cast<int>(floor_i64(wall_u_[xi]) % tw);
     if (col < 0) col += tw;
     ColumnFill& f = col_fill_[xi];
     f.texcol = tex.pixels.data() + static_cast<std::size_t>(col) * static_cast<std::size_t>(th);
@@ -485,6 +501,23 @@ void DoomRenderer::setup_sprites(const DoomScene& scene) {
     v.dfrac = to_fixed(1.0 / v.yscale);
     vis_.push_back(v);
   }
+  // The per-column lists, by a counting sort over (column, sprite) in vis_ order, so each column's
+  // list stays far to near; a sprite behind the column's wall is left out (draw_sprites' test).
+  const std::size_t wz = static_cast<std::size_t>(w);
+  col_sprite_first_.assign(wz + 1, 0);
+  for (const VisSprite& v : vis_)
+    for (int x = v.x0; x < v.x1; ++x)
+      if (v.depth < wall_depth_[static_cast<std::size_t>(x)]) ++col_sprite_first_[static_cast<std::size_t>(x) + 1];
+  for (std::size_t x = 0; x < wz; ++x) col_sprite_first_[x + 1] += col_sprite_first_[x];
+  col_sprites_.resize(col_sprite_first_[wz]);
+  col_cursor_.assign(col_sprite_first_.begin(), col_sprite_first_.end() - 1);
+  for (std::uint32_t k = 0; k < vis_.size(); ++k) {
+    const VisSprite& v = vis_[k];
+    for (int x = v.x0; x < v.x1; ++x) {
+      const std::size_t xi = static_cast<std::size_t>(x);
+      if (v.depth < wall_depth_[xi]) col_sprites_[col_cursor_[xi]++] = k;
+    }
+  }
 }
 
 DoomRenderer::PostColumn DoomRenderer::sprite_column(const VisSprite& v, int x) const {
@@ -495,8 +528,9 @@ DoomRenderer::PostColumn DoomRenderer::sprite_column(const VisSprite& v, int x) 
   const int ct = p.col_top[static_cast<std::size_t>(col)], cb = p.col_bottom[static_cast<std::size_t>(col)];
   PostColumn pc;
   if (ct >= cb) return pc;
-  pc.y0 = std::max(0, static_cast<int>(std::ceil(v.top + ct * v.yscale - 0.5)));
-  pc.y1 = std::min(view_height_, static_cast<int>(std::ceil(v.top + cb * v.yscale - 0.5)));
+  // Rows past the view (y0 above view_height_, y1 below -1) hold no post either way.
+  pc.y0 = ceil_clamp(v.top + ct * v.yscale - 0.5, 0, view_height_);
+  pc.y1 = ceil_clamp(v.top + cb * v.yscale - 0.5, -1, view_height_);
   const std::size_t ph = static_cast<std::size_t>(p.height);
   pc.pix = p.pixels.data() + static_cast<std::size_t>(col) * ph;
   pc.opq = p.opaque.data() + static_cast<std::size_t>(col) * ph;
@@ -622,8 +656,9 @@ std::uint8_t DoomRenderer::pixel(std::uint32_t i) {
     }
   }
   // Sprites far to near, then the psprites: the last opaque post over the pixel is what shows.
-  for (const VisSprite& s : vis_) {
-    if (x < s.x0 || x >= s.x1 || y < s.y_min || y >= s.y_max || s.depth >= wall_depth_[xi]) continue;
+  for (std::uint32_t k = col_sprite_first_[xi], e = col_sprite_first_[xi + 1]; k < e; ++k) {
+    const VisSprite& s = vis_[col_sprites_[k]];
+    if (y < s.y_min || y >= s.y_max) continue;
     const PostColumn pc = sprite_column(s, x);
     if (pc.pix == nullptr || y < pc.y0 || y >= pc.y1) continue;
     const std::size_t r = pc.row(y);

@@ -214,6 +214,12 @@ class DoomRenderer {
   std::vector<std::uint32_t> row_span_first_;  ///< height + 1 offsets into row_spans_
   std::vector<std::uint32_t> row_spans_;       ///< indices into spans_, by row
   std::vector<VisSprite> vis_;
+  // Per column the sprites that can show in it (in front of its wall), far to near: pixel() looks at
+  // these instead of every sprite of the frame (Health Gathering's medkits made that loop most of
+  // pixel()'s time).
+  std::vector<std::uint32_t> col_sprite_first_;  ///< width + 1 offsets into col_sprites_
+  std::vector<std::uint32_t> col_sprites_;       ///< indices into vis_, ascending (far to near) per column
+  std::vector<std::uint32_t> col_cursor_;        ///< setup_sprites' scratch
   std::array<PspFill, 2> psp_{};
   int psp_count_ = 0;
   bool hud_visible_ = false;
