@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "test_util.hpp"
 #include "tpg/envs/bipedal/bipedal_walker.hpp"
 #include "tpg/evolve/trainer.hpp"
@@ -42,6 +44,12 @@ inline void expect_same_run_files(const std::filesystem::path& a, const std::fil
                                   std::uint32_t top = 0) {
   EXPECT_EQ(read_file(a / "champion.json"), read_file(b / "champion.json")) << b;
   EXPECT_EQ(read_file(a / "checkpoint.json"), read_file(b / "checkpoint.json")) << b;
+  // The teams and learners are written straight as text (graph_json.cpp), in the layout of
+  // nlohmann's dump(1) that the files have always had: each file is its own document's dump.
+  for (const char* f : {"champion.json", "checkpoint.json"}) {
+    const std::string text = read_file(a / f);
+    EXPECT_EQ(text, nlohmann::json::parse(text).dump(1) + "\n") << a / f;
+  }
   EXPECT_EQ(log_without_timing(a / "log.csv"), log_without_timing(b / "log.csv")) << b;
   for (std::uint32_t k = 1; k <= top; ++k) {
     const std::string agent = "agent_" + std::to_string(k) + ".json";

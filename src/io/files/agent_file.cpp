@@ -90,9 +90,7 @@ std::string agent_file_json(const AgentFile& f, const EnvInfo& env) {
   doc["memory"] = memory_json(f.config);
   doc["config_toml"] = to_toml(f.config);
   doc["root"] = f.root;
-  doc["teams"] = teams_json(f.graph);
-  doc["learners"] = learners_json(f.graph);
-  return doc.dump(1) + "\n";
+  return dump_with_graphs(doc, {{&doc["teams"], &f.graph, true}, {&doc["learners"], &f.graph, false}});
 }
 
 namespace {

@@ -104,12 +104,14 @@ std::string checkpoint_json(const CheckpointData& c) {
                 {"stall", c.sbb.stall},
                 {"champion", c.sbb.champion == kNoId ? json(nullptr) : json(c.sbb.champion)},
                 {"uid_counter", c.sbb.population.uid_counter()},
-                {"teams", teams_json(c.sbb.population)},
-                {"learners", learners_json(c.sbb.population)}};
-  doc["teams"] = teams_json(c.graph);
-  doc["learners"] = learners_json(c.graph);
+                {"teams", nullptr},
+                {"learners", nullptr}};
   if (c.config.memory.scope == MemoryScope::kPopulation) doc["memory_chains"] = chains_json(c.memory_chains);
-  return doc.dump(1) + "\n";
+  json& sbb = doc["sbb"];
+  return dump_with_graphs(doc, {{&sbb["teams"], &c.sbb.population, true},
+                                {&sbb["learners"], &c.sbb.population, false},
+                                {&doc["teams"], &c.graph, true},
+                                {&doc["learners"], &c.graph, false}});
 }
 
 CheckpointData parse_checkpoint(const std::string& text, const std::string& file) {

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -137,6 +138,198 @@ json learners_json(const Graph& g) {
     learners.push_back(j);
   }
   return learners;
+}
+
+namespace {
+
+// The same arrays as text, in the layout of nlohmann's dump(1), which the files have always had:
+// a non-empty array or object is "[\n" / "{\n", one element a line at one more space of indent
+// (object keys in sorted order, as nlohmann's std::map keeps them), ",\n" between, "\n" and the
+// closing bracket at the indent of the line it opened on; an empty one is "[]". `n` is that indent.
+// Written straight into a string instead of building a document of one node per instruction field
+// and dumping it: an evolved ViZDoom agent is millions of such fields, and its champion.json is
+// written every generation (the document cost most of a quick-study generation's evolution time).
+void pad(std::string& o, int n) { o.append(static_cast<std::size_t>(n), ' '); }
+
+template <class T>
+void put_int(std::string& o, T v) {
+  char buf[24];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  o.append(buf, r.ptr);
+}
+
+// Doubles (and the strings "inf", "-inf", "nan" that stand for the others) as nlohmann writes them.
+void put_number(std::string& o, double v) { o += number(v).dump(); }
+
+// An array whose elements are written by put(k) for k < count, each on its own line.
+template <class F>
+void put_array(std::string& o, std::size_t count, int n, F&& put) {
+  if (count == 0) {
+    o += "[]";
+    return;
+  }
+  o += "[\n";
+  for (std::size_t k = 0; k < count; ++k) {
+    if (k) o += ",\n";
+    pad(o, n + 1);
+    put(k);
+  }
+  o += '\n';
+  pad(o, n);
+  o += ']';
+}
+
+// The first key of an object, then each next one.
+void first_key(std::string& o, int n, const char* key) {
+  o += "{\n";
+  pad(o, n + 1);
+  o += '"';
+  o += key;
+  o += "\": ";
+}
+void next_key(std::string& o, int n, const char* key) {
+  o += ",\n";
+  pad(o, n + 1);
+  o += '"';
+  o += key;
+  o += "\": ";
+}
+void close_object(std::string& o, int n) {
+  o += '\n';
+  pad(o, n);
+  o += '}';
+}
+
+void put_program(std::string& o, const Program& p, int n) {
+  put_array(o, p.instructions.size(), n, [&](std::size_t k) {
+    const Instruction& i = p.instructions[k];
+    const std::uint32_t v[4] = {static_cast<std::uint32_t>(i.mode), static_cast<std::uint32_t>(i.op),
+                                static_cast<std::uint32_t>(i.dest), i.src};
+    put_array(o, 4, n + 1, [&](std::size_t f) { put_int(o, v[f]); });
+  });
+}
+
+void put_meta(std::string& o, const GenomeMeta& m, int n) {
+  const std::uint64_t v[5] = {m.uid, m.created_gen, m.parent_uid, m.provenance.origin, m.provenance.phase};
+  put_array(o, 5, n, [&](std::size_t f) { put_int(o, v[f]); });
+}
+
+}  // namespace
+
+void append_teams_json(std::string& o, const Graph& g, int n) {
+  const std::vector<TeamId> ids = g.team_ids();
+  put_array(o, ids.size(), n, [&](std::size_t k) {
+    const TeamId t = ids[k];
+    const Team& T = g.team(t);
+    const int m = n + 1;  // the team object's indent
+    first_key(o, m, "episodes");
+    put_array(o, T.episodes.size(), m + 1, [&](std::size_t e) {
+      const auto& r = T.episodes[e];
+      put_array(o, 4, m + 2, [&](std::size_t f) {
+        if (f == 0) put_int(o, r.task);
+        else if (f == 1) put_int(o, r.seed);
+        else if (f == 2) put_number(o, r.episode_return);
+        else put_int(o, r.length);
+      });
+    });
+    next_key(o, m, "external");
+    o += T.external ? "true" : "false";
+    next_key(o, m, "fitness");
+    if (T.fitness) put_number(o, *T.fitness);
+    else o += "null";
+    next_key(o, m, "id");
+    put_int(o, t);
+    next_key(o, m, "learners");
+    put_array(o, T.learners.size(), m + 1, [&](std::size_t l) { put_int(o, T.learners[l]); });
+    next_key(o, m, "meta");
+    put_meta(o, T.meta, m + 1);
+    if (T.progress) {
+      next_key(o, m, "progress");
+      put_number(o, *T.progress);
+    }
+    if (!T.task_scores.empty()) {
+      next_key(o, m, "task_scores");
+      put_array(o, T.task_scores.size(), m + 1, [&](std::size_t e) {
+        const TaskScore& sc = T.task_scores[e];
+        put_array(o, 4, m + 2, [&](std::size_t f) {
+          if (f == 0) put_int(o, sc.window);
+          else if (f == 1) put_int(o, sc.task);
+          else if (f == 2) put_number(o, sc.sum);
+          else put_int(o, sc.count);
+        });
+      });
+    }
+    close_object(o, m);
+  });
+}
+
+void append_learners_json(std::string& o, const Graph& g, int n) {
+  const std::vector<LearnerId> ids = g.learner_ids();
+  put_array(o, ids.size(), n, [&](std::size_t k) {
+    const LearnerId l = ids[k];
+    const Learner& L = g.learner(l);
+    const int m = n + 1;  // the learner object's indent
+    first_key(o, m, "action");
+    switch (L.action_type) {
+      case ActionType::kAtomic:
+        first_key(o, m + 1, "atomic");
+        put_int(o, L.atomic);
+        break;
+      case ActionType::kTeam:
+        first_key(o, m + 1, "team");
+        put_int(o, L.team);
+        break;
+      case ActionType::kProgram:
+        first_key(o, m + 1, "program");
+        put_program(o, L.action_program, m + 2);
+        break;
+    }
+    close_object(o, m + 1);
+    next_key(o, m, "bid");
+    put_program(o, L.bid, m + 1);
+    next_key(o, m, "id");
+    put_int(o, l);
+    next_key(o, m, "meta");
+    put_meta(o, L.meta, m + 1);
+    close_object(o, m);
+  });
+}
+
+std::string dump_with_graphs(json& doc, const std::vector<GraphSlot>& slots) {
+  // Each slot's key holds a placeholder string while the rest is dumped; the placeholders are then
+  // replaced by the arrays, at the indent of their line. A placeholder that occurs other than once
+  // (a string of the document equal to it) falls back to the documents: the same text, slower.
+  const auto placeholder = [](std::size_t k) { return fmt::format("\x01" "tpg-graph-slot-{}", k); };
+  for (std::size_t k = 0; k < slots.size(); ++k) *slots[k].at = placeholder(k);
+  const std::string text = doc.dump(1);
+  std::vector<std::pair<std::size_t, std::size_t>> found;  // (position in text, slot)
+  std::size_t quoted_size = 0;
+  for (std::size_t k = 0; k < slots.size(); ++k) {
+    const std::string quoted = json(placeholder(k)).dump();
+    quoted_size = quoted.size();  // the same for every slot below 10
+    const std::size_t at = text.find(quoted);
+    if (slots.size() > 10 || at == std::string::npos || text.find(quoted, at + 1) != std::string::npos) {
+      for (const GraphSlot& s : slots) *s.at = s.teams ? teams_json(*s.graph) : learners_json(*s.graph);
+      return doc.dump(1) + "\n";
+    }
+    found.emplace_back(at, k);
+  }
+  std::sort(found.begin(), found.end());
+  std::string out;
+  out.reserve(text.size());
+  std::size_t from = 0;
+  for (const auto& [at, k] : found) {
+    out.append(text, from, at - from);
+    const std::size_t line = text.rfind('\n', at);
+    const std::size_t start = line == std::string::npos ? 0 : line + 1;
+    const int n = static_cast<int>(text.find_first_not_of(' ', start) - start);
+    if (slots[k].teams) append_teams_json(out, *slots[k].graph, n);
+    else append_learners_json(out, *slots[k].graph, n);
+    from = at + quoted_size;
+  }
+  out.append(text, from, std::string::npos);
+  out += '\n';
+  return out;
 }
 
 // `sbb`: an SBBr sub-population, whose learners never point at teams (act_atom = 1, section 5).

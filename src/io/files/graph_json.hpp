@@ -4,6 +4,7 @@
 // the config it carries (config_toml). Private to src/io.
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "../json_field.hpp"
 #include "tpg/io/files.hpp"
@@ -30,6 +31,19 @@ InstructionRules instruction_rules(const RunConfig& c);
 /// ids in range, references resolved, programs within `rules`; gp / sbb: what the population may hold).
 json teams_json(const Graph& g);
 json learners_json(const Graph& g);
+/// The same arrays appended as the text that dump(1) gives them at indent `n` (spaces of the line
+/// the array starts on), without building the document (graph_json.cpp says why).
+void append_teams_json(std::string& out, const Graph& g, int n);
+void append_learners_json(std::string& out, const Graph& g, int n);
+/// A graph's teams or learners array to go where `at` points in the document.
+struct GraphSlot {
+  json* at;
+  const Graph* graph;
+  bool teams;
+};
+/// doc.dump(1) + "\n" with each slot's value the graph's array: the file's text, byte for byte, as
+/// if the arrays had been put in the document, but written straight.
+std::string dump_with_graphs(json& doc, const std::vector<GraphSlot>& slots);
 void graph_from(const Field& doc, Graph& g, bool gp, bool sbb, const InstructionRules& rules);
 
 /// The document of a tpg file of this format and version; FileError naming `file` otherwise.
