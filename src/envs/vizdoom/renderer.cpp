@@ -33,13 +33,21 @@ int scale_light(int lightnum, double depth) {
   return std::clamp(start_map(std::clamp(lightnum, 0, kLightLevels - 1)) - j / kDistMap, 0, kNumColormaps - 1);
 }
 
-/// zlight[lightnum][distance >> LIGHTZSHIFT] for flats, computed with Doom's integer arithmetic.
+/// R_InitLightTables' scale for each of zlight's distances j, with Doom's integer arithmetic:
+/// FixedDiv((SCREENWIDTH/2) << 16, (j+1) << LIGHTZSHIFT) >> LIGHTSCALESHIFT. A table, as Doom has
+/// it: the 64-bit division per span cost more than the rest of the span's set-up.
+constexpr std::array<int, kMaxLightZ> kZLightScale = [] {
+  std::array<int, kMaxLightZ> t{};
+  const std::int64_t num = std::int64_t{160} << 16 << 16;
+  for (int j = 0; j < kMaxLightZ; ++j) t[static_cast<std::size_t>(j)] = static_cast<int>((num / (std::int64_t{j + 1} << 20)) >> 12);
+  return t;
+}();
+
+/// zlight[lightnum][distance >> LIGHTZSHIFT] for flats.
 int z_light(int lightnum, double depth) {
   const int j = std::min(kMaxLightZ - 1, static_cast<int>(std::max(depth, 0.0) / 16.0));
-  const std::int64_t num = std::int64_t{160} << 16 << 16;                  // FixedDiv((SCREENWIDTH/2) << 16, ...)
-  const std::int64_t scale = (num / (std::int64_t{j + 1} << 20)) >> 12;  // ... (j+1) << LIGHTZSHIFT) >> LIGHTSCALESHIFT
-  return std::clamp(start_map(std::clamp(lightnum, 0, kLightLevels - 1)) - static_cast<int>(scale) / kDistMap, 0,
-                    kNumColormaps - 1);
+  return std::clamp(start_map(std::clamp(lightnum, 0, kLightLevels - 1)) - kZLightScale[static_cast<std::size_t>(j)] / kDistMap,
+                    0, kNumColormaps - 1);
 }
 
 constexpr double kPi = 3.14159265358979323846;
@@ -96,6 +104,10 @@ DoomRenderer::DoomRenderer(std::shared_ptr<const DoomArt> art, int width, int he
     throw std::invalid_argument(fmt::format("DoomRenderer: bar_rows {} for height {}; expected at most half", bar_rows_, height));
   const std::size_t w = static_cast<std::size_t>(width), h = static_cast<std::size_t>(height);
   frame_.assign(w * h, 0);
+  // The colormaps by level, as DoomArt::colormap clamps them (every level the renderer asks for is
+  // in [0, kNumColormaps)): a lookup instead of a call per column and span.
+  static_assert(std::tuple_size_v<decltype(cmap_)> == kNumColormaps);
+  for (std::size_t l = 0; l < cmap_.size(); ++l) cmap_[l] = art_->colormap(static_cast<int>(l)).data();
   column_tan_.resize(w);
   for (std::size_t x = 0; x < w; ++x) column_tan_[x] = (width / 2.0 - (static_cast<double>(x) + 0.5)) / focal_x_;
   ray_x_.resize(w);
@@ -308,6 +320,7 @@ void DoomRenderer::setup_walls(const DoomScene& scene) {
   const int th = tex.height, tw = tex.width;
   tex_h_ = static_cast<std::uint32_t>(th);
   tex_pow2_ = (th & (th - 1)) == 0;
+  const bool tw_pow2 = tw > 0 && (tw & (tw - 1)) == 0;
   const int base_light = (map.light >> kLightSegShift) + scene.extralight;
   const int vh = view_height_;
   const double eye = scene.view_z, cy = center_y_;
@@ -328,12 +341,13 @@ void DoomRenderer::setup_walls(const DoomScene& scene) {
     ceiling_end_[xi] = y0;
     floor_start_[xi] = y1;
     if (y1 <= y0) continue;
-    int col = static_cast<int>(floor_i64(wall_u_[xi]) % tw);
+    // A power-of-two width (every scenario's) by a mask: the integer division per column was a tenth of it.
+    int col = tw_pow2 ? static_cast<int>(floor_i64(wall_u_[xi]) & (tw - 1)) : static_cast<int>(floor_i64(wall_u_[xi]) % tw);
     if (col < 0) col += tw;
     ColumnFill& f = col_fill_[xi];
     f.texcol = tex.pixels.data() + static_cast<std::size_t>(col) * static_cast<std::size_t>(th);
     f.cmap =
-        art_->colormap(scale_light(base_light + map_->contrast[static_cast<std::size_t>(wall_index_[xi])], depth)).data();
+        cmap_[static_cast<std::size_t>(scale_light(base_light + map_->contrast[static_cast<std::size_t>(wall_index_[xi])], depth))];
     const double step = depth / focal_y_;  // texels per row
     const double v0 = (map.ceiling_z - eye) + (y0 + 0.5 - cy) * step;
     f.frac = to_fixed(v0);
@@ -365,7 +379,7 @@ void DoomRenderer::draw_walls() {
   }
 }
 
-std::uint8_t DoomRenderer::wall_texel(const ColumnFill& f, int k) const {
+inline std::uint8_t DoomRenderer::wall_texel(const ColumnFill& f, int k) const {
   const std::uint32_t v = f.frac + static_cast<std::uint32_t>(k) * f.dfrac;  // the fill's running sum
   const std::uint32_t r = tex_pow2_ ? (v >> 16) & (tex_h_ - 1) : (v >> 16) % tex_h_;
   return f.cmap[f.texcol[r]];
@@ -390,7 +404,7 @@ void DoomRenderer::setup_flats(const DoomScene& scene) {
     f.y = static_cast<std::uint16_t>(y);
     f.x1 = static_cast<std::uint16_t>(x1);
     f.x2 = static_cast<std::uint16_t>(x2);
-    f.cmap = art_->colormap(z_light(lightnum, depth)).data();
+    f.cmap = cmap_[static_cast<std::size_t>(z_light(lightnum, depth))];
     f.flat = floor ? floor_flat : ceiling_flat;
     // Flats are world-aligned: column = x & 63, row = -y & 63 (ds_xfrac = viewx + ..., ds_yfrac = -viewy - ...).
     f.xf = to_fixed(scene.view_x + depth * ray_x_[static_cast<std::size_t>(x1)]);
@@ -425,7 +439,7 @@ void DoomRenderer::setup_flats(const DoomScene& scene) {
   for (std::uint32_t k = 0; k < spans_.size(); ++k) row_spans_[sparse_cursor_[spans_[k].y]++] = k;
 }
 
-std::uint8_t DoomRenderer::flat_texel(const SpanFill& f, int x) {
+inline std::uint8_t DoomRenderer::flat_texel(const SpanFill& f, int x) {
   const std::uint32_t k = static_cast<std::uint32_t>(x - f.x1);  // steps of the fill's running sums
   const std::uint32_t xfx = f.xf + k * f.xs, yfx = f.yf + k * f.ys;
   return f.cmap[f.flat[((yfx >> 10) & (63 * 64)) | ((xfx >> 16) & 63)]];
@@ -492,7 +506,7 @@ void DoomRenderer::setup_sprites(const DoomScene& scene) {
     v.x0 = std::max(0, static_cast<int>(std::ceil(v.x_left - 0.5)));
     v.x1 = std::min(w, static_cast<int>(std::ceil(v.x_left + p.width * xscale - 0.5)));
     if (v.x0 >= v.x1) continue;
-    v.cmap = art_->colormap(t.fullbright ? 0 : scale_light(lightnum, v.depth)).data();
+    v.cmap = cmap_[static_cast<std::size_t>(t.fullbright ? 0 : scale_light(lightnum, v.depth))];
     // Rows no column of the picture can leave (sprite_column's y0, y1 with ct = 0, cb = height, one
     // row of margin): pixel() passes over the sprite outside them without placing its column.
     v.y_min = static_cast<int>(std::floor(v.top - 0.5)) - 1;
@@ -588,7 +602,7 @@ void DoomRenderer::setup_weapon(const DoomScene& scene) {
     if (p == nullptr) continue;
     PspFill& f = psp_[static_cast<std::size_t>(psp_count_++)];
     f.pic = p;
-    f.cmap = art_->colormap(layer == 0 ? gun_map : 0).data();
+    f.cmap = cmap_[static_cast<std::size_t>(layer == 0 ? gun_map : 0)];
     f.xs = xs;
     f.x_left = w / 2.0 + (wp.sx - 160.0 - p->left_offset) * xs;
     f.top = center_y_ + (wp.sy - p->top_offset - 100.0) * ys;

@@ -182,6 +182,7 @@ class DoomRenderer {
   };
 
   std::shared_ptr<const DoomArt> art_;
+  std::array<const std::uint8_t*, 32> cmap_{};  ///< art_->colormap(level).data() for the 32 levels (NUMCOLORMAPS)
   NamedPictures pics_;
   int width_;
   int height_;
