@@ -3,7 +3,7 @@
 #include <fmt/format.h>
 #include <algorithm>
 #include <stdexcept>
-#include <unordered_map>
+#include <vector>
 
 namespace tpg {
 
@@ -24,10 +24,10 @@ void append_code_inputs(const ExecInstruction* code, std::uint32_t n, std::vecto
     if ((code[i].code & 1u) != 0 && code[i].code != kNegInput) out.push_back(code[i].src);
 }
 
-// Sorts v[from..] and drops its repeats. Evolved graphs read the same pixels from many programs
-// (a list can be 100,000 entries of a few thousand inputs), so the repeats go first, by a mark per
-// input value in a per-thread table, and only the distinct ones are sorted.
-void sort_unique_tail(std::vector<std::uint32_t>& v, std::size_t from) {
+// Drops the repeats of v[from..], keeping first occurrences in order, and sorts what is left when
+// `sorted`. Evolved graphs read the same pixels from many programs (a list can be 100,000 entries of
+// a few thousand inputs), so the repeats go first, by a mark per input value in a per-thread table.
+void unique_tail(std::vector<std::uint32_t>& v, std::size_t from, bool sorted) {
   thread_local std::vector<std::uint32_t> mark;
   thread_local std::uint32_t stamp = 0;
   if (++stamp == 0) {
@@ -43,13 +43,15 @@ void sort_unique_tail(std::vector<std::uint32_t>& v, std::size_t from) {
     v[out++] = x;
   }
   v.resize(out);
-  std::sort(v.begin() + static_cast<std::ptrdiff_t>(from), v.end());
+  if (sorted) std::sort(v.begin() + static_cast<std::ptrdiff_t>(from), v.end());
 }
 
 void fill_inputs(Policy& p) {
   // Per team (its learners' bid programs) and per learner (its action program); every learner of the
   // policy is in one of its teams (a GP agent has no teams and no bid program), so `inputs` is the
-  // union of the two lists.
+  // union of the two lists. The per-team and per-learner lists are what a decision asks the
+  // environment to fill, in any order (each pixel is drawn once per frame whatever the order), so
+  // they are left unsorted; `inputs` (observe_only's set) is sorted.
   p.team_input_first.assign(1, 0);
   p.team_inputs.clear();
   for (const Policy::TeamNode& T : p.teams) {
@@ -58,7 +60,7 @@ void fill_inputs(Policy& p) {
       const Policy::LearnerNode& L = p.learners[p.team_learners[T.first + k]];
       if (L.bid != nullptr) append_code_inputs(L.bid, L.bid_len, p.team_inputs);
     }
-    sort_unique_tail(p.team_inputs, from);
+    unique_tail(p.team_inputs, from, false);
     p.team_input_first.push_back(static_cast<std::uint32_t>(p.team_inputs.size()));
   }
   p.act_input_first.assign(1, 0);
@@ -66,12 +68,12 @@ void fill_inputs(Policy& p) {
   for (const Policy::LearnerNode& L : p.learners) {
     const std::size_t from = p.act_inputs.size();
     if (L.act != nullptr) append_code_inputs(L.act, L.act_len, p.act_inputs);
-    sort_unique_tail(p.act_inputs, from);
+    unique_tail(p.act_inputs, from, false);
     p.act_input_first.push_back(static_cast<std::uint32_t>(p.act_inputs.size()));
   }
   p.inputs.assign(p.team_inputs.begin(), p.team_inputs.end());
   p.inputs.insert(p.inputs.end(), p.act_inputs.begin(), p.act_inputs.end());
-  sort_unique_tail(p.inputs, 0);
+  unique_tail(p.inputs, 0, true);
   p.inputs.shrink_to_fit();
   p.inputs_known = true;
 }
@@ -92,14 +94,18 @@ Policy make_policy(const Graph& g, TeamId root, std::uint32_t bid_registers, std
   p.act_registers = act_registers;
   p.mode = mode;
   reachable(g, root, p.team_ids, p.learner_ids);
-  std::unordered_map<TeamId, std::uint32_t> team_local;
-  std::unordered_map<LearnerId, std::uint32_t> learner_local;
+  // Graph id -> index in the policy, by tables as long as the graph's id ranges (per thread, kept
+  // between calls; only the reachable ids are written and read): hash maps of a node per id were
+  // most of the cost of an evolved agent's policy.
+  thread_local std::vector<std::uint32_t> team_local, learner_local;
+  if (team_local.size() < g.team_capacity()) team_local.resize(g.team_capacity());
+  if (learner_local.size() < g.learner_capacity()) learner_local.resize(g.learner_capacity());
   for (std::uint32_t i = 0; i < p.team_ids.size(); ++i) team_local[p.team_ids[i]] = i;
   for (std::uint32_t i = 0; i < p.learner_ids.size(); ++i) learner_local[p.learner_ids[i]] = i;
   for (TeamId t : p.team_ids) {
     const auto& ls = g.team(t).learners;
     p.teams.push_back({static_cast<std::uint32_t>(p.team_learners.size()), static_cast<std::uint32_t>(ls.size())});
-    for (LearnerId l : ls) p.team_learners.push_back(learner_local.at(l));
+    for (LearnerId l : ls) p.team_learners.push_back(learner_local[l]);
   }
   std::uint32_t offset = 0;
   for (LearnerId l : p.learner_ids) {
@@ -108,7 +114,7 @@ Policy make_policy(const Graph& g, TeamId root, std::uint32_t bid_registers, std
     n.bid = L.bid.effective.data();
     n.bid_len = static_cast<std::uint32_t>(L.bid.effective.size());
     n.type = L.action_type;
-    n.target = L.action_type == ActionType::kTeam ? team_local.at(L.team) : kNoId;
+    n.target = L.action_type == ActionType::kTeam ? team_local[L.team] : kNoId;
     n.atomic = L.atomic;
     n.bid_regs = offset;
     offset += bid_registers;
