@@ -297,7 +297,9 @@ TEST(BipedalGait, ShinFlatEndWindowCountsFlatStepsOverTheLastW) {
   }
   EXPECT_GT(ended, 0) << "main_seed1 lies on a flat shin in 40 of 100 steps within 600 steps";
   // k of the last W is never later than k in a row.
-  if (ended_in_a_row >= 0) EXPECT_LE(ended, ended_in_a_row);
+  if (ended_in_a_row >= 0) {
+    EXPECT_LE(ended, ended_in_a_row);
+  }
   // Reset clears the window: the same episode ends at the same step again.
   b.reset(0, ob);
   std::int64_t again = -1;

@@ -96,7 +96,7 @@ std::vector<double> random_action(NumpyGenerator& g, std::size_t n, double hi) {
 TEST(MujocoTasks, SpacesAndLayoutsAreGymnasiums) {
   for (const Expected& t : kTasks) {
     SCOPED_TRACE(t.id);
-    const auto env = make_env(EnvSpec{t.id});
+    const auto env = make_env(EnvSpec{t.id, {}});
     const EnvInfo& info = env->info();
     EXPECT_EQ(info.id, t.id);
     EXPECT_EQ(info.observation.dim, t.obs_dim);
@@ -130,7 +130,7 @@ TEST(MujocoTasks, ResetObservationIsGymnasiumsNoiseOnQpos0) {
   const nlohmann::json ref = nlohmann::json::parse(in);
   std::size_t checked = 0;
   for (const auto& [id, rows] : ref.at("tasks").items()) {
-    const auto env = make_env(EnvSpec{id});
+    const auto env = make_env(EnvSpec{id, {}});
     std::vector<double> obs(env->info().observation.dim);
     for (const auto& row : rows) {
       env->reset(row.at("seed").get<std::uint64_t>(), obs);
@@ -145,7 +145,7 @@ TEST(MujocoTasks, EpisodesAreDeterministicForASeedOnAnyThread) {
   for (const Expected& t : kTasks) {
     SCOPED_TRACE(t.id);
     auto play = [&](std::uint64_t seed) {
-      const auto env = make_env(EnvSpec{t.id});
+      const auto env = make_env(EnvSpec{t.id, {}});
       std::vector<double> obs(t.obs_dim), trace;
       env->reset(seed, obs);
       NumpyGenerator g(99);
@@ -169,7 +169,7 @@ TEST(MujocoTasks, EpisodesAreDeterministicForASeedOnAnyThread) {
 TEST(MujocoTasks, RewardTermsAreGymnasiums) {
   for (const Expected& t : kTasks) {
     SCOPED_TRACE(t.id);
-    const auto env = make_env(EnvSpec{t.id});
+    const auto env = make_env(EnvSpec{t.id, {}});
     MujocoEnvBase& m = base_of(*env, t.id);
     std::vector<double> obs(t.obs_dim);
     env->reset(0, obs);
@@ -213,7 +213,7 @@ TEST(MujocoTasks, TerminationFollowsTheHealthyRanges) {
   for (const Expected& t : kTasks) {
     SCOPED_TRACE(t.id);
     const std::string id = t.id;
-    const auto env = make_env(EnvSpec{t.id});
+    const auto env = make_env(EnvSpec{t.id, {}});
     MujocoEnvBase& m = base_of(*env, t.id);
     std::vector<double> obs(t.obs_dim);
     env->reset(1, obs);
@@ -236,8 +236,12 @@ TEST(MujocoTasks, TerminationFollowsTheHealthyRanges) {
       EXPECT_EQ(m.fallen(), unhealthy);
       if (r.terminated) ended = k;
     }
-    if (id == "Swimmer-v4" || id == "HalfCheetah-v4") EXPECT_LT(ended, 0);
-    if (id != "Swimmer-v4" && id != "HalfCheetah-v4" && id != "Ant-v4") EXPECT_GE(ended, 0) << "full torque ends it";
+    if (id == "Swimmer-v4" || id == "HalfCheetah-v4") {
+      EXPECT_LT(ended, 0);
+    }
+    if (id != "Swimmer-v4" && id != "HalfCheetah-v4" && id != "Ant-v4") {
+      EXPECT_GE(ended, 0) << "full torque ends it";
+    }
   }
   // Ant's healthy_z_range as a parameter: a ceiling below its start ends the first step.
   Ant ant({{"healthy_z_max", 0.5}});
@@ -259,7 +263,7 @@ TEST(MujocoTasks, TerminationFollowsTheHealthyRanges) {
 }
 
 TEST(MujocoTasks, TimeLimitTruncatesAtStep1000) {
-  const auto env = make_env(EnvSpec{"Swimmer-v4"});
+  const auto env = make_env(EnvSpec{"Swimmer-v4", {}});
   std::vector<double> obs(8);
   env->reset(3, obs);
   const std::vector<double> a{0.5, -0.5};
@@ -297,7 +301,7 @@ TEST(MujocoTasks, BadParametersAreNamed) {
   EXPECT_EQ(message("Hopper-v4", {{"healthy_state_min", -HUGE_VAL}, {"healthy_state_max", HUGE_VAL}}), "");
   // An action of the wrong length is refused (Gymnasium's do_simulation raises ValueError).
   {
-    const auto env = make_env(EnvSpec{"HalfCheetah-v4"});
+    const auto env = make_env(EnvSpec{"HalfCheetah-v4", {}});
     std::vector<double> o(17);
     env->reset(0, o);
     EXPECT_THROW(step_with(*env, std::vector<double>(5, 0.0), o), std::invalid_argument);
