@@ -11,7 +11,9 @@
 #include <vector>
 
 #include "big_agent.hpp"
+#include "tpg/envs/registry.hpp"
 #include "tpg/eval/summary.hpp"
+#include "tpg/io/files.hpp"
 
 namespace tpg::bench {
 namespace {
@@ -51,6 +53,26 @@ void BM_ParseAgentFile(benchmark::State& state) {
   set_counters(state, learners, text.size());
 }
 BENCHMARK(BM_ParseAgentFile)
+    ->RangeMultiplier(10)
+    ->Range(1000, 1000000)
+    ->Unit(benchmark::kMillisecond)
+    ->ComputeStatistics("min", min_of);
+
+// Writing it back (agent_file_json, what training does with its champion every generation and with
+// its top agents at each checkpoint): the teams and learners are written straight as text.
+void BM_WriteAgentFile(benchmark::State& state) {
+  const auto learners = static_cast<std::uint32_t>(state.range(0));
+  const AgentFile f = parse_agent_file(agent_text(learners), "big.json");
+  const EnvInfo env = env_info(f.config.env);
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    const std::string text = agent_file_json(f, env);
+    bytes = text.size();
+    benchmark::DoNotOptimize(text.data());
+  }
+  set_counters(state, learners, bytes);
+}
+BENCHMARK(BM_WriteAgentFile)
     ->RangeMultiplier(10)
     ->Range(1000, 1000000)
     ->Unit(benchmark::kMillisecond)
