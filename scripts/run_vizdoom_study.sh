@@ -10,6 +10,9 @@
 # A kind is a config name under configs/vizdoom/ without .toml; "_quick" is appended when missing.
 # RUNS=DIR puts the runs under DIR instead of results/vizdoom/runs (the fixed protocol's runs:
 #   RUNS=results/vizdoom/fair scripts/run_vizdoom_study.sh build/tpg 2 "tpgd_fair tpgr_fair" 1 2 3 4 5).
+# A kind ending in _tenth is taken as it is and its runs are named by the type alone (issue 35's
+# tenth protocol: RUNS=results/vizdoom/tenth scripts/run_vizdoom_study.sh build/tpg 1 "tpgr_tenth" 1
+# gives results/vizdoom/tenth/tpgr_seed1/).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tpg=${1:-build/tpg}
@@ -22,8 +25,8 @@ runs=${RUNS:-results/vizdoom/runs}
 source scripts/lib/run_loop.sh
 for seed in "${seeds[@]}"; do
   for kind in "${kinds[@]}"; do
-    cfg=$kind; [[ $cfg == *_quick* ]] || cfg=${kind}_quick
-    name=${kind%_quick}; name=${name/_quick_/_}
+    cfg=$kind; [[ $cfg == *_quick* || $cfg == *_tenth ]] || cfg=${kind}_quick
+    name=${kind%_quick}; name=${name%_tenth}; name=${name/_quick_/_}
     train_run "$tpg" "$threads" "configs/vizdoom/${cfg}.toml" "${runs}/${name}_seed${seed}" "$seed" \
       scripts/vizdoom_agents.sh pack
   done
