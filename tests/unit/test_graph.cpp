@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "tpg/core/instruction.hpp"
 #include "tpg/core/program.hpp"
 #include "tpg/envs/registry.hpp"
@@ -389,6 +391,44 @@ TEST(GraphInvariants, AgentFileWithManyLearnersInOneTeamLoads) {
   } catch (const tpg::FileError& e) {
     EXPECT_EQ(std::string(e.what()), "big.json: inconsistent graph: team 50001 holds learner 50000 twice");
   }
+}
+
+// Agent files write their teams and learners straight as text (src/io/files/graph_json.cpp) in the
+// layout nlohmann's dump(1) gives a document: the text must be exactly its own document's dump, with
+// every kind of field present: non-finite numbers (written as strings), an empty record, progress,
+// curriculum scores, a negative atomic action, team pointers, action programs and an empty bid.
+TEST(GraphInvariants, AgentFileTextIsItsOwnDocumentsDump) {
+  tpg::AgentFile f = tpg::read_agent_file(std::filesystem::path(TPG_TEST_DATA_DIR) / "malformed/base_agent.json");
+  const tpg::EnvInfo env = tpg::env_info(f.config.env);
+  Graph& g = f.graph;
+  const std::vector<TeamId> teams = g.team_ids();
+  ASSERT_GE(teams.size(), 1u);
+  Team& t = g.team(teams.front());
+  t.fitness = std::numeric_limits<double>::quiet_NaN();
+  t.episodes = {{0, 7, -std::numeric_limits<double>::infinity(), 12}, {1, 18446744073709551615ull, 0.1, 0}};
+  t.progress = 2.5;
+  t.task_scores = {{3, 0, 1e300, 2}, {4, 1, -0.0, 0}};
+  t.external = true;
+  for (const LearnerId l : g.learner_ids()) {
+    Learner& L = g.learner(l);
+    if (L.action_type == ActionType::kAtomic) L.atomic = -3;
+  }
+  const std::string text = tpg::agent_file_json(f, env);
+  EXPECT_EQ(text, nlohmann::json::parse(text).dump(1) + "\n");
+  for (const char* want : {"\"nan\"", "\"-inf\"", "18446744073709551615", "1e+300", "-0.0", "\"atomic\": -3",
+                           "\"external\": true", "\"progress\": 2.5", "\"task_scores\": ["})
+    EXPECT_NE(text.find(want), std::string::npos) << want;
+  // And with no teams' records at all, and a graph without learners' bids.
+  t.episodes.clear();
+  t.task_scores.clear();
+  t.fitness.reset();
+  t.progress.reset();
+  for (const LearnerId l : g.learner_ids()) g.learner(l).bid.instructions.clear();
+  const std::string bare = tpg::agent_file_json(f, env);
+  EXPECT_EQ(bare, nlohmann::json::parse(bare).dump(1) + "\n");
+  EXPECT_NE(bare.find("\"bid\": []"), std::string::npos);
+  EXPECT_NE(bare.find("\"episodes\": []"), std::string::npos);
+  EXPECT_NE(bare.find("\"fitness\": null"), std::string::npos);
 }
 
 TEST(GraphInvariants, CatchesLearnerInNoTeam) {
