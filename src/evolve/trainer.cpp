@@ -143,11 +143,12 @@ GenerationStats Trainer::run_tpg_generation() {
   std::vector<TeamId> survivors;  // survivor episodes: the roots whose record grows this generation
   // In a curriculum every root plays every generation: a survivor's fitness is on another window's
   // task, or on fewer encounters of this one (tpg-semantics.md section 6).
+  const bool survivor_episodes = config_.survivors.active(env_steps_);  // the steps spent before this generation
   for (TeamId r : graph_.roots()) {
     const Team& T = graph_.team(r);
     if (cur.on() || config_.evo.reevaluate_survivors || !T.fitness)
       todo.push_back(r);
-    else if (config_.survivors.active(env_steps_) && T.episodes.size() < config_.survivors.survivor_episodes_max)
+    else if (survivor_episodes && T.episodes.size() < config_.survivors.survivor_episodes_max)
       survivors.push_back(r);
   }
   const std::uint32_t task = current_task();
