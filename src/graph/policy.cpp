@@ -95,8 +95,9 @@ Policy make_policy(const Graph& g, TeamId root, std::uint32_t bid_registers, std
   p.mode = mode;
   reachable(g, root, p.team_ids, p.learner_ids);
   // Graph id -> index in the policy, by tables as long as the graph's id ranges (per thread, kept
-  // between calls; only the reachable ids are written and read): hash maps of a node per id were
-  // most of the cost of an evolved agent's policy.
+  // between calls; only the reachable ids are written and read), instead of hash maps that allocate
+  // a node per id (make_policy fell from 7.4 % to 4.4 % of an evolved generation, docs/benchmarks.md
+  // section 11).
   thread_local std::vector<std::uint32_t> team_local, learner_local;
   if (team_local.size() < g.team_capacity()) team_local.resize(g.team_capacity());
   if (learner_local.size() < g.learner_capacity()) learner_local.resize(g.learner_capacity());

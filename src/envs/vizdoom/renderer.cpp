@@ -35,7 +35,7 @@ int scale_light(int lightnum, double depth) {
 
 /// R_InitLightTables' scale for each of zlight's distances j, with Doom's integer arithmetic:
 /// FixedDiv((SCREENWIDTH/2) << 16, (j+1) << LIGHTZSHIFT) >> LIGHTSCALESHIFT. A table, as Doom has
-/// it: the 64-bit division per span cost more than the rest of the span's set-up.
+/// it, instead of a 64-bit division per span.
 constexpr std::array<int, kMaxLightZ> kZLightScale = [] {
   std::array<int, kMaxLightZ> t{};
   const std::int64_t num = std::int64_t{160} << 16 << 16;
@@ -71,8 +71,8 @@ bool same_hud(const SceneHud& a, const SceneHud& b) {
 }
 
 // Exact floor and ceil by truncation: std::floor and std::ceil are calls into libm on the x86-64
-// baseline this builds for (no SSE4.1 roundsd), and the per-column and per-pixel code below spent
-// about a third of its time in them. Same results for every argument in range (|v| < 2^63, 2^31).
+// baseline this builds for (no SSE4.1 roundsd), made per column and per pixel below; these inline.
+// Same results for every argument in range (|v| < 2^63, 2^31).
 std::int64_t floor_i64(double v) {
   const auto t = static_cast<std::int64_t>(v);  // toward zero: one above the floor for negative non-integers
   return t - static_cast<std::int64_t>(static_cast<double>(t) > v);
@@ -196,7 +196,7 @@ void DoomRenderer::set_pixels(std::span<const std::uint32_t> pixels) {
   for (std::size_t y = 0; y < h; ++y) row_first_[y + 1] += row_first_[y];
   col_rows_.resize(pixels_.size());
   row_cols_.resize(pixels_.size());
-  std::vector<std::uint32_t>& next = sparse_cursor_;
+  std::vector<std::uint32_t>& next = cursor_;
   next.assign(col_first_.begin(), col_first_.end() - 1);
   for (std::size_t k = 0; k < pixels_.size(); ++k) {
     const std::uint32_t i = pixels_[k];
@@ -341,7 +341,7 @@ void DoomRenderer::setup_walls(const DoomScene& scene) {
     ceiling_end_[xi] = y0;
     floor_start_[xi] = y1;
     if (y1 <= y0) continue;
-    // A power-of-two width (every scenario's) by a mask: the integer division per column was a tenth of it.
+    // A power-of-two width (every scenario's) by a mask instead of an integer division per column.
     int col = tw_pow2 ? static_cast<int>(floor_i64(wall_u_[xi]) & (tw - 1)) : static_cast<int>(floor_i64(wall_u_[xi]) % tw);
     if (col < 0) col += tw;
     ColumnFill& f = col_fill_[xi];
@@ -435,8 +435,8 @@ void DoomRenderer::setup_flats(const DoomScene& scene) {
   for (const SpanFill& f : spans_) ++row_span_first_[f.y + 1u];
   for (std::size_t y = 0; y < h; ++y) row_span_first_[y + 1] += row_span_first_[y];
   row_spans_.resize(spans_.size());
-  sparse_cursor_.assign(row_span_first_.begin(), row_span_first_.end() - 1);
-  for (std::uint32_t k = 0; k < spans_.size(); ++k) row_spans_[sparse_cursor_[spans_[k].y]++] = k;
+  cursor_.assign(row_span_first_.begin(), row_span_first_.end() - 1);
+  for (std::uint32_t k = 0; k < spans_.size(); ++k) row_spans_[cursor_[spans_[k].y]++] = k;
 }
 
 inline std::uint8_t DoomRenderer::flat_texel(const SpanFill& f, int x) {
@@ -524,12 +524,12 @@ void DoomRenderer::setup_sprites(const DoomScene& scene) {
       if (v.depth < wall_depth_[static_cast<std::size_t>(x)]) ++col_sprite_first_[static_cast<std::size_t>(x) + 1];
   for (std::size_t x = 0; x < wz; ++x) col_sprite_first_[x + 1] += col_sprite_first_[x];
   col_sprites_.resize(col_sprite_first_[wz]);
-  col_cursor_.assign(col_sprite_first_.begin(), col_sprite_first_.end() - 1);
+  cursor_.assign(col_sprite_first_.begin(), col_sprite_first_.end() - 1);
   for (std::uint32_t k = 0; k < vis_.size(); ++k) {
     const VisSprite& v = vis_[k];
     for (int x = v.x0; x < v.x1; ++x) {
       const std::size_t xi = static_cast<std::size_t>(x);
-      if (v.depth < wall_depth_[xi]) col_sprites_[col_cursor_[xi]++] = k;
+      if (v.depth < wall_depth_[xi]) col_sprites_[cursor_[xi]++] = k;
     }
   }
 }

@@ -179,21 +179,17 @@ void put_array(std::string& o, std::size_t count, int n, F&& put) {
   o += ']';
 }
 
-// The first key of an object, then each next one.
-void first_key(std::string& o, int n, const char* key) {
-  o += "{\n";
+// An object's key on its own line: `open` is '{' for the first key, ',' after a value.
+void put_key(std::string& o, char open, int n, const char* key) {
+  o += open;
+  o += '\n';
   pad(o, n + 1);
   o += '"';
   o += key;
   o += "\": ";
 }
-void next_key(std::string& o, int n, const char* key) {
-  o += ",\n";
-  pad(o, n + 1);
-  o += '"';
-  o += key;
-  o += "\": ";
-}
+void first_key(std::string& o, int n, const char* key) { put_key(o, '{', n, key); }
+void next_key(std::string& o, int n, const char* key) { put_key(o, ',', n, key); }
 void close_object(std::string& o, int n) {
   o += '\n';
   pad(o, n);
@@ -206,6 +202,14 @@ void put_program(std::string& o, const Program& p, int n) {
     const std::uint32_t v[4] = {static_cast<std::uint32_t>(i.mode), static_cast<std::uint32_t>(i.op),
                                 static_cast<std::uint32_t>(i.dest), i.src};
     put_array(o, 4, n + 1, [&](std::size_t f) { put_int(o, v[f]); });
+  });
+}
+
+// An episode record [task, seed, return, length] or a curriculum score [window, task, sum, count].
+void put_record(std::string& o, int n, std::uint64_t a, std::uint64_t b, double c, std::uint64_t d) {
+  put_array(o, 4, n, [&](std::size_t f) {
+    if (f == 2) put_number(o, c);
+    else put_int(o, f == 0 ? a : f == 1 ? b : d);
   });
 }
 
@@ -225,12 +229,7 @@ void append_teams_json(std::string& o, const Graph& g, int n) {
     first_key(o, m, "episodes");
     put_array(o, T.episodes.size(), m + 1, [&](std::size_t e) {
       const auto& r = T.episodes[e];
-      put_array(o, 4, m + 2, [&](std::size_t f) {
-        if (f == 0) put_int(o, r.task);
-        else if (f == 1) put_int(o, r.seed);
-        else if (f == 2) put_number(o, r.episode_return);
-        else put_int(o, r.length);
-      });
+      put_record(o, m + 2, r.task, r.seed, r.episode_return, r.length);
     });
     next_key(o, m, "external");
     o += T.external ? "true" : "false";
@@ -251,12 +250,7 @@ void append_teams_json(std::string& o, const Graph& g, int n) {
       next_key(o, m, "task_scores");
       put_array(o, T.task_scores.size(), m + 1, [&](std::size_t e) {
         const TaskScore& sc = T.task_scores[e];
-        put_array(o, 4, m + 2, [&](std::size_t f) {
-          if (f == 0) put_int(o, sc.window);
-          else if (f == 1) put_int(o, sc.task);
-          else if (f == 2) put_number(o, sc.sum);
-          else put_int(o, sc.count);
-        });
+        put_record(o, m + 2, sc.window, sc.task, sc.sum, sc.count);
       });
     }
     close_object(o, m);
@@ -302,30 +296,32 @@ std::string dump_with_graphs(json& doc, const std::vector<GraphSlot>& slots) {
   const auto placeholder = [](std::size_t k) { return fmt::format("\x01" "tpg-graph-slot-{}", k); };
   for (std::size_t k = 0; k < slots.size(); ++k) *slots[k].at = placeholder(k);
   const std::string text = doc.dump(1);
-  std::vector<std::pair<std::size_t, std::size_t>> found;  // (position in text, slot)
-  std::size_t quoted_size = 0;
+  struct Found {
+    std::size_t at, slot, size;  // position in text, slot, length of the quoted placeholder
+    bool operator<(const Found& b) const { return at < b.at; }
+  };
+  std::vector<Found> found;
   for (std::size_t k = 0; k < slots.size(); ++k) {
     const std::string quoted = json(placeholder(k)).dump();
-    quoted_size = quoted.size();  // the same for every slot below 10
     const std::size_t at = text.find(quoted);
-    if (slots.size() > 10 || at == std::string::npos || text.find(quoted, at + 1) != std::string::npos) {
+    if (at == std::string::npos || text.find(quoted, at + 1) != std::string::npos) {
       for (const GraphSlot& s : slots) *s.at = s.teams ? teams_json(*s.graph) : learners_json(*s.graph);
       return doc.dump(1) + "\n";
     }
-    found.emplace_back(at, k);
+    found.push_back({at, k, quoted.size()});
   }
   std::sort(found.begin(), found.end());
   std::string out;
   out.reserve(text.size());
   std::size_t from = 0;
-  for (const auto& [at, k] : found) {
+  for (const auto& [at, k, size] : found) {
     out.append(text, from, at - from);
     const std::size_t line = text.rfind('\n', at);
     const std::size_t start = line == std::string::npos ? 0 : line + 1;
     const int n = static_cast<int>(text.find_first_not_of(' ', start) - start);
     if (slots[k].teams) append_teams_json(out, *slots[k].graph, n);
     else append_learners_json(out, *slots[k].graph, n);
-    from = at + quoted_size;
+    from = at + size;
   }
   out.append(text, from, std::string::npos);
   out += '\n';

@@ -220,7 +220,6 @@ class DoomRenderer {
   // pixel()'s time).
   std::vector<std::uint32_t> col_sprite_first_;  ///< width + 1 offsets into col_sprites_
   std::vector<std::uint32_t> col_sprites_;       ///< indices into vis_, ascending (far to near) per column
-  std::vector<std::uint32_t> col_cursor_;        ///< setup_sprites' scratch
   std::array<PspFill, 2> psp_{};
   int psp_count_ = 0;
   bool hud_visible_ = false;
@@ -235,7 +234,7 @@ class DoomRenderer {
   std::vector<std::uint16_t> col_rows_;   ///< ascending within a column
   std::vector<std::uint32_t> row_first_;  ///< height + 1 offsets into row_cols_
   std::vector<std::uint16_t> row_cols_;   ///< ascending within a row
-  std::vector<std::uint32_t> sparse_cursor_;  ///< set_pixels' scratch
+  std::vector<std::uint32_t> cursor_;  ///< the counting sorts' scratch (set_pixels, setup_flats, setup_sprites)
   /// Whether column x holds a named pixel (sparse frames).
   bool column_named(std::size_t x) const { return col_first_[x] != col_first_[x + 1]; }
   /// The named rows of column x in [y0, y1) (sparse frames).
